@@ -1,0 +1,34 @@
+"""exactgeo: exact and certified planar geometry.
+
+Numbers are exact rationals (python-flint ``fmpq``); uncertain quantities are rational
+intervals; predicates return :class:`Sign` or a three-valued result that is either proven
+or explicitly undetermined. See ``docs/conventions.md`` for every sign and orientation
+convention. The public API is the union of the submodules' ``__all__``.
+"""
+
+from . import bands, constructions, duality, errors, hulls, intervals, numbers, predicates, signs
+from .bands import *  # noqa: F401,F403
+from .constructions import *  # noqa: F401,F403
+from .duality import *  # noqa: F401,F403
+from .errors import *  # noqa: F401,F403
+from .hulls import *  # noqa: F401,F403
+from .intervals import *  # noqa: F401,F403
+from .numbers import *  # noqa: F401,F403
+from .predicates import *  # noqa: F401,F403
+from .signs import *  # noqa: F401,F403
+
+__version__ = "0.1.0"
+
+__all__ = sorted(
+    set(
+        errors.__all__
+        + numbers.__all__
+        + signs.__all__
+        + intervals.__all__
+        + predicates.__all__
+        + constructions.__all__
+        + duality.__all__
+        + hulls.__all__
+        + bands.__all__
+    )
+)
