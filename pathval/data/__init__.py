@@ -1,0 +1,1 @@
+"""Bundled example tasks (shipped with the package)."""
