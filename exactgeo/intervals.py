@@ -123,6 +123,12 @@ class Interval:
         other = as_interval(other)
         return Interval(min(self.lo, other.lo), max(self.hi, other.hi))
 
+    def rounded(self, bits: int = 64) -> "Interval":
+        """An enclosing interval whose bounds are dyadic rationals with about ``bits``
+        significant bits (lower bound rounded down, upper up). Sound: contains ``self``.
+        Keeps long interval computations from growing huge numerators."""
+        return Interval(_round_dyadic(self.lo, bits, down=True), _round_dyadic(self.hi, bits, down=False))
+
     def sign(self):
         """Sign of every point, or UNDETERMINED when the interval holds points of two signs.
 
@@ -232,6 +238,19 @@ class Interval:
 
     def __str__(self):
         return f"[{self.lo}, {self.hi}]"
+
+
+def _round_dyadic(x: fmpq, bits: int, down: bool) -> fmpq:
+    if x == 0:
+        return x
+    p, q = int(x.p), int(x.q)
+    if q & (q - 1) == 0 and abs(p).bit_length() <= bits:
+        return x  # already a short dyadic
+    e = abs(p).bit_length() - q.bit_length()  # |x| is within a factor 2 of 2**e
+    shift = bits - e
+    scaled = x * (fmpq(2) ** shift) if shift >= 0 else x / (fmpq(2) ** (-shift))
+    n = scaled.floor() if down else scaled.ceil()
+    return fmpq(n) / (fmpq(2) ** shift) if shift >= 0 else fmpq(n) * (fmpq(2) ** (-shift))
 
 
 def as_interval(x) -> Interval:

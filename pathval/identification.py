@@ -1,0 +1,333 @@
+"""The Contact Identification Tool (paper §3.2.1), certified.
+
+:func:`identify_contacts` returns, for a measured configuration ``c``, the set S of basic
+contacts that ``c`` is compatible with and the flag d (distinguishable), with the
+certified collision status of ``c``.
+
+Guarantees (``docs/model.md``, "Contact identification"):
+
+* **Sound compatibility.** A basic contact that occurs for some realization of the
+  uncertainty (gap zero, contact point within the edge, adjacent edges outside) is always
+  in S. S may contain contacts that cannot occur (over-approximation is the safe side).
+* **Collision status.** ``"free"`` only when no realization makes the object overlap an
+  obstacle; ``"colliding"`` only when every realization does; ``"possible"`` otherwise.
+  The proof is by connectivity: when no feature pair can touch for any realization, the
+  overlap status is the same for all realizations, and it is decided at one of them.
+* **Distinguishability.** d is TRUE only when S holds at most one basic contact. Any two
+  compatible basic contacts are assumed able to occur together; the forces of the double
+  contact then include the forces of each single one (zero force at the other), so the
+  two situations produce the same sensed configuration and force and cannot be told
+  apart, whatever the force magnitude. This is weaker than the paper (which could
+  separate contacts that never co-occur) and never wrong.
+* Far-away obstacles and features are pruned with certified bounding boxes first.
+"""
+
+from __future__ import annotations
+
+import weakref
+from dataclasses import dataclass, field
+
+from exactgeo import Interval, Q, Truth
+
+from . import geometry as g
+from .contacts import (
+    BasicContact,
+    ContactGeometry,
+    _PoseFrame,
+    body_pose_error_bound,
+    candidate_contacts,
+    contact_geometry,
+    parameter_box,
+    VERTEX_EDGE,
+    EDGE_VERTEX,
+)
+
+__all__ = [
+    "ContactIdentification",
+    "identify_contacts",
+    "force_domain_generators",
+    "FREE_OF_COLLISION",
+    "COLLIDING",
+    "POSSIBLY_COLLIDING",
+]
+
+FREE_OF_COLLISION, COLLIDING, POSSIBLY_COLLIDING = "free", "colliding", "possible"
+
+
+@dataclass(frozen=True)
+class ContactIdentification:
+    """Result of :func:`identify_contacts`.
+
+    ``contacts``: S, sorted; ``distinguishable``: d; ``collision``: "free", "colliding"
+    or "possible"; ``touching``: feature pairs that may touch (S plus inapplicable ones);
+    ``geometry``: the enclosures of each contact in S; ``notes``: human-readable reasons.
+    """
+
+    configuration: tuple
+    contacts: tuple[BasicContact, ...]
+    distinguishable: bool
+    collision: str
+    touching: tuple[BasicContact, ...]
+    geometry: dict = field(repr=False, compare=False, default_factory=dict)
+    notes: tuple[str, ...] = ()
+    pairs_examined: int = 0
+
+    @property
+    def compatible(self) -> bool:
+        return bool(self.contacts)
+
+
+class _Scene:
+    """Per-task precomputation: certified world bounding boxes of every obstacle vertex
+    over tolerance and placement error."""
+
+    def __init__(self, task):
+        self.vertex_boxes = {}
+        self.bbox = {}
+        for ob in task.obstacles:
+            pb = ob.placement
+            rot = g.rotation(Interval(-pb.theta, pb.theta))
+            o = g.box(ob.origin)
+            s = (Interval(-pb.x, pb.x), Interval(-pb.y, pb.y))
+            boxes = []
+            for vtx in ob.vertices:
+                vb = g.box_around(vtx, ob.tolerance) if ob.tolerance else g.box(vtx)
+                boxes.append(g.add(g.add(g.rotate(rot, g.sub(vb, o)), o), s))
+            self.vertex_boxes[ob.name] = boxes
+            self.bbox[ob.name] = g.box_hull(boxes)
+
+
+_SCENES: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+_SCENES_BY_ID: dict = {}
+
+
+def _scene(task) -> _Scene:
+    key = id(task)
+    hit = _SCENES_BY_ID.get(key)
+    if hit is not None and hit[0] is task:
+        return hit[1]
+    sc = _Scene(task)
+    if len(_SCENES_BY_ID) > 64:
+        _SCENES_BY_ID.clear()
+    _SCENES_BY_ID[key] = (task, sc)
+    return sc
+
+
+def _object_vertex_boxes(task, c):
+    """Certified world boxes of the object's vertices over sources (a), (c), (d)."""
+    X, Y, TH = body_pose_error_bound(task)
+    thc = Q(c[2])
+    rot_c = g.rotation(thc)
+    rot = g.rotation(Interval(thc - TH, thc + TH))
+    t = g.add(g.box((c[0], c[1])), g.rotate(rot_c, (Interval(-X, X), Interval(-Y, Y))))
+    eo = task.object.tolerance
+    out = []
+    for vtx in task.object.vertices:
+        vb = g.box_around(vtx, eo) if eo else g.box(vtx)
+        out.append(g.add(t, g.rotate(rot, vb)))
+    return out
+
+
+def _touch_possible(geom: ContactGeometry) -> bool:
+    from .contacts import _truth_contains_zero, _truth_in_unit
+
+    return (
+        _truth_contains_zero(geom.gap) is not Truth.FALSE
+        and _truth_in_unit(geom.along, geom.along_max) is not Truth.FALSE
+    )
+
+
+def identify_contacts(task, c) -> ContactIdentification:
+    """S, d and the collision status at measured configuration ``c = (x, y, θ)``.
+
+    Certified as stated in the module docstring.
+    """
+    c = (Q(c[0]), Q(c[1]), Q(c[2]))
+    scene = _scene(task)
+    obj_boxes = _object_vertex_boxes(task, c)
+    obj_bbox = g.box_hull(obj_boxes)
+    n = len(task.object.vertices)
+    S: list[BasicContact] = []
+    touching: list[BasicContact] = []
+    geoms: dict = {}
+    notes: list[str] = []
+    examined = 0
+    near_obstacles = []
+    for ob in task.obstacles:
+        if not g.boxes_may_overlap(obj_bbox, scene.bbox[ob.name]):
+            continue
+        near_obstacles.append(ob)
+        m = len(ob.vertices)
+        ob_boxes = scene.vertex_boxes[ob.name]
+        frame = _PoseFrame(task, c, ob, parameter_box(task, ob))
+        edge_boxes_ob = [g.box_hull([ob_boxes[j], ob_boxes[(j + 1) % m]]) for j in range(m)]
+        edge_boxes_obj = [g.box_hull([obj_boxes[k], obj_boxes[(k + 1) % n]]) for k in range(n)]
+        for contact in candidate_contacts(task, ob):
+            if contact.kind == VERTEX_EDGE:
+                if not g.boxes_may_overlap(obj_boxes[contact.object_feature],
+                                           edge_boxes_ob[contact.obstacle_feature]):
+                    continue
+            else:
+                if not g.boxes_may_overlap(edge_boxes_obj[contact.object_feature],
+                                           ob_boxes[contact.obstacle_feature]):
+                    continue
+            examined += 1
+            geom = contact_geometry(task, c, contact, frame_params(task, ob), _frame=frame)
+            if not _touch_possible(geom):
+                continue
+            touching.append(contact)
+            if geom.applicable is not Truth.FALSE:
+                S.append(contact)
+                geoms[contact] = geom
+    S.sort()
+    touching.sort()
+    collision = _collision_status(task, c, near_obstacles, touching, S, notes)
+    d = len(S) <= 1
+    if len(S) > 1:
+        notes.append(
+            f"{len(S)} basic contacts are compatible; they may occur together, so the "
+            "contact situation cannot be identified from the sensed force"
+        )
+    return ContactIdentification(c, tuple(S), d, collision, tuple(touching), geoms,
+                                 tuple(notes), examined)
+
+
+def frame_params(task, ob):
+    return parameter_box(task, ob)
+
+
+def _collision_status(task, c, near_obstacles, touching, S, notes) -> str:
+    """Certified overlap status (see module docstring)."""
+    inapplicable = [t for t in touching if t not in S]
+    if inapplicable:
+        notes.append(
+            "features may touch in a way that is not a valid contact (the object would "
+            f"penetrate): {inapplicable[0].describe()}"
+        )
+        return POSSIBLY_COLLIDING
+    if not near_obstacles:
+        return FREE_OF_COLLISION
+    verdicts = []
+    for ob in near_obstacles:
+        v = _nominal_overlap(task, c, ob)
+        touching_here = any(t.obstacle == ob.name for t in touching)
+        if v is Truth.TRUE and not touching_here:
+            notes.append(f"every realization of the uncertainty overlaps obstacle '{ob.name}'")
+            return COLLIDING
+        if v is Truth.TRUE:
+            notes.append(
+                f"the nominal configuration overlaps obstacle '{ob.name}' by less than the "
+                "uncertainty: treated as contact"
+            )
+        elif v is Truth.UNDETERMINED and not touching_here:
+            verdicts.append(POSSIBLY_COLLIDING)
+            notes.append(f"overlap with obstacle '{ob.name}' could not be decided")
+    if POSSIBLY_COLLIDING in verdicts:
+        return POSSIBLY_COLLIDING
+    # No realization touches except through valid contacts (S); without touching the
+    # status is that of the nominal configuration, which is free.
+    return FREE_OF_COLLISION
+
+
+def _nominal_overlap(task, c, ob) -> Truth:
+    """Do the interiors of the object at the nominal c (no uncertainty) and the nominal
+    obstacle overlap?  Certified (interval boxes of the object's vertices at θc)."""
+    rot = g.rotation(Q(c[2]))
+    t = g.box((c[0], c[1]))
+    P = [g.add(t, g.rotate(rot, g.box(v))) for v in task.object.vertices]
+    O = [g.box(v) for v in ob.vertices]
+    # proper edge crossings, or a vertex strictly inside the other polygon
+    res = Truth.FALSE
+    for poly_a, poly_b in ((P, O), (O, P)):
+        for pt in poly_a:
+            r = _point_strictly_inside(pt, poly_b)
+            if r is Truth.TRUE:
+                return Truth.TRUE
+            res = res | r
+    for i in range(len(P)):
+        a0, a1 = P[i], P[(i + 1) % len(P)]
+        for j in range(len(O)):
+            b0, b1 = O[j], O[(j + 1) % len(O)]
+            r = _proper_crossing(a0, a1, b0, b1)
+            if r is Truth.TRUE:
+                return Truth.TRUE
+            res = res | r
+    return res
+
+
+def _sgn(iv: Interval):
+    if iv.lo > 0:
+        return 1
+    if iv.hi < 0:
+        return -1
+    if iv.is_point:
+        return 0
+    return None
+
+
+def _proper_crossing(a0, a1, b0, b1) -> Truth:
+    """Do the open segments cross at a single interior point?"""
+    s = [
+        _sgn(g.cross(g.sub(a1, a0), g.sub(b0, a0))),
+        _sgn(g.cross(g.sub(a1, a0), g.sub(b1, a0))),
+        _sgn(g.cross(g.sub(b1, b0), g.sub(a0, b0))),
+        _sgn(g.cross(g.sub(b1, b0), g.sub(a1, b0))),
+    ]
+    if None in s:
+        return Truth.UNDETERMINED
+    return Truth.of(s[0] * s[1] < 0 and s[2] * s[3] < 0)
+
+
+def _point_strictly_inside(pt, poly) -> Truth:
+    """Certified strict point-in-polygon (even-odd rule, ray towards +x)."""
+    inside = False
+    n = len(poly)
+    for i in range(n):
+        a, b = poly[i], poly[(i + 1) % n]
+        # on the boundary?
+        cr = g.cross(g.sub(b, a), g.sub(pt, a))
+        if _sgn(cr) is None:
+            return Truth.UNDETERMINED
+        if _sgn(cr) == 0:
+            # collinear with the edge line: on the edge -> not strictly inside
+            lo = g.dot(g.sub(pt, a), g.sub(b, a))
+            hi = g.dot(g.sub(b, a), g.sub(b, a))
+            if _sgn(lo) is None or _sgn(lo - hi) is None:
+                return Truth.UNDETERMINED
+            if _sgn(lo) >= 0 and _sgn(lo - hi) <= 0:
+                return Truth.FALSE
+        ya = _sgn(a[1] - pt[1])
+        yb = _sgn(b[1] - pt[1])
+        if ya is None or yb is None:
+            return Truth.UNDETERMINED
+        # half-open rule: edge counts when exactly one endpoint is strictly above
+        if (ya > 0) != (yb > 0):
+            # x of crossing > pt.x  <=>  sign(cross) relative to edge direction
+            up = 1 if yb > 0 else -1
+            s = _sgn(cr)
+            if s is None:
+                return Truth.UNDETERMINED
+            if s * up > 0:
+                inside = not inside
+    return Truth.of(inside)
+
+
+def force_domain_generators(task, geom: ContactGeometry):
+    """Exact wrenches whose non-negative combinations contain every reaction wrench the
+    contact can produce over the uncertainty (the force domain F(c, CS)): the corners of
+    the interval boxes of the friction-cone edges ``N ± μ_max T``. Sound: each edge vector
+    lies in its box, and a cone over a box is generated by the box's corners."""
+    from .mechanics import contact_forms
+
+    cf = task.control
+    f = contact_forms(geom.d, geom.nu, (Interval(0), Interval(0), Interval(0)),
+                      Interval(cf.b), Interval(cf.b_theta))
+    mu = geom.params.mu.hi
+    gens = []
+    for sgn in (1, -1):
+        edge = [f.N[i] + f.T[i] * (sgn * mu) for i in range(3)]
+        for cx in (edge[0].lo, edge[0].hi):
+            for cy in (edge[1].lo, edge[1].hi):
+                for ct in (edge[2].lo, edge[2].hi):
+                    gens.append((cx, cy, ct))
+    return sorted(set(gens))

@@ -1,0 +1,170 @@
+"""The Contact Motion Analysis Tool (paper §3.2.2, §4): certified motion regions.
+
+:func:`motion_region` labels a commanded velocity at a configuration compatible with a
+basic contact: 1 = S⁺R⁻, 2 = S⁺R⁺, 3 = S⁻R⁺, 4 = S⁻R⁻, 5 = S⁰R⁻, 6 = S⁰R⁺, 0 = the
+command breaks the contact, −1 = cannot be determined.
+
+Guarantee (certified): a label k >= 0 is returned only when *every* realization of the
+uncertainty (sources a-d, friction interval) gives k under the exact one-contact damping
+solution; otherwise −1, with a reason. The enclosure of the contact geometry
+(:mod:`pathval.contacts`) is evaluated on the whole parameter box, and the box is bisected
+(object rotation, obstacle rotation, friction) up to a budget while the label is
+undetermined. When two parameter points give different certain labels the −1 carries
+them as a witness.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from exactgeo import Interval, Q
+
+from .contacts import BasicContact, ContactGeometry, ParameterBox, contact_geometry, parameter_box
+from .mechanics import REGION_NAMES, contact_forms, region_label, well_posed
+from exactgeo import Truth
+
+__all__ = ["MotionRegion", "motion_region", "region_of_geometry", "DEFAULT_SPLIT_BUDGET"]
+
+#: How many sub-boxes :func:`motion_region` may evaluate before it gives up on a −1.
+DEFAULT_SPLIT_BUDGET = 32
+
+
+@dataclass(frozen=True)
+class MotionRegion:
+    """The result of :func:`motion_region`. ``label`` is the region number (−1..6);
+    ``reason`` explains a −1; ``witness`` holds two parameter points with different
+    labels when the ambiguity was shown to be real (``None`` otherwise)."""
+
+    label: int
+    reason: str | None = None
+    witness: tuple | None = None
+    boxes_evaluated: int = 1
+
+    def __int__(self) -> int:
+        return self.label
+
+    def __eq__(self, other):
+        if isinstance(other, int):
+            return self.label == other
+        if isinstance(other, MotionRegion):
+            return (self.label, self.reason, self.witness) == (other.label, other.reason, other.witness)
+        return NotImplemented
+
+    def __hash__(self):
+        return hash(self.label)
+
+    @property
+    def name(self) -> str:
+        return REGION_NAMES[self.label]
+
+    def as_dict(self) -> dict:
+        out = {"region": self.label, "region_name": self.name}
+        if self.reason:
+            out["reason"] = self.reason
+        if self.witness:
+            out["witness"] = [
+                {"parameters": p.as_dict(), "region": k} for (p, k) in self.witness
+            ]
+        return out
+
+
+def _velocity(v):
+    if len(v) != 3:
+        raise ValueError(f"expected a velocity (vx, vy, omega), got {v!r}")
+    return tuple(Q(x) for x in v)
+
+
+def region_of_geometry(task, geom: ContactGeometry, v) -> int:
+    """The label certified by one enclosure (−1 when it does not decide)."""
+    c = task.control
+    f = contact_forms(geom.d, geom.nu, _velocity(v), Interval(c.b), Interval(c.b_theta))
+    return region_label(f, geom.params.mu)
+
+
+def motion_region(task, c, contact: BasicContact, v, *, budget: int = DEFAULT_SPLIT_BUDGET,
+                  params: ParameterBox | None = None) -> MotionRegion:
+    """Certified motion region of command ``v = (v_x, v_y, ω)`` (world frame, at the
+    object's reference point) at measured configuration ``c = (x, y, θ)`` for ``contact``.
+
+    Returns a :class:`MotionRegion`; see the module docstring for the guarantee.
+    """
+    v = _velocity(v)
+    obstacle = task.obstacle(contact.obstacle)
+    root = params or parameter_box(task, obstacle)
+    stack = [root]
+    labels: dict[int, ParameterBox] = {}
+    undecided: list[ParameterBox] = []
+    evaluated = 0
+    ill_posed = False
+    while stack:
+        box = stack.pop()
+        geom = contact_geometry(task, c, contact, box)
+        evaluated += 1
+        if geom.compatible is Truth.FALSE:
+            continue  # the contact cannot occur in this sub-box: it imposes nothing
+        k = region_of_geometry(task, geom, v)
+        if k >= 0:
+            labels.setdefault(k, box)
+            if len(labels) > 1:
+                break
+            continue
+        cf = task.control
+        f = contact_forms(geom.d, geom.nu, v, Interval(cf.b), Interval(cf.b_theta))
+        if well_posed(f, box.mu) is not Truth.TRUE:
+            ill_posed = True
+        if evaluated + len(stack) < budget:
+            halves = box.split()
+            if halves is not None:
+                stack.extend(halves)
+                continue
+        undecided.append(box)
+    if len(labels) > 1:
+        (k1, b1), (k2, b2) = list(labels.items())[:2]
+        return MotionRegion(
+            -1,
+            f"the uncertainty allows different outcomes: {REGION_NAMES[k1]} and {REGION_NAMES[k2]}",
+            ((b1, k1), (b2, k2)),
+            evaluated,
+        )
+    if not undecided:
+        if not labels:
+            # no sub-box admits the contact: the caller asked about an incompatible contact
+            return MotionRegion(0, "the contact cannot occur at this configuration", None, evaluated)
+        (k,) = labels
+        return MotionRegion(k, None, None, evaluated)
+    # try to find a real witness among parameter corners of the undecided boxes
+    witness = _corner_witness(task, c, contact, v, undecided, labels)
+    if witness is not None:
+        (b1, k1), (b2, k2) = witness
+        return MotionRegion(
+            -1,
+            f"the uncertainty allows different outcomes: {REGION_NAMES[k1]} and {REGION_NAMES[k2]}",
+            witness,
+            evaluated,
+        )
+    if ill_posed:
+        reason = ("the contact may be ill-posed (mu |<N,T>| >= <N,N>): several contact modes "
+                  "can hold at once, or the bound could not be tightened")
+    else:
+        reason = (f"the bound could not be tightened within {evaluated} sub-boxes: the command "
+                  "lies on or near a region border under the uncertainty")
+    return MotionRegion(-1, reason, None, evaluated)
+
+
+def _corner_witness(task, c, contact, v, undecided, labels):
+    """Evaluate parameter corners (point rotations and friction, zero manufacturing error);
+    two different certain labels make a witness. The translations are kept as boxes, so
+    each corner label is certified for all of them."""
+    found = dict(labels)
+    for box in undecided[:4]:
+        for pt in box.corners():
+            geom = contact_geometry(task, c, contact, pt, tolerances=False)
+            if geom.compatible is Truth.FALSE:
+                continue
+            k = region_of_geometry(task, geom, v)
+            if k >= 0:
+                found.setdefault(k, pt)
+                if len(found) > 1:
+                    items = list(found.items())[:2]
+                    return ((items[0][1], items[0][0]), (items[1][1], items[1][0]))
+    return None
