@@ -5,7 +5,8 @@ import sys
 
 import pytest
 
-PROOFS = sorted((pathlib.Path(__file__).resolve().parent.parent / "proofs").glob("*.py"))
+PROOFS = sorted(p for p in (pathlib.Path(__file__).resolve().parent.parent / "proofs").glob("*.py")
+                if not p.name.startswith("_"))
 
 
 def test_there_are_proofs():
