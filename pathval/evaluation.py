@@ -41,6 +41,7 @@ __all__ = [
     "ContactResult",
     "ConfigurationResult",
     "evaluate_configuration",
+    "classify_configuration",
     "discretize_path",
     "path_class_of",
 ]
@@ -120,30 +121,39 @@ def evaluate_configuration(task, c, v, *, index: int | None = None) -> Configura
     c = tuple(Q(x) for x in c)
     v = tuple(Q(x) for x in v)
     ident = identify_contacts(task, c)
+    results = []
+    if ident.collision != ST_COLLIDING:
+        for s in ident.contacts:
+            m = motion_region(task, c, s, v)
+            e = error_corrective(task, c, s, v) if m.label > 0 else None
+            results.append(ContactResult(s, m, e))
+    return classify_configuration(c, v, ident, results, index=index)
+
+
+def classify_configuration(c, v, ident, results, *, index: int | None = None) -> ConfigurationResult:
+    """The class of a configuration from its identification and the per-contact motion
+    regions and error-corrective answers (the reading in the module docstring). Shared by
+    every evaluation backend so that they classify identically."""
     reasons = list(ident.notes)
+    results = tuple(results)
     if ident.collision == ST_COLLIDING:
         return ConfigurationResult(c, v, COLLIDING, ident.distinguishable, ident.collision,
                                    (), tuple(reasons), index)
-    results: list[ContactResult] = []
-    for s in ident.contacts:
-        m = motion_region(task, c, s, v)
-        e = error_corrective(task, c, s, v) if m.label > 0 else None
-        results.append(ContactResult(s, m, e))
     if ident.collision == POSSIBLY_COLLIDING:
         return ConfigurationResult(c, v, AMBIGUOUS, ident.distinguishable, ident.collision,
-                                   tuple(results), tuple(reasons), index)
+                                   results, tuple(reasons), index)
     if not ident.contacts:
         return ConfigurationResult(c, v, FREE, True, ident.collision, (), tuple(reasons), index)
-    feasible, why = _feasible_reason(results)
+    feasible, why = _feasible_reason(list(results))
     if feasible:
         active = [r for r in results if r.region.label != 0]
         cls = COMPLIANT if active else FREE
         return ConfigurationResult(c, v, cls, ident.distinguishable, ident.collision,
-                                   tuple(results), tuple(reasons), index)
+                                   results, tuple(reasons), index)
     reasons.append(why)
     cls = GUARDED if ident.distinguishable else AMBIGUOUS
     return ConfigurationResult(c, v, cls, ident.distinguishable, ident.collision,
-                               tuple(results), tuple(reasons), index)
+                               results, tuple(reasons), index)
 
 
 def _segment_samples(a, b, step, L2) -> int:
