@@ -1,0 +1,560 @@
+"""Tests of pathval.task: loading, exact numbers, validation messages, round trips.
+
+The oracles are independent of the loader: expected values are written with
+fractions.Fraction, the simple-polygon oracle solves the segment equations parametrically
+(the loader uses orientation signs), and bad files are made by editing the good example
+text (each edit asserts that it changed something, so no test passes vacuously).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import stat
+import time
+import tomllib
+from fractions import Fraction as F
+from pathlib import Path
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from exactgeo import Interval, Q
+from pathval.errors import PathvalError, TaskError, TaskFileNotFound, UnsupportedError
+from pathval.task import (
+    Control,
+    ForceBound,
+    Pose,
+    PoseBound,
+    load_task,
+    parse_task,
+    task_from_toml_string,
+    task_to_dict,
+)
+
+DATA = Path(__file__).parent / "data"
+EXAMPLE = DATA / "peg_in_hole.toml"
+EXAMPLE_TEXT = EXAMPLE.read_text()
+
+
+def edited(text: str, *edits: tuple[str, str]) -> str:
+    """Apply literal replacements, failing the test if one of them matches nothing."""
+    for old, new in edits:
+        assert old in text, f"test bug: {old!r} not in the example"
+        text = text.replace(old, new, 1)
+    return text
+
+
+def write(tmp_path: Path, text: str, name: str = "task.toml") -> Path:
+    p = tmp_path / name
+    p.write_text(text)
+    return p
+
+
+def fr(q) -> F:
+    return F(int(q.p), int(q.q))
+
+
+# --------------------------------------------------------------------------------------
+# the example loads with exact values
+# --------------------------------------------------------------------------------------
+
+
+def test_example_loads_exactly():
+    """Fails if any number is rounded or parsed as a float where a string was given, or if
+    a float is not taken at its exact binary value."""
+    t = load_task(EXAMPLE)
+    assert t.name == "peg-in-hole"
+    assert t.source == str(EXAMPLE)
+    assert [tuple(map(fr, v)) for v in t.object.vertices] == [(-5, 0), (5, 0), (5, 40), (-5, 40)]
+    assert t.object.tolerance == Q("0.05") and fr(t.object.tolerance) == F(1, 20)
+    (left,) = t.obstacles
+    assert left.name == "left" and t.obstacle("left") is left
+    # -5.2 is a TOML float: its exact binary value, which is not -26/5
+    assert fr(left.vertices[1][0]) == F(-5.2) and F(-5.2) != F(-26, 5)
+    assert left.vertices[1][0] == Q(-5.2) and left.vertices[1][0] != Q("-5.2")
+    assert fr(left.tolerance) == F(1, 20)
+    assert (fr(left.placement.x), fr(left.placement.y), fr(left.placement.theta)) == (
+        F(1, 10), F(1, 10), F(2, 1000))
+    assert left.origin == (0, 0)
+    u = t.uncertainty
+    assert (fr(u.gripper.x), fr(u.gripper.y), fr(u.gripper.theta)) == (F(1, 10), F(1, 10), F(1, 1000))
+    assert (fr(u.object_in_gripper.x), fr(u.object_in_gripper.theta)) == (F(1, 5), F(5, 1000))
+    assert (fr(u.force_sensor.force), fr(u.force_sensor.torque)) == (F(1, 2), F(5))
+    c = t.control
+    assert (fr(c.b), fr(c.b_theta), fr(c.mu_lo), fr(c.mu_hi)) == (1, 400, F(3, 10), F(3, 10))
+    assert c.mu == Interval("0.3", "0.3")
+    assert fr(c.length_scale_squared) == 400
+    assert [tuple(map(fr, p)) for p in t.path.configurations] == [(0, 60, 0), (0, 30, 0), (0, 5, 0)]
+    assert fr(t.path.step) == F(1, 2)
+    assert t.has_uncertainty()
+    x, y, th = t.path.configurations[1]  # tuple-like unpacking
+    assert (x, y, th) == (0, 30, 0)
+
+
+def test_json_equivalent_loads_equal(tmp_path):
+    """Fails if the JSON reader gives other values than the TOML reader for the same data
+    (the hand-written JSON file and a JSON dump of the parsed TOML)."""
+    t = load_task(EXAMPLE)
+    assert load_task(DATA / "peg_in_hole.json") == t
+    dumped = write(tmp_path, json.dumps(tomllib.loads(EXAMPLE_TEXT)), "dump.json")
+    assert load_task(dumped) == t
+
+
+def test_unknown_suffix_tries_toml_then_json(tmp_path):
+    """Fails if a file without .toml/.json is not parsed, or a file that is neither format
+    is not rejected naming both."""
+    t = load_task(EXAMPLE)
+    assert load_task(write(tmp_path, EXAMPLE_TEXT, "task.txt")) == t
+    assert load_task(write(tmp_path, (DATA / "peg_in_hole.json").read_text(), "task.cfg")) == t
+    with pytest.raises(TaskError) as ei:
+        load_task(write(tmp_path, "this is [not either", "task.dat"))
+    assert "TOML" in ei.value.reason and "JSON" in ei.value.reason
+
+
+def test_omitted_uncertainty_is_zero():
+    """Fails if a missing [uncertainty], tolerance or placement is not exactly zero, or if
+    the name does not default to the source's stem."""
+    text = edited(
+        EXAMPLE_TEXT,
+        ('name = "peg-in-hole"\n', ""),
+        ('tolerance = "0.05"            # (a) manufacturing', "#"),
+        ('tolerance = "0.05"            # (a)\n', ""),
+        ('placement = { x = "0.1", y = "0.1", theta = "0.002" }', ""),
+        ("[uncertainty]\n", ""),
+        ('gripper = { x = "0.1", y = "0.1", theta = "0.001" }', ""),
+        ('object_in_gripper = { x = "0.2", y = "0.2", theta = "0.005" }', ""),
+        ('force_sensor = { force = "0.5", torque = "5" }', ""),
+    )
+    t = task_from_toml_string(text)
+    assert t.name == "task"
+    assert t.object.tolerance == 0 and t.obstacles[0].tolerance == 0
+    assert t.obstacles[0].placement == PoseBound(0, 0, 0) and t.obstacles[0].origin == (0, 0)
+    assert t.uncertainty.gripper == PoseBound(0, 0, 0)
+    assert t.uncertainty.object_in_gripper == PoseBound(0, 0, 0)
+    assert t.uncertainty.force_sensor == ForceBound(0, 0)
+    assert not t.has_uncertainty()
+    assert t == load_task(EXAMPLE).without_uncertainty().replace(name="task")
+
+
+def test_default_name_is_file_stem(tmp_path):
+    text = edited(EXAMPLE_TEXT, ('name = "peg-in-hole"\n', ""))
+    assert load_task(write(tmp_path, text, "my_insertion.toml")).name == "my_insertion"
+
+
+def test_no_obstacles_is_a_free_path():
+    """Fails if a task without [[obstacle]] is refused."""
+    start = EXAMPLE_TEXT.index("[[obstacle]]")
+    end = EXAMPLE_TEXT.index("[uncertainty]")
+    t = task_from_toml_string(EXAMPLE_TEXT[:start] + EXAMPLE_TEXT[end:])
+    assert t.obstacles == ()
+
+
+def test_friction_interval_and_isotropic_bx_by():
+    """Fails if [lo, hi] friction or b_x = b_y damping is not read as documented."""
+    t = task_from_toml_string(
+        edited(
+            EXAMPLE_TEXT,
+            ('friction = "0.3"', 'friction = ["0.2", "0.4"]'),
+            ('damping = { b = "1", b_theta = "400" }', 'damping = { b_x = "1", b_y = 1.0, b_theta = 400 }'),
+        )
+    )
+    assert t.control == Control(1, 400, Q("0.2"), Q("0.4"))
+    assert t.control.mu == Interval("0.2", "0.4")
+
+
+# --------------------------------------------------------------------------------------
+# every bad input: one line naming the file, the field and the reason
+# --------------------------------------------------------------------------------------
+
+OBST_V = "vertices = [[-50, -20], [-5.2, -20], [-5.2, 0], [-50, 0]]"
+OBJ_V = "vertices = [[-5, 0], [5, 0], [5, 40], [-5, 40]]"
+DAMP = 'damping = { b = "1", b_theta = "400" }'
+PLACE = 'placement = { x = "0.1", y = "0.1", theta = "0.002" }'
+CONFIGS = "configurations = [[0, 60, 0], [0, 30, 0], [0, 5, 0]]"
+
+SECOND_OBSTACLE = '''
+[[obstacle]]
+name = "left"
+vertices = [[50, -20], [60, -20], [60, 0]]
+'''
+
+BAD = [
+    # (id, edits, expected field, keyword of the reason)
+    ("non-simple", [(OBST_V, "vertices = [[-50, -20], [-5.2, 0], [-5.2, -20], [-50, 0]]")],
+     "obstacle[0].vertices", "not simple: edge 0 crosses edge 2"),
+    ("bow-tie-object", [(OBJ_V, "vertices = [[0, 0], [4, 0], [0, 4], [4, 4]]")],
+     "object.vertices", "not simple"),
+    ("touching", [(OBJ_V, "vertices = [[0, 0], [4, 0], [4, 4], [2, 0], [0, 4]]")],
+     "object.vertices", "edge 0 touches edge 2"),
+    ("touching-at-vertex-0", [(OBJ_V, "vertices = [[2, 0], [0, 4], [0, 0], [4, 0], [4, 4]]")],
+     "object.vertices", "edge 0 touches edge 2"),
+    ("touching-at-vertex-1", [(OBJ_V, "vertices = [[4, 4], [2, 0], [0, 4], [0, 0], [4, 0]]")],
+     "object.vertices", "edge 0 touches edge 3"),
+    ("collinear-overlap", [(OBJ_V, "vertices = [[0, 0], [6, 0], [6, 2], [8, 2], [8, 0], [3, 0], [0, 3]]")],
+     "object.vertices", "edge 0 overlaps edge 4"),
+    ("folded-back", [(OBJ_V, "vertices = [[0, 0], [4, 0], [2, 0], [2, 3]]")],
+     "object.vertices", "edge 0 overlaps edge 1"),
+    ("collinear-triangle", [(OBJ_V, "vertices = [[0, 0], [1, 1], [3, 3]]")],
+     "object.vertices", "not simple"),
+    ("clockwise", [(OBJ_V, "vertices = [[-5, 0], [-5, 40], [5, 40], [5, 0]]")],
+     "object.vertices", "clockwise"),
+    ("clockwise-obstacle", [(OBST_V, "vertices = [[-50, 0], [-5.2, 0], [-5.2, -20], [-50, -20]]")],
+     "obstacle[0].vertices", "counter-clockwise"),
+    ("repeated-vertex", [(OBJ_V, "vertices = [[-5, 0], [5, 0], [0, 9], [5, 40], [-5, 40], [0, 9]]")],
+     "object.vertices[5]", "repeated vertex: vertex 5 equals vertex 2"),
+    ("zero-length-edge", [(OBJ_V, "vertices = [[-5, 0], [5, 0], [5, 0], [5, 40], [-5, 40]]")],
+     "object.vertices[2]", "zero-length edge 1"),
+    ("zero-length-closing-edge", [(OBJ_V, "vertices = [[-5, 0], [5, 0], [5, 40], [-5, 40], [-5, 0]]")],
+     "object.vertices[4]", "zero-length edge 4"),
+    ("two-vertices", [(OBJ_V, "vertices = [[-5, 0], [5, 0]]")], "object.vertices", "at least 3 vertices"),
+    ("negative-tolerance", [('tolerance = "0.05"            # (a) m', 'tolerance = "-0.05"  # m')],
+     "object.tolerance", "negative"),
+    ("negative-placement", [(PLACE, 'placement = { x = "0.1", y = -0.1, theta = "0.002" }')],
+     "obstacle[0].placement.y", "negative"),
+    ("negative-gripper", [('gripper = { x = "0.1", y = "0.1", theta = "0.001" }',
+                           'gripper = { x = "0.1", y = "0.1", theta = "-1/1000" }')],
+     "uncertainty.gripper.theta", "negative"),
+    ("negative-force", [('force = "0.5"', 'force = "-0.5"')], "uncertainty.force_sensor.force", "negative"),
+    ("negative-mu", [('friction = "0.3"', 'friction = "-0.3"')], "control.friction", ">= 0"),
+    ("negative-mu-lo", [('friction = "0.3"', 'friction = ["-0.1", "0.3"]')], "control.friction[0]", ">= 0"),
+    ("mu-lo-gt-hi", [('friction = "0.3"', 'friction = ["0.4", "0.2"]')], "control.friction", "lower bound"),
+    ("mu-three", [('friction = "0.3"', 'friction = ["0.1", "0.2", "0.3"]')], "control.friction", "interval"),
+    ("zero-damping", [(DAMP, 'damping = { b = 0, b_theta = "400" }')], "control.damping.b", "> 0"),
+    ("negative-b-theta", [(DAMP, 'damping = { b = 1, b_theta = "-4" }')], "control.damping.b_theta", "> 0"),
+    ("anisotropic", [(DAMP, 'damping = { b_x = 1, b_y = 2, b_theta = 400 }')],
+     "control.damping.b_y", "anisotropic translational damping b_x != b_y is not supported"),
+    ("b-and-bx", [(DAMP, 'damping = { b = 1, b_x = 1, b_y = 1, b_theta = 400 }')],
+     "control.damping.b_x", "either b or"),
+    ("bx-without-by", [(DAMP, 'damping = { b_x = 1, b_theta = 400 }')], "control.damping.b_y", "missing"),
+    ("no-damping", [(DAMP, "")], "control.damping", "missing"),
+    ("no-configurations", [(CONFIGS, "configurations = []")], "path.configurations", "at least one"),
+    ("short-configuration", [(CONFIGS, "configurations = [[0, 60, 0], [0, 30]]")],
+     "path.configurations[1]", "3 numbers"),
+    ("duplicate-names", [("[uncertainty]", SECOND_OBSTACLE + "[uncertainty]")],
+     "obstacle[1].name", "duplicate obstacle name 'left'"),
+    ("empty-name", [('name = "left"', 'name = " "')], "obstacle[0].name", "non-empty"),
+    ("missing-obstacle-name", [('name = "left"\n', "")], "obstacle[0].name", "missing"),
+    ("unknown-top-key", [('name = "peg-in-hole"', 'name = "peg-in-hole"\nnmae = "x"')], "nmae", "unknown key"),
+    ("unknown-key-uncertainty", [('force_sensor = {', 'force_sensr = {')],
+     "uncertainty.force_sensr", "unknown key 'force_sensr' in table 'uncertainty'"),
+    ("unknown-key-pose", [('theta = "0.001" }', 'theta = "0.001", z = 1 }')],
+     "uncertainty.gripper.z", "unknown key 'z'"),
+    ("unknown-key-obstacle", [('name = "left"', 'name = "left"\ncolour = "red"')],
+     "obstacle[0].colour", "unknown key"),
+    ("missing-theta", [('theta = "0.001" }', '}'), ('y = "0.1", }', 'y = "0.1" }')],
+     "uncertainty.gripper.theta", "missing"),
+    ("wrong-type-vertex", [(OBJ_V, 'vertices = [[-5, 0], [5, 0], [5, [40]], [-5, 40]]')],
+     "object.vertices[2][1]", "expected a number"),
+    ("wrong-type-bool", [('step = "0.5"', "step = true")], "path.step", "bool"),
+    ("wrong-type-date", [('step = "0.5"', "step = 1979-05-27")], "path.step", "invalid number"),
+    ("wrong-type-table", [(DAMP, "damping = 3")], "control.damping", "expected a table"),
+    ("single-obstacle-table", [("[[obstacle]]", "[obstacle]")], "obstacle", "list of tables"),
+    ("wrong-type-name", [('name = "peg-in-hole"', "name = 7")], "name", "expected a string"),
+    ("point-arity", [(OBJ_V, 'vertices = [[-5, 0, 1], [5, 0], [5, 40], [-5, 40]]')],
+     "object.vertices[0]", "2 numbers"),
+    ("nan-string", [('tolerance = "0.05"            # (a) m', 'tolerance = "nan"  # m')],
+     "object.tolerance", "invalid number"),
+    ("inf-string", [('step = "0.5"', 'step = "inf"')], "path.step", "invalid number"),
+    ("nan-float", [('step = "0.5"', "step = nan")], "path.step", "finite"),
+    ("inf-float", [(CONFIGS, "configurations = [[0, inf, 0]]")], "path.configurations[0][1]", "finite"),
+    ("bad-fraction", [('torque = "5"', 'torque = "1/0"')], "uncertainty.force_sensor.torque", "zero denominator"),
+    ("bad-decimal", [('x = "0.2"', 'x = "0.2.1"')], "uncertainty.object_in_gripper.x", "invalid number"),
+    ("zero-step", [('step = "0.5"', "step = 0")], "path.step", "> 0"),
+    ("negative-step", [('step = "0.5"', 'step = "-1/2"')], "path.step", "> 0"),
+    ("missing-path", [("[path]", ""), (CONFIGS, ""), ('step = "0.5"', "")], "path", "missing"),
+    ("bad-origin", [(PLACE, 'placement = { x = 0, y = 0, theta = 0, origin = [1] }')],
+     "obstacle[0].placement.origin", "2 numbers"),
+]
+
+
+def check_one_line(err: TaskError, source: str, field: str, keyword: str) -> None:
+    s = str(err)
+    assert "\n" not in s and "\r" not in s
+    assert s == f"{err.source}: {err.field}: {err.reason}"
+    assert err.source == source
+    assert err.field == field, s
+    assert keyword in err.reason, s
+    assert source in s and field in s
+
+
+@pytest.mark.parametrize("edits,field,keyword", [b[1:] for b in BAD], ids=[b[0] for b in BAD])
+def test_bad_input(tmp_path, edits, field, keyword):
+    """Fails if a bad file loads, or if its error is not one line naming the file, the
+    expected field and the reason."""
+    path = write(tmp_path, edited(EXAMPLE_TEXT, *edits), "bad.toml")
+    with pytest.raises(TaskError) as ei:
+        load_task(path)
+    check_one_line(ei.value, str(path), field, keyword)
+    assert isinstance(ei.value, PathvalError) and isinstance(ei.value, ValueError)
+
+
+def test_anisotropic_damping_is_also_unsupported():
+    with pytest.raises(UnsupportedError):
+        task_from_toml_string(edited(EXAMPLE_TEXT, (DAMP, "damping = { b_x = 1, b_y = 2, b_theta = 4 }")))
+
+
+def test_missing_file(tmp_path):
+    p = tmp_path / "nowhere.toml"
+    with pytest.raises(TaskFileNotFound) as ei:
+        load_task(p)
+    check_one_line(ei.value, str(p), "(file)", "no such file")
+    with pytest.raises(TaskError):  # also a directory
+        load_task(tmp_path)
+
+
+def test_malformed_toml(tmp_path):
+    p = write(tmp_path, edited(EXAMPLE_TEXT, ('step = "0.5"', 'step = "0.5')), "broken.toml")
+    with pytest.raises(TaskError) as ei:
+        load_task(p)
+    check_one_line(ei.value, str(p), "(file)", "malformed TOML")
+    assert "line" in ei.value.reason
+
+
+def test_malformed_and_duplicate_json(tmp_path):
+    """Fails if JSON syntax errors or duplicate keys (which json would silently resolve to
+    the last value) are accepted."""
+    good = (DATA / "peg_in_hole.json").read_text()
+    p = write(tmp_path, good[:-5], "broken.json")
+    with pytest.raises(TaskError) as ei:
+        load_task(p)
+    check_one_line(ei.value, str(p), "(file)", "malformed JSON")
+    p = write(tmp_path, good.replace('"friction": "0.3"', '"friction": "0.3", "friction": "9"'), "dup.json")
+    with pytest.raises(TaskError) as ei:
+        load_task(p)
+    check_one_line(ei.value, str(p), "(file)", "duplicate key 'friction'")
+    p = write(tmp_path, "[1, 2]", "list.json")
+    with pytest.raises(TaskError) as ei:
+        load_task(p)
+    check_one_line(ei.value, str(p), "(top level)", "expected a table")
+
+
+def test_json_nan_is_refused(tmp_path):
+    good = (DATA / "peg_in_hole.json").read_text()
+    p = write(tmp_path, good.replace('"step": "0.5"', '"step": NaN'), "nan.json")
+    with pytest.raises(TaskError) as ei:
+        load_task(p)
+    check_one_line(ei.value, str(p), "path.step", "finite")
+
+
+def test_error_is_one_line_even_with_line_breaks_in_names():
+    text = edited(EXAMPLE_TEXT, ("[uncertainty]", SECOND_OBSTACLE.replace('"left"', '"a\\nb"') + "[uncertainty]"),
+                  ('name = "left"', 'name = "a\\nb"'))
+    with pytest.raises(TaskError) as ei:
+        task_from_toml_string(text, source="multi\nline")
+    assert "\n" not in str(ei.value) and "duplicate obstacle name" in str(ei.value)
+
+
+def test_load_never_modifies_the_file(tmp_path):
+    """Fails if loading writes to the file or the directory (content, mtime, listing), or
+    needs write permission."""
+    p = write(tmp_path, EXAMPLE_TEXT, "ro.toml")
+    old = os.stat(p).st_mtime_ns
+    past = time.time_ns() - 10**10
+    os.utime(p, ns=(past, past))
+    before = (p.read_bytes(), os.stat(p).st_mtime_ns, sorted(os.listdir(tmp_path)))
+    assert before[1] != old
+    os.chmod(p, stat.S_IRUSR | stat.S_IRGRP | stat.S_IROTH)
+    try:
+        t = load_task(p)
+        load_task(str(p))
+    finally:
+        os.chmod(p, stat.S_IRUSR | stat.S_IWUSR)
+    assert (p.read_bytes(), os.stat(p).st_mtime_ns, sorted(os.listdir(tmp_path))) == before
+    assert t == load_task(EXAMPLE)
+
+
+# --------------------------------------------------------------------------------------
+# round trips and helpers
+# --------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("name", ["peg_in_hole.toml", "l_shape.toml"])
+def test_task_to_dict_round_trips(tmp_path, name):
+    """Fails if task_to_dict loses or rounds anything (through the dict and through JSON)."""
+    t = load_task(DATA / name)
+    d = task_to_dict(t)
+    assert parse_task(d) == t
+    p = write(tmp_path, json.dumps(d), "rt.json")
+    assert load_task(p) == t
+    assert all(isinstance(v[0], str) for v in d["object"]["vertices"])
+
+
+def test_with_uncertainty_scaled():
+    """Fails if some bound of (a)-(e) is not multiplied, or something else is changed."""
+    t = load_task(DATA / "l_shape.toml")
+    s = t.with_uncertainty_scaled("3/2")
+    k = F(3, 2)
+    assert fr(s.object.tolerance) == k * fr(t.object.tolerance)
+    for a, b in zip(t.obstacles, s.obstacles):
+        assert fr(b.tolerance) == k * fr(a.tolerance)
+        for attr in ("x", "y", "theta"):
+            assert fr(getattr(b.placement, attr)) == k * fr(getattr(a.placement, attr))
+        assert (a.vertices, a.origin, a.name) == (b.vertices, b.origin, b.name)
+    for src in ("gripper", "object_in_gripper"):
+        for attr in ("x", "y", "theta"):
+            assert fr(getattr(getattr(s.uncertainty, src), attr)) == k * fr(getattr(getattr(t.uncertainty, src), attr))
+    assert fr(s.uncertainty.force_sensor.torque) == k * fr(t.uncertainty.force_sensor.torque)
+    assert (s.control, s.path, s.object.vertices) == (t.control, t.path, t.object.vertices)
+    assert s != t and t.with_uncertainty_scaled(1) == t
+    assert not t.with_uncertainty_scaled(0).has_uncertainty()
+    with pytest.raises(TaskError):
+        t.with_uncertainty_scaled(-1)
+
+
+def test_obstacle_lookup_and_pose():
+    t = load_task(DATA / "l_shape.toml")
+    assert t.obstacle("wedge").origin == (Q("12.5"), Q("-1/3"))
+    with pytest.raises(KeyError):
+        t.obstacle("nope")
+    p = Pose(1, "1/2", 0.25)
+    assert tuple(p) == (1, Q("1/2"), Q("1/4")) and p[2] == Q("1/4")
+
+
+# --------------------------------------------------------------------------------------
+# the exact simple-polygon test against an independent parametric oracle
+# --------------------------------------------------------------------------------------
+
+
+def _cross(a, b):
+    return a[0] * b[1] - a[1] * b[0]
+
+
+def _sub(a, b):
+    return (a[0] - b[0], a[1] - b[1])
+
+
+def _intersection(p, q, r, s):
+    """The intersection of closed segments pq and rs, solved parametrically with Fractions:
+    None, ("point", X) or ("segment", lo, hi) (parameters along pq)."""
+    d1, d2 = _sub(q, p), _sub(s, r)
+    den = _cross(d1, d2)
+    rp = _sub(r, p)
+    if den != 0:
+        a = F(_cross(rp, d2), den)
+        b = F(_cross(rp, d1), den)
+        if 0 <= a <= 1 and 0 <= b <= 1:
+            return ("point", (p[0] + a * d1[0], p[1] + a * d1[1]))
+        return None
+    if _cross(rp, d1) != 0:
+        return None  # parallel, distinct lines
+    dd = d1[0] ** 2 + d1[1] ** 2
+    t0 = F(rp[0] * d1[0] + rp[1] * d1[1], dd)
+    sp = _sub(s, p)
+    t1 = F(sp[0] * d1[0] + sp[1] * d1[1], dd)
+    lo, hi = max(0, min(t0, t1)), min(1, max(t0, t1))
+    if lo > hi:
+        return None
+    return ("segment", lo, hi)
+
+
+def oracle_bad_pairs(pts):
+    """All pairs (i, j), i < j, of edges that violate simplicity (distinct vertices)."""
+    n = len(pts)
+    bad = []
+    for i in range(n):
+        for j in range(i + 1, n):
+            p, q = pts[i], pts[(i + 1) % n]
+            r, s = pts[j], pts[(j + 1) % n]
+            x = _intersection(p, q, r, s)
+            adjacent = j == i + 1 or (i == 0 and j == n - 1)
+            if x is None:
+                continue
+            if not adjacent:
+                bad.append((i, j))
+            elif x[0] == "segment" and x[1] < x[2]:
+                bad.append((i, j))  # adjacent edges sharing more than their common vertex
+    return bad
+
+
+def oracle_area2(pts):
+    n = len(pts)
+    return sum(_cross(pts[i], pts[(i + 1) % n]) for i in range(n))
+
+
+def task_with_object(vertices) -> dict:
+    d = tomllib.loads(EXAMPLE_TEXT)
+    d["object"]["vertices"] = [list(v) for v in vertices]
+    return d
+
+
+@settings(max_examples=300)
+@given(st.lists(st.tuples(st.integers(-3, 3), st.integers(-3, 3)), min_size=3, max_size=7))
+def test_polygon_validation_matches_oracle(vertices):
+    """Fails if the loader accepts a polygon the parametric oracle finds non-simple,
+    clockwise or with repeated vertices, rejects a valid one, or reports edges that do not
+    form the first violating pair."""
+    n = len(vertices)
+    distinct = len(set(vertices)) == n
+    try:
+        t = parse_task(task_with_object(vertices), source="poly")
+    except TaskError as e:
+        assert str(e).startswith("poly: object.vertices")
+        if not distinct:
+            assert "zero-length edge" in e.reason or "repeated vertex" in e.reason
+            return
+        bad = oracle_bad_pairs(vertices)
+        if bad:
+            m = re.search(r"not simple: edge (\d+) \w+ edge (\d+)", e.reason)
+            assert m, e.reason
+            assert (int(m.group(1)), int(m.group(2))) == min(bad)
+        else:
+            assert "clockwise" in e.reason
+            assert oracle_area2(vertices) < 0
+            # reversed, it loads
+            parse_task(task_with_object(vertices[::-1]))
+        return
+    assert distinct and not oracle_bad_pairs(vertices) and oracle_area2(vertices) > 0
+    assert [tuple(map(fr, v)) for v in t.object.vertices] == [tuple(map(F, v)) for v in vertices]
+
+
+small = st.tuples(st.integers(-3, 3), st.integers(-3, 3))
+
+
+@settings(max_examples=400)
+@given(small, small, small, small)
+def test_segment_meeting_matches_oracle(a, b, c, d):
+    """The private segment test alone: fails if it misses or invents a common point of two
+    closed segments, or misnames a crossing / collinear overlap."""
+    from pathval.task import _segments_meet
+
+    if a == b or c == d:
+        return
+    Fa, Fb, Fc, Fd = (tuple(map(Q, p)) for p in (a, b, c, d))
+    got = _segments_meet(Fa, Fb, Fc, Fd)
+    x = _intersection(a, b, c, d)
+    if x is None:
+        assert got is None
+        return
+    assert got is not None
+    if x[0] == "segment" and x[1] < x[2]:
+        assert got == "overlaps"
+    elif got == "crosses":
+        # a proper crossing: the common point is interior to both segments
+        assert x[0] == "point" and x[1] not in (a, b, c, d)
+    else:
+        assert got == "touches"
+
+
+def test_flat_vertex_is_allowed():
+    """A vertex in the middle of a straight run is a simple polygon (documented)."""
+    t = parse_task(task_with_object([(0, 0), (2, 0), (4, 0), (4, 3), (0, 3)]))
+    assert len(t.object.vertices) == 5
+
+
+def test_simplicity_test_is_fast_on_a_large_polygon():
+    """A 400-vertex comb (non-convex, many edge pairs with overlapping boxes) loads quickly;
+    fails if the check is much worse than O(n^2) fmpq work."""
+    teeth = 100
+    # CCW: bottom edge left to right, up the right side, then the teeth right to left
+    pts = [(0, -5), (4 * teeth, -5), (4 * teeth, 0)]
+    for k in reversed(range(teeth)):
+        pts += [(4 * k + 3, 0), (4 * k + 3, 10), (4 * k + 1, 10), (4 * k + 1, 0)]
+    pts.append((0, 0))
+    assert len(pts) == 404 and len(set(pts)) == 404
+    assert oracle_area2(pts) > 0
+    t0 = time.perf_counter()
+    parse_task(task_with_object(pts))
+    assert time.perf_counter() - t0 < 5.0
