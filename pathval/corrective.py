@@ -24,6 +24,7 @@ a caller must treat anything but TRUE as "not error-corrective".
 
 from __future__ import annotations
 
+from collections import deque
 from dataclasses import dataclass
 
 from exactgeo import Interval, Q, Truth
@@ -109,13 +110,13 @@ def error_corrective(task, c, contact: BasicContact, v, *, T=1,
     """
     v = tuple(Q(x) for x in v)
     obstacle = task.obstacle(contact.obstacle)
-    stack = [params or parameter_box(task, obstacle)]
+    stack = deque([params or parameter_box(task, obstacle)])  # breadth-first
     total = None
     evaluated = 0
     undecided = False
     saw_true = saw_false = False
     while stack:
-        box = stack.pop()
+        box = stack.popleft()
         geom = contact_geometry(task, c, contact, box)
         evaluated += 1
         if geom.compatible is Truth.FALSE:

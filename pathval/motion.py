@@ -15,6 +15,7 @@ them as a witness.
 
 from __future__ import annotations
 
+from collections import deque
 from dataclasses import dataclass, field
 
 from exactgeo import Interval, Q
@@ -91,13 +92,14 @@ def motion_region(task, c, contact: BasicContact, v, *, budget: int = DEFAULT_SP
     v = _velocity(v)
     obstacle = task.obstacle(contact.obstacle)
     root = params or parameter_box(task, obstacle)
-    stack = [root]
+    # breadth-first, so that the budget is spread over the whole box
+    stack = deque([root])
     labels: dict[int, ParameterBox] = {}
     undecided: list[ParameterBox] = []
     evaluated = 0
     ill_posed = False
     while stack:
-        box = stack.pop()
+        box = stack.popleft()
         geom = contact_geometry(task, c, contact, box)
         evaluated += 1
         if geom.compatible is Truth.FALSE:
@@ -133,7 +135,7 @@ def motion_region(task, c, contact: BasicContact, v, *, budget: int = DEFAULT_SP
         (k,) = labels
         return MotionRegion(k, None, None, evaluated)
     # try to find a real witness among parameter corners of the undecided boxes
-    witness = _corner_witness(task, c, contact, v, undecided, labels)
+    witness = _corner_witness(task, c, contact, v, [root] + undecided, labels)
     if witness is not None:
         (b1, k1), (b2, k2) = witness
         return MotionRegion(
