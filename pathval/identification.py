@@ -137,9 +137,12 @@ def _touch_possible(geom: ContactGeometry) -> bool:
     )
 
 
-def identify_contacts(task, c) -> ContactIdentification:
+def identify_contacts(task, c, measured_wrench=None) -> ContactIdentification:
     """S, d and the collision status at measured configuration ``c = (x, y, θ)``.
 
+    With ``measured_wrench = (f_x, f_y, τ)`` (sensed reaction on the object, τ about the
+    reference point, world axes), contacts whose force domain F(c, CS) cannot produce a
+    wrench within the sensor error (e) of it are removed from S (certainly incompatible).
     Certified as stated in the module docstring.
     """
     c = (Q(c[0]), Q(c[1]), Q(c[2]))
@@ -177,6 +180,9 @@ def identify_contacts(task, c) -> ContactIdentification:
                 continue
             touching.append(contact)
             if geom.applicable is not Truth.FALSE:
+                if measured_wrench is not None and not force_compatible(task, geom, measured_wrench):
+                    notes.append(f"{contact.describe()} excluded by the sensed force")
+                    continue
                 S.append(contact)
                 geoms[contact] = geom
     S.sort()
@@ -190,6 +196,12 @@ def identify_contacts(task, c) -> ContactIdentification:
         )
     return ContactIdentification(c, tuple(S), d, collision, tuple(touching), geoms,
                                  tuple(notes), examined)
+
+
+def force_compatible(task, geom, measured):
+    from .forces import force_compatible as fc
+
+    return fc(task, geom, measured)
 
 
 def frame_params(task, ob):
