@@ -180,7 +180,9 @@ class ContactGeometry:
     realizations allowed by ``params`` (and the full boxes of the other sources).
 
     ``gap``: gap function (unnormalized; > 0 apart). ``along``/``along_max``: the contact
-    point's position along the edge is ``along / along_max`` in [0, 1].
+    point's position along the edge, measured from the edge's midpoint, is
+    ``along / along_max`` in [-1/2, 1/2] (the midpoint makes the enclosures independent of
+    the edge's direction, so mirrored tasks get mirrored enclosures).
     ``applicable``: can the adjacent edges stay outside (TRUE certain, FALSE impossible).
     ``d``, ``nu``: contact point relative to the object's reference point, and the contact
     normal on the object (unnormalized), world axes. ``p``: the contact point, world.
@@ -212,13 +214,13 @@ class ContactGeometry:
         """Can the contact occur: gap 0 possible, contact point within the edge possible,
         applicable possible. TRUE only when all three hold for every realization."""
         zero_gap = _truth_contains_zero(self.gap)
-        inside = _truth_in_unit(self.along, self.along_max)
+        inside = _truth_in_edge(self.along, self.along_max)
         return zero_gap & inside & self.applicable
 
     @property
     def certainly_penetrating(self) -> bool:
         """Every realization puts the vertex strictly on the inner side within the edge."""
-        return self.gap.hi < 0 and _truth_in_unit(self.along, self.along_max) is Truth.TRUE
+        return self.gap.hi < 0 and _truth_in_edge(self.along, self.along_max) is Truth.TRUE
 
 
 def _truth_contains_zero(iv: Interval) -> Truth:
@@ -229,11 +231,12 @@ def _truth_contains_zero(iv: Interval) -> Truth:
     return Truth.UNDETERMINED
 
 
-def _truth_in_unit(num: Interval, den: Interval) -> Truth:
-    """Is num/den in [0, 1] (den > 0)?"""
-    if num.hi < 0 or (num - den).lo > 0:
+def _truth_in_edge(num: Interval, den: Interval) -> Truth:
+    """Is |num| <= den/2 (den > 0), i.e. the point within the edge?"""
+    half = den * Q("1/2")
+    if num.lo > half.hi or num.hi < -half.hi:
         return Truth.FALSE
-    if num.lo >= 0 and (num - den).hi <= 0:
+    if num.hi <= half.lo and num.lo >= -half.lo:
         return Truth.TRUE
     return Truth.UNDETERMINED
 
@@ -320,10 +323,10 @@ def _vertex_edge(task, c, contact, params, fr, obj, obstacle, eo, eO) -> Contact
     Pb = obj.vertices[i]
     Pbox = _tol_box(Pb, eo)
     A, B = obstacle.vertices[j], obstacle.vertices[(j + 1) % m]
-    Abox = _tol_box(A, eO)
+    Mbox = _tol_box(_mid(A, B), eO)  # midpoint of the realized edge
     a = _edge_vector(A, B, eO)  # B' - A' (each endpoint within eO)
     P_rel = g.add(fr.t_rel, g.rotate(fr.rot_rel, Pbox))
-    rel = g.sub(P_rel, Abox)
+    rel = g.sub(P_rel, Mbox)
     gap = -g.cross(a, rel)
     along = g.dot(rel, a)
     along_max = g.dot(a, a)
@@ -338,7 +341,7 @@ def _vertex_edge(task, c, contact, params, fr, obj, obstacle, eo, eO) -> Contact
     p = g.add(fr.t_world, d)  # the contact point, world
     # gap at the measured configuration (no pose error), realized shapes, nominal placement
     P_c = g.add(g.box(fr.t_c), g.rotate(fr.rot_c, Pbox))
-    gap_c = -g.cross(a, g.sub(P_c, Abox))
+    gap_c = -g.cross(a, g.sub(P_c, Mbox))
     # |½ g''| <= ½ |nu| |P_b'| Δθ²   (vertex-edge: no mixed term; proofs/corrective.py)
     curv = g.l1_norm(n_o) * g.l1_norm(Pbox) * fr.delta_theta.square() * Q("1/2")
     d_rel = g.rotate(fr.rot_rel, Pbox)
@@ -355,12 +358,12 @@ def _edge_vertex(task, c, contact, params, fr, obj, obstacle, eo, eO) -> Contact
     m = len(obstacle.vertices)
     k, j = contact.object_feature, contact.obstacle_feature
     U, V = obj.vertices[k], obj.vertices[(k + 1) % n]
-    Ubox = _tol_box(U, eo)
+    Mbox = _tol_box(_mid(U, V), eo)  # midpoint of the realized edge
     a = _edge_vector(U, V, eo)
     W = obstacle.vertices[j]
     Wbox = _tol_box(W, eO)
     W_body = g.rotate(fr.rot_rel_inv, g.sub(Wbox, fr.t_rel))
-    rel = g.sub(W_body, Ubox)
+    rel = g.sub(W_body, Mbox)
     gap = -g.cross(a, rel)
     along = g.dot(rel, a)
     along_max = g.dot(a, a)
@@ -370,14 +373,14 @@ def _edge_vertex(task, c, contact, params, fr, obj, obstacle, eo, eO) -> Contact
         e_obs = g.sub(_tol_box(obstacle.vertices[q], 2 * eO), g.box(W))
         app = app & _nonneg_possible(g.dot(m_out, g.rotate(fr.rot_rel_inv, e_obs)))
     app = app & _possibly(polygon_vertex_convexity(obstacle.vertices, j, eO))
-    # contact point on the object edge: U' + λ a, λ in [0, 1] ∩ enclosure of along/along_max
-    lam = _clip_unit(along, along_max)
-    pb = g.add(Ubox, g.scale(lam, a))
+    # contact point on the object edge: M' + λ a, λ in [-1/2, 1/2] ∩ enclosure of along/along_max
+    lam = _clip_half(along, along_max)
+    pb = g.add(Mbox, g.scale(lam, a))
     d = g.rotate(fr.rot_obj, pb)
     nu = g.rotate(fr.rot_obj, g.rot_plus_90(a))  # inward normal of the object edge
     p = g.add(fr.t_world, d)
     W_c = g.rotate(fr.rot_c_inv, g.sub(Wbox, g.box(fr.t_c)))
-    gap_c = -g.cross(a, g.sub(W_c, Ubox))
+    gap_c = -g.cross(a, g.sub(W_c, Mbox))
     # |½ g''| <= |nu| (½ |W - t| Δθ² + |Δt| |Δθ|)   (proofs/corrective.py)
     w_dist = g.l1_norm(g.sub(Wbox, g.box(fr.t_c))) + g.l1_norm(fr.delta_t)
     curv = g.l1_norm(a) * (
@@ -389,13 +392,19 @@ def _edge_vertex(task, c, contact, params, fr, obj, obstacle, eo, eO) -> Contact
                            fr.delta_t, fr.delta_theta, gap_c, curv, d_rel, nu_rel)
 
 
-def _clip_unit(num: Interval, den: Interval) -> Interval:
-    """An enclosure of num/den intersected with [0, 1] (den > 0); [0,1] if disjoint."""
+def _clip_half(num: Interval, den: Interval) -> Interval:
+    """An enclosure of num/den intersected with [-1/2, 1/2] (den > 0); the whole of
+    [-1/2, 1/2] if disjoint."""
     q = num / den
-    lo, hi = max(q.lo, fmpq(0)), min(q.hi, fmpq(1))
+    h = fmpq(1, 2)
+    lo, hi = max(q.lo, -h), min(q.hi, h)
     if lo > hi:
-        return Interval(0, 1)
-    return Interval(lo, hi)
+        return Interval(-h, h)
+    return Interval(lo, hi).rounded(80)
+
+
+def _mid(p, q):
+    return ((p[0] + q[0]) / 2, (p[1] + q[1]) / 2)
 
 
 def candidate_contacts(task, obstacle):

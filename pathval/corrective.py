@@ -24,7 +24,6 @@ a caller must treat anything but TRUE as "not error-corrective".
 
 from __future__ import annotations
 
-from collections import deque
 from dataclasses import dataclass
 
 from exactgeo import Interval, Q, Truth
@@ -110,31 +109,38 @@ def error_corrective(task, c, contact: BasicContact, v, *, T=1,
     """
     v = tuple(Q(x) for x in v)
     obstacle = task.obstacle(contact.obstacle)
-    stack = deque([params or parameter_box(task, obstacle)])  # breadth-first
     total = None
     evaluated = 0
     undecided = False
     saw_true = saw_false = False
-    while stack:
-        box = stack.popleft()
-        geom = contact_geometry(task, c, contact, box)
-        evaluated += 1
-        if geom.compatible is Truth.FALSE:
-            continue
-        m = _margin(task, geom, v, T)
-        if m is not None and m.hi <= 0:
-            saw_true = True
-        elif m is not None and m.lo > 0:
-            saw_false = True
-        else:
-            if evaluated + len(stack) < budget:
-                halves = box.split()
-                if halves is not None:
-                    stack.extend(halves)
-                    continue
-            undecided = True
-        if m is not None:
+    # level by level, as in pathval.motion (order-independent answers)
+    level = [params or parameter_box(task, obstacle)]
+    while level:
+        pending = []
+        for box in level:
+            geom = contact_geometry(task, c, contact, box)
+            evaluated += 1
+            if geom.compatible is Truth.FALSE:
+                continue
+            m = _margin(task, geom, v, T)
+            if m is not None and m.hi <= 0:
+                saw_true = True
+            elif m is not None and m.lo > 0:
+                saw_false = True
+            else:
+                pending.append((box, m))
+                continue
             total = m if total is None else total.hull(m)
+        if saw_true and saw_false:
+            break
+        halves = [box.split() for box, _ in pending]
+        if pending and (any(h is None for h in halves) or evaluated + 2 * len(pending) > budget):
+            undecided = True
+            for _, m in pending:
+                if m is not None:
+                    total = m if total is None else total.hull(m)
+            break
+        level = [half for pair in halves for half in pair]
     if not (saw_true or saw_false or undecided):
         return CorrectiveResult(Truth.TRUE, "the contact cannot occur here", total)
     if saw_true and not saw_false and not undecided:

@@ -129,11 +129,11 @@ def _object_vertex_boxes(task, c):
 
 
 def _touch_possible(geom: ContactGeometry) -> bool:
-    from .contacts import _truth_contains_zero, _truth_in_unit
+    from .contacts import _truth_contains_zero, _truth_in_edge
 
     return (
         _truth_contains_zero(geom.gap) is not Truth.FALSE
-        and _truth_in_unit(geom.along, geom.along_max) is not Truth.FALSE
+        and _truth_in_edge(geom.along, geom.along_max) is not Truth.FALSE
     )
 
 

@@ -15,7 +15,6 @@ them as a witness.
 
 from __future__ import annotations
 
-from collections import deque
 from dataclasses import dataclass, field
 
 from exactgeo import Interval, Q
@@ -92,34 +91,34 @@ def motion_region(task, c, contact: BasicContact, v, *, budget: int = DEFAULT_SP
     v = _velocity(v)
     obstacle = task.obstacle(contact.obstacle)
     root = params or parameter_box(task, obstacle)
-    # breadth-first, so that the budget is spread over the whole box
-    stack = deque([root])
     labels: dict[int, ParameterBox] = {}
     undecided: list[ParameterBox] = []
     evaluated = 0
     ill_posed = False
-    while stack:
-        box = stack.popleft()
-        geom = contact_geometry(task, c, contact, box)
-        evaluated += 1
-        if geom.compatible is Truth.FALSE:
-            continue  # the contact cannot occur in this sub-box: it imposes nothing
-        k = region_of_geometry(task, geom, v)
-        if k >= 0:
-            labels.setdefault(k, box)
-            if len(labels) > 1:
-                break
-            continue
-        cf = task.control
-        f = contact_forms(geom.d, geom.nu, v, Interval(cf.b), Interval(cf.b_theta))
-        if well_posed(f, box.mu) is not Truth.TRUE:
-            ill_posed = True
-        if evaluated + len(stack) < budget:
-            halves = box.split()
-            if halves is not None:
-                stack.extend(halves)
+    cf = task.control
+    # Level by level: a level is refined only when the whole next level fits the budget,
+    # so the answer does not depend on the order of the boxes (mirror-invariant).
+    level = [root]
+    while level and len(labels) <= 1:
+        pending: list[ParameterBox] = []
+        for box in level:
+            geom = contact_geometry(task, c, contact, box)
+            evaluated += 1
+            if geom.compatible is Truth.FALSE:
+                continue  # the contact cannot occur in this sub-box: it imposes nothing
+            k = region_of_geometry(task, geom, v)
+            if k >= 0:
+                labels.setdefault(k, box)
                 continue
-        undecided.append(box)
+            f = contact_forms(geom.d, geom.nu, v, Interval(cf.b), Interval(cf.b_theta))
+            if well_posed(f, box.mu) is not Truth.TRUE:
+                ill_posed = True
+            pending.append(box)
+        halves = [box.split() for box in pending]
+        if any(h is None for h in halves) or evaluated + 2 * len(pending) > budget:
+            undecided.extend(pending)
+            break
+        level = [half for pair in halves for half in pair]
     if len(labels) > 1:
         (k1, b1), (k2, b2) = list(labels.items())[:2]
         return MotionRegion(

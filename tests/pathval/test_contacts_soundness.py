@@ -164,8 +164,9 @@ def test_enclosures_contain_realizations(config):
                 P = obj[k.object_feature]
                 A, B = obs[k.obstacle_feature], obs[(k.obstacle_feature + 1) % m]
                 a = sub(B, A)
+                M = ((A[0] + B[0]) / 2, (A[1] + B[1]) / 2)
                 gap = -cross(a, sub(P, A))
-                along = dot(sub(P, A), a)
+                along = dot(sub(P, M), a)  # measured from the edge midpoint
                 d = sub(P, pos)
                 nu = (a[1], -a[0])
                 # gap at the nominal configuration with realized shapes
@@ -179,9 +180,10 @@ def test_enclosures_contain_realizations(config):
                 U, V = obj[k.object_feature], obj[(k.object_feature + 1) % n]
                 W = obs[k.obstacle_feature]
                 a = sub(V, U)
+                M = ((U[0] + V[0]) / 2, (U[1] + V[1]) / 2)
                 gap = -cross(a, sub(W, U))
-                along = dot(sub(W, U), a)
-                lam = min(max(along / dot(a, a), F(0)), F(1))
+                along = dot(sub(W, M), a)  # measured from the edge midpoint
+                lam = min(max(along / dot(a, a) + F(1, 2), F(0)), F(1))
                 d = (U[0] + lam * a[0] - pos[0], U[1] + lam * a[1] - pos[1])
                 nu = (-a[1], a[0])
                 gap_c = None
