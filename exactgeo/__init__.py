@@ -6,7 +6,18 @@ or explicitly undetermined. See ``docs/conventions.md`` for every sign and orien
 convention. The public API is the union of the submodules' ``__all__``.
 """
 
-from . import bands, constructions, duality, errors, hulls, intervals, numbers, predicates, signs
+from . import (
+    bands,
+    constructions,
+    duality,
+    errors,
+    hulls,
+    intervals,
+    numbers,
+    predicates,
+    primitives,
+    signs,
+)
 from .bands import *  # noqa: F401,F403
 from .constructions import *  # noqa: F401,F403
 from .duality import *  # noqa: F401,F403
@@ -15,6 +26,7 @@ from .hulls import *  # noqa: F401,F403
 from .intervals import *  # noqa: F401,F403
 from .numbers import *  # noqa: F401,F403
 from .predicates import *  # noqa: F401,F403
+from .primitives import *  # noqa: F401,F403
 from .signs import *  # noqa: F401,F403
 
 __version__ = "0.1.0"
@@ -26,6 +38,7 @@ __all__ = sorted(
         + signs.__all__
         + intervals.__all__
         + predicates.__all__
+        + primitives.__all__
         + constructions.__all__
         + duality.__all__
         + hulls.__all__

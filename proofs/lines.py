@@ -135,7 +135,7 @@ claim(
 
 # the implementation computes exactly these formulas (sample rationals)
 sys.path.insert(0, __import__("os").path.dirname(__import__("os").path.dirname(__file__)))
-from exactgeo import Line, line_through, meet, orient2d  # noqa: E402
+from exactgeo import line_through, meet, orient2d  # noqa: E402
 from exactgeo.numbers import Q  # noqa: E402
 
 samples = [((1, 2), (-3, 5), (7, -1)), (("1/3", "2/7"), ("-5/2", "1/9"), ("4", "-11/3"))]
