@@ -201,7 +201,7 @@ def side_of_line() -> None:
     # the smaller constant (2 + 8u)u would not be provable by this analysis:
     weaker = sp.expand(errbound_const(2, 8) * (1 - u) - c2 * (1 + u) ** 4)
     claim(
-        "side_of_line: (2+8u)u is NOT covered by this analysis (the constant is not slack-free)",
+        "side_of_line: the 12u^2 term is needed: (2+8u)u would not satisfy the same inequality",
         not positive_for_small_u(weaker),
     )
     lo, hi = sp.Rational(1, 2**495), sp.Integer(2) ** 510
@@ -289,6 +289,16 @@ def ieee_facts() -> None:
         all(facts),
         "so an overflow anywhere makes |D| > T' fail",
     )
+    # M1's corollary used by the exact-zero shortcuts: fl(x - y) == 0 only when x == y
+    # (gradual underflow: the difference of two distinct floats is at least 2^-1074).
+    rnd = random.Random(7)
+    ok = True
+    for _ in range(2000):
+        x = rnd.choice([rnd.uniform(-1, 1) * 2.0 ** rnd.randint(-1074, 1023), rnd.randint(-5, 5) * 2.0**-1074])
+        y = math.nextafter(x, math.inf) if rnd.random() < 0.5 else x * (1 + 2.0**-52)
+        if x != y and x - y == 0.0:
+            ok = False
+    claim("sampled: fl(x - y) != 0 for distinct floats x, y (incl. subnormals; exact-zero shortcuts)", ok)
     # Subnormal arithmetic and round-to-nearest in this process (what the module checks at run time)
     x = 2.0**-1073
     claim("this process keeps subnormals (no FTZ/DAZ) and rounds to nearest",
