@@ -1,0 +1,378 @@
+"""The ``pathval`` command line.
+
+``pathval verify [TASK]`` evaluates a task's nominal path (paper §3.3) and prints a
+summary or one JSON object; ``pathval explain TASK --at X,Y,THETA --velocity VX,VY,OMEGA``
+shows, for one configuration and command, the compatible contacts, distinguishability,
+and per contact the motion region and error-corrective answer with the reasons.
+
+Exit codes: ``verify`` 0 when the path is feasible (free, compliant or guarded), 1 when
+not (ambiguous or colliding); ``explain`` 0; 2 for bad input or usage. Bad input never
+gives a traceback: one line ``pathval: error: <message>`` on stderr. Task files are only
+read; a plot is never written over the task file.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import json
+import os
+import sys
+from importlib import resources
+from pathlib import Path
+
+from exactgeo import Q
+from exactgeo.errors import ExactGeoError
+
+from .errors import PathvalError, TaskError
+from .task import load_task
+
+__all__ = ["main", "BUNDLED_EXAMPLE", "parse_triple", "UsageError"]
+
+#: The example run by ``pathval verify`` without a task file (package data).
+BUNDLED_EXAMPLE = "peg_in_hole.toml"
+
+EXIT_OK, EXIT_NOT_FEASIBLE, EXIT_USAGE = 0, 1, 2
+
+_PLOT_SUFFIXES = (".png", ".svg", ".pdf")
+
+
+class UsageError(PathvalError):
+    """A command-line argument is malformed (exit code 2)."""
+
+
+def _version() -> str:
+    try:
+        from importlib.metadata import version
+
+        return version("pathval")
+    except Exception:  # not installed: fall back to the package attribute
+        from . import __version__
+
+        return __version__
+
+
+def parse_triple(text: str, option: str, names: str) -> tuple:
+    """Parse ``"a,b,c"`` into three exact rationals with :func:`exactgeo.Q` (so ``0.1``
+    means 1/10 and ``1/3`` works). Raises :class:`UsageError` naming the option."""
+    parts = [p.strip() for p in text.split(",")]
+    if len(parts) != 3 or any(p == "" for p in parts):
+        raise UsageError(f"{option}: expected {names} (three numbers separated by commas), "
+                         f"got {text!r}")
+    out = []
+    for name, p in zip(names.split(","), parts):
+        try:
+            out.append(Q(p))
+        except ExactGeoError as e:
+            raise UsageError(f"{option}: {name}: {e}") from None
+    return tuple(out)
+
+
+# ------------------------------------------------------------------ argument parser
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with exit code 2 on usage errors (its default) and a one-line message."""
+
+    def error(self, message):
+        self.print_usage(sys.stderr)
+        self.exit(EXIT_USAGE, f"pathval: error: {message}\n")
+
+
+def _build_parser() -> argparse.ArgumentParser:
+    p = _Parser(
+        prog="pathval",
+        description="Certified validation of planar compliant-motion paths under "
+                    "uncertainty (Rosell, Suarez, Basanez).",
+    )
+    p.add_argument("--version", action="version", version=f"pathval {_version()}")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+
+    v = sub.add_parser(
+        "verify",
+        help="classify a task's nominal path (free, compliant, guarded, ambiguous)",
+        description="Evaluate the nominal path of TASK (a .toml or .json task file; "
+                    f"without TASK the bundled example {BUNDLED_EXAMPLE} runs). Exit code 0 "
+                    "when the path is feasible (free, compliant or guarded), 1 when not, 2 "
+                    "on bad input.",
+    )
+    v.add_argument("task", nargs="?", metavar="TASK", help="task file (default: bundled example)")
+    v.add_argument("--format", choices=("text", "json"), default="text",
+                   help="output: a short summary (text, default) or one JSON object")
+    v.add_argument("--plot", metavar="FILE.png",
+                   help="draw the scene and the path coloured by class to this file")
+    v.add_argument("-q", "--quiet", action="store_true",
+                   help="text: print only the path class; no progress line")
+    v.add_argument("--progress", action="store_true",
+                   help="show a progress line on stderr even when it is not a terminal")
+    v.add_argument("--stop-at-first-ambiguous", action="store_true",
+                   help="stop at the first ambiguous or colliding configuration, as the "
+                        "paper's pseudo-code does (the path class is the same)")
+
+    e = sub.add_parser(
+        "explain",
+        help="explain the evaluation of one configuration and command",
+        description="For configuration X,Y,THETA and command VX,VY,OMEGA (exact numbers: "
+                    "'0.1' is 1/10, '1/3' works; negative values may be written "
+                    "--at=-2,-1.1,0 or --at -2,-1.1,0): the compatible contacts, "
+                    "distinguishability, and per contact the motion region and the "
+                    "error-corrective answer with the reasons for any -1.",
+    )
+    e.add_argument("task", metavar="TASK", help="task file")
+    e.add_argument("--at", required=True, metavar="X,Y,THETA", help="configuration")
+    e.add_argument("--velocity", required=True, metavar="VX,VY,OMEGA",
+                   help="commanded velocity (displacement per unit time)")
+    e.add_argument("--format", choices=("text", "json"), default="text")
+    e.add_argument("--plot", metavar="FILE.png",
+                   help="draw the chosen contact (world view and dual plane) to this file")
+    e.add_argument("--contact", type=int, default=0, metavar="N",
+                   help="index of the contact to draw with --plot (default 0)")
+    return p
+
+
+def _glue_value_options(argv: list[str]) -> list[str]:
+    """``--at -2,1,0`` -> ``--at=-2,1,0``: argparse would read a value starting with '-'
+    as an option."""
+    out = []
+    i = 0
+    while i < len(argv):
+        a = argv[i]
+        if a in ("--at", "--velocity") and i + 1 < len(argv):
+            out.append(f"{a}={argv[i + 1]}")
+            i += 2
+            continue
+        out.append(a)
+        i += 1
+    return out
+
+
+# ------------------------------------------------------------------ helpers
+
+
+@contextlib.contextmanager
+def _bundled_example():
+    """A filesystem path to the bundled example (works from a wheel or a zip too)."""
+    ref = resources.files("pathval.data").joinpath(BUNDLED_EXAMPLE)
+    with resources.as_file(ref) as path:
+        yield path
+
+
+def _check_plot_target(plot: str | None, task_path) -> None:
+    """Refuse a plot path that is the task file, has an unsupported suffix or whose
+    directory does not exist (before any work is done)."""
+    if plot is None:
+        return
+    target = Path(plot)
+    if task_path is not None:
+        tp = Path(task_path)
+        same = False
+        try:
+            same = target.exists() and tp.exists() and os.path.samefile(target, tp)
+        except OSError:
+            same = False
+        if same or os.path.realpath(target) == os.path.realpath(tp):
+            raise UsageError(f"--plot: refusing to overwrite the task file {str(task_path)!r}")
+    if target.suffix.lower() not in _PLOT_SUFFIXES:
+        raise UsageError(f"--plot: expected a file name ending in {', '.join(_PLOT_SUFFIXES)}, "
+                         f"got {plot!r}")
+    parent = target.parent if str(target.parent) else Path(".")
+    if not parent.is_dir():
+        raise UsageError(f"--plot: directory {str(parent)!r} does not exist")
+    if target.is_dir():
+        raise UsageError(f"--plot: {plot!r} is a directory")
+    from .plot import require_matplotlib
+
+    require_matplotlib()
+
+
+class _Progress:
+    """A simple updating line on stderr: ``\\r[pathval] 37/166 configurations (22%)``."""
+
+    def __init__(self, stream, enabled: bool):
+        self.stream = stream
+        self.enabled = enabled
+        self.shown = False
+        self.last = -1
+
+    def __call__(self, done: int, total: int) -> None:
+        if not self.enabled:
+            return
+        pct = int(100 * done / total) if total else 100
+        if pct == self.last and done != total:
+            return
+        self.last = pct
+        self.stream.write(f"\r[pathval] {done}/{total} configurations ({pct}%)")
+        self.stream.flush()
+        self.shown = True
+
+    def close(self):
+        if self.shown:
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+def _isatty(stream) -> bool:
+    try:
+        return stream.isatty()
+    except (AttributeError, ValueError):
+        return False
+
+
+# ------------------------------------------------------------------ commands
+
+
+def _cmd_verify(args, out, err) -> int:
+    from .report import evaluate_path
+
+    bundled = args.task is None
+    with contextlib.ExitStack() as stack:
+        if bundled:
+            path = stack.enter_context(_bundled_example())
+        else:
+            path = Path(args.task)
+        _check_plot_target(args.plot, None if bundled else path)
+        task = load_task(path)
+        if bundled:
+            task = task.replace(source=f"bundled example {BUNDLED_EXAMPLE}")
+        show = (args.progress or _isatty(err)) and not args.quiet
+        progress = _Progress(err, show)
+        try:
+            report = evaluate_path(task, progress=progress,
+                                   stop_at_first_ambiguous=args.stop_at_first_ambiguous)
+        finally:
+            progress.close()
+    if args.plot:
+        from .plot import plot_path
+
+        plot_path(report, task, args.plot)
+    code = EXIT_OK if report.feasible else EXIT_NOT_FEASIBLE
+    if args.format == "json":
+        d = report.as_dict()
+        d["example"] = BUNDLED_EXAMPLE if bundled else None
+        d["plot"] = args.plot
+        d["exit_code"] = code
+        json.dump(d, out, indent=1)
+        out.write("\n")
+    elif args.quiet:
+        out.write(f"{report.path_class}\n")
+    else:
+        if bundled:
+            out.write(f"running the bundled example {BUNDLED_EXAMPLE} (pass a task file to "
+                      "verify your own)\n")
+        out.write(report.summary() + "\n")
+        if args.plot:
+            out.write(f"plot written to {args.plot}\n")
+    return code
+
+
+def _explain_text(task, r, plot_note) -> str:
+    from .report import format_tuple
+
+    lines = [f"task: {task.name}" + (f" ({task.source})" if task.source else ""),
+             f"configuration (x, y, theta) = {format_tuple(r.configuration)}",
+             f"command (vx, vy, omega) = {format_tuple(r.velocity)}",
+             f"class: {r.cls}; collision status: {r.collision}; "
+             f"distinguishable: {'yes' if r.distinguishable else 'no'}"]
+    if not r.contacts:
+        lines.append("compatible basic contacts: none")
+    else:
+        lines.append(f"compatible basic contacts: {len(r.contacts)}")
+        for i, cr in enumerate(r.contacts):
+            m = cr.region
+            lines.append(f"  [{i}] {cr.contact.describe()} ({cr.contact.kind})")
+            lines.append(f"      motion region: {m.label} ({m.name})")
+            if m.label == -1 and m.reason:
+                lines.append(f"      why -1: {m.reason}")
+            if m.witness:
+                for params, k in m.witness:
+                    desc = ", ".join(f"{key} {val}" for key, val in params.as_dict().items())
+                    lines.append(f"      witness: {desc} gives region {k}")
+            if cr.corrective is None:
+                lines.append("      error-corrective: not evaluated (the command is not in a "
+                             "motion region)")
+            else:
+                ec = cr.corrective.as_json()
+                word = {True: "yes", False: "no", None: "undetermined"}[ec]
+                lines.append(f"      error-corrective: {word}")
+                if ec is not True and cr.corrective.reason:
+                    lines.append(f"      why: {cr.corrective.reason}")
+    for why in r.reasons:
+        lines.append(f"note: {why}")
+    if plot_note:
+        lines.append(plot_note)
+    return "\n".join(lines)
+
+
+def _cmd_explain(args, out, err) -> int:
+    from .evaluation import evaluate_configuration
+    from .report import configuration_as_dict
+
+    c = parse_triple(args.at, "--at", "X,Y,THETA")
+    v = parse_triple(args.velocity, "--velocity", "VX,VY,OMEGA")
+    _check_plot_target(args.plot, args.task)
+    task = load_task(args.task)
+    r = evaluate_configuration(task, c, v)
+    plot_note = None
+    if args.plot:
+        from .plot import plot_explain
+
+        if r.contacts:
+            if not 0 <= args.contact < len(r.contacts):
+                raise UsageError(f"--contact: expected an index in 0..{len(r.contacts) - 1}, "
+                                 f"got {args.contact}")
+            contact = r.contacts[args.contact].contact
+        else:
+            contact = None
+        plot_explain(task, c, contact, v, args.plot,
+                     title=f"{task.name}: {r.cls} at {tuple(float(x) for x in c)}")
+        plot_note = (f"plot of contact [{args.contact}] written to {args.plot}" if contact
+                     else f"plot written to {args.plot} (no compatible contact)")
+    if args.format == "json":
+        d = configuration_as_dict(r)
+        d["task"] = task.name
+        d["source"] = task.source
+        d["plot"] = args.plot
+        json.dump(d, out, indent=1)
+        out.write("\n")
+    else:
+        out.write(_explain_text(task, r, plot_note) + "\n")
+    return EXIT_OK
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the command line with ``argv`` (default ``sys.argv[1:]``); return the exit
+    code (0 feasible / done, 1 path not feasible, 2 bad input or usage)."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    parser = _build_parser()
+    out, err = sys.stdout, sys.stderr
+    try:
+        args = parser.parse_args(_glue_value_options(argv))
+    except SystemExit as e:  # argparse: --help/--version (0) or a usage error (2)
+        return int(e.code) if isinstance(e.code, int) else EXIT_USAGE
+    if args.command is None:
+        parser.print_usage(err)
+        err.write("pathval: error: a command is required (verify or explain)\n")
+        return EXIT_USAGE
+    try:
+        if args.command == "verify":
+            return _cmd_verify(args, out, err)
+        return _cmd_explain(args, out, err)
+    except BrokenPipeError:
+        # the reader of our output went away (e.g. `pathval verify --format json | head`)
+        try:
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, sys.stdout.fileno())
+        except (OSError, ValueError):
+            pass
+        return EXIT_USAGE
+    except (PathvalError, TaskError, ExactGeoError, OSError) as e:
+        msg = " ".join(str(e).split()) or type(e).__name__
+        err.write(f"pathval: error: {msg}\n")
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        err.write("pathval: interrupted\n")
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,416 @@
+"""Figures of a task, its evaluated path and one contact (matplotlib, optional).
+
+Drawing only: every number is converted to float for display and nothing here takes part
+in a certified answer. matplotlib is imported lazily with the non-interactive Agg backend;
+when it is missing, :func:`require_matplotlib` raises :class:`PlotUnavailable` with the
+one-line message ``plotting needs matplotlib: pip install 'pathval[plot]'``.
+
+* :func:`plot_path` -- the scene, the sampled path coloured by configuration class, the
+  object outline at the blocking configurations, legend, equal axes, the path class in the
+  title; written to a file.
+* :func:`plot_contact_world` -- on a given axes: obstacle, object outline at a
+  configuration, contact point, friction cone (two rays), commanded velocity arrow.
+* :func:`plot_explain` -- a file with the world view and, when :mod:`pathval.dualplane`
+  provides ``plot_dual_plane``, the dual-plane view (a placeholder panel otherwise).
+"""
+
+from __future__ import annotations
+
+import math
+
+from exactgeo.errors import ExactGeoError
+
+from .errors import PathvalError
+
+__all__ = [
+    "PlotUnavailable",
+    "CLASS_COLORS",
+    "require_matplotlib",
+    "object_outline",
+    "nominal_contact_frame",
+    "plot_path",
+    "plot_contact_world",
+    "plot_explain",
+]
+
+MATPLOTLIB_MESSAGE = "plotting needs matplotlib: pip install 'pathval[plot]'"
+
+#: Colour of each configuration class in the figures.
+CLASS_COLORS = {
+    "free": "#2ca02c",
+    "compliant": "#1f77b4",
+    "guarded": "#ff7f0e",
+    "ambiguous": "#d62728",
+    "colliding": "#7b2d8e",
+}
+
+_OBSTACLE_FACE = "#c8c8c8"
+_OBSTACLE_EDGE = "#505050"
+
+
+class PlotUnavailable(PathvalError):
+    """matplotlib is not installed (the message says how to install it)."""
+
+
+def require_matplotlib():
+    """Import matplotlib with the Agg backend and return ``matplotlib.pyplot``; raise
+    :class:`PlotUnavailable` (one line) when it is missing."""
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg", force=True)
+        import matplotlib.pyplot as plt
+    except ImportError:
+        raise PlotUnavailable(MATPLOTLIB_MESSAGE) from None
+    return plt
+
+
+# ------------------------------------------------------------------ float geometry (display)
+
+
+def _f(p):
+    return (float(p[0]), float(p[1]))
+
+
+def object_outline(task, c) -> list[tuple[float, float]]:
+    """The nominal object polygon placed at configuration ``c`` (floats, display only):
+    ``world = t + R(θ) body``."""
+    x, y, th = (float(v) for v in c)
+    co, si = math.cos(th), math.sin(th)
+    return [(x + co * bx - si * by, y + si * bx + co * by)
+            for bx, by in (_f(v) for v in task.object.vertices)]
+
+
+def _unit(v):
+    n = math.hypot(v[0], v[1])
+    return (v[0] / n, v[1] / n) if n > 0 else (0.0, 0.0)
+
+
+def nominal_contact_frame(task, c, contact):
+    """``(p, nu)`` of ``contact`` at ``c`` without uncertainty, as floats for drawing: the
+    contact point (an object vertex projected onto the obstacle edge, or the obstacle
+    vertex) and the unit normal acting on the object (from the obstacle into the object,
+    ``docs/conventions.md``)."""
+    ob = task.obstacle(contact.obstacle)
+    outline = object_outline(task, c)
+    if contact.kind == "vertex-edge":
+        P = outline[contact.object_feature]
+        A, B = (_f(v) for v in ob.edge(contact.obstacle_feature))
+        a = (B[0] - A[0], B[1] - A[1])
+        aa = a[0] ** 2 + a[1] ** 2
+        lam = ((P[0] - A[0]) * a[0] + (P[1] - A[1]) * a[1]) / aa
+        lam = min(1.0, max(0.0, lam))
+        p = (A[0] + lam * a[0], A[1] + lam * a[1])
+        nu = _unit((a[1], -a[0]))  # outward normal of the obstacle edge (CCW polygon)
+    else:
+        n = len(outline)
+        U, V = outline[contact.object_feature], outline[(contact.object_feature + 1) % n]
+        a = (V[0] - U[0], V[1] - U[1])
+        p = _f(ob.vertices[contact.obstacle_feature])
+        nu = _unit((-a[1], a[0]))  # inward normal of the object edge
+    return p, nu
+
+
+def _outline_bbox(points):
+    xs = [p[0] for p in points]
+    ys = [p[1] for p in points]
+    return min(xs), max(xs), min(ys), max(ys)
+
+
+def _set_view(ax, points, pad_frac=0.15, min_pad=1.0):
+    x0, x1, y0, y1 = _outline_bbox(points)
+    pad = max(min_pad, pad_frac * max(x1 - x0, y1 - y0))
+    ax.set_xlim(x0 - pad, x1 + pad)
+    ax.set_ylim(y0 - pad, y1 + pad)
+    ax.set_aspect("equal", adjustable="box")
+
+
+def _figsize(points, width=8.5):
+    """A figure size whose aspect follows the view (equal axes leave no wide margins)."""
+    x0, x1, y0, y1 = _outline_bbox(points)
+    w, h = max(x1 - x0, 1e-9), max(y1 - y0, 1e-9)
+    return (width, min(10.0, max(4.0, width * h / w + 1.3)))
+
+
+def _draw_obstacles(ax, task, highlight=None, label=True):
+    from matplotlib.patches import Polygon
+
+    for ob in task.obstacles:
+        pts = [_f(v) for v in ob.vertices]
+        strong = highlight is None or ob.name == highlight
+        ax.add_patch(Polygon(pts, closed=True, facecolor=_OBSTACLE_FACE,
+                             edgecolor=_OBSTACLE_EDGE, alpha=1.0 if strong else 0.45,
+                             linewidth=1.0, zorder=1))
+
+
+def _label_obstacles(ax, task):
+    x0, x1 = ax.get_xlim()
+    y0, y1 = ax.get_ylim()
+    for ob in task.obstacles:
+        pts = [_f(v) for v in ob.vertices]
+        # label at the centroid of the part of the polygon's vertices that is in view
+        inside = [p for p in pts if x0 <= p[0] <= x1 and y0 <= p[1] <= y1] or pts
+        cx = sum(p[0] for p in inside) / len(inside)
+        cy = sum(p[1] for p in inside) / len(inside)
+        cx, cy = min(max(cx, x0), x1), min(max(cy, y0), y1)
+        ax.text(cx, cy, ob.name, ha="center", va="center", fontsize=8, color="#303030",
+                zorder=2, clip_on=True)
+
+
+def _draw_outline(ax, task, c, color, lw=1.2, alpha=1.0, ls="-", label=None, zorder=3):
+    from matplotlib.patches import Polygon
+
+    ax.add_patch(Polygon(object_outline(task, c), closed=True, fill=False, edgecolor=color,
+                         linewidth=lw, alpha=alpha, linestyle=ls, label=label, zorder=zorder))
+
+
+# ------------------------------------------------------------------ path figure
+
+
+def _spread(items, k):
+    """At most k items spread evenly over the list (first and last included)."""
+    n = len(items)
+    if n <= k:
+        return list(items)
+    if k <= 1:
+        return [items[0]]
+    return [items[i] for i in sorted({round(j * (n - 1) / (k - 1)) for j in range(k)})]
+
+
+def _draw_path_panel(ax, report, task, *, max_outlines, max_ghosts, legend):
+    results = report.configurations
+    _draw_obstacles(ax, task)
+    xs = [float(r.configuration[0]) for r in results]
+    ys = [float(r.configuration[1]) for r in results]
+    if len(results) > 2 and max_ghosts > 0:
+        # faint outlines along the path show the swept area
+        for r in _spread(results[1:-1], max_ghosts):
+            _draw_outline(ax, task, r.configuration, CLASS_COLORS[r.cls], lw=0.7,
+                          alpha=0.3, zorder=2)
+    if results:
+        _draw_outline(ax, task, results[0].configuration, "#606060", lw=1.0, alpha=0.7,
+                      ls="--", label="object at start / end")
+        _draw_outline(ax, task, results[-1].configuration, "#606060", lw=1.0, alpha=0.7,
+                      ls="--")
+    block = list(report.blocking)
+    # outlines at the blocking configurations, or at the compliant ones when none blocks
+    marked = block or [r for r in results if r.cls == "compliant"]
+    if marked:
+        shown = _spread(marked, max_outlines)
+        what = "blocking" if block else "compliant"
+        for k, r in enumerate(shown):
+            _draw_outline(ax, task, r.configuration, CLASS_COLORS[r.cls], lw=1.4, zorder=6,
+                          label=(f"object at {what} configurations ({len(shown)} of "
+                                 f"{len(marked)} drawn)") if k == 0 else None)
+        # nominal contact points of the marked configurations (distinct ones)
+        cps = sorted({(round(p[0], 9), round(p[1], 9))
+                      for r in marked for cr in r.contacts
+                      for p in [nominal_contact_frame(task, r.configuration, cr.contact)[0]]})
+        if cps:
+            ax.scatter([p[0] for p in cps], [p[1] for p in cps], s=24, facecolor="none",
+                       edgecolor="black", linewidths=1.0, zorder=9,
+                       label=f"possible contact points ({what} configurations)")
+    ax.plot(xs, ys, color="#808080", linewidth=0.8, zorder=7)
+    counts = report.counts
+    for cls, color in CLASS_COLORS.items():
+        pts = [(x, y) for x, y, r in zip(xs, ys, results) if r.cls == cls]
+        if not pts and cls == "colliding":
+            continue
+        ax.scatter([p[0] for p in pts], [p[1] for p in pts], s=10 if cls == "free" else 30,
+                   color=color, zorder=8,
+                   label=f"{cls} ({counts.get(cls, 0)})",
+                   marker="o" if cls in ("free", "compliant") else "X")
+    if block:
+        r0 = block[0]
+        ax.annotate(f"#{r0.index} {r0.cls}", (float(r0.configuration[0]),
+                                               float(r0.configuration[1])),
+                    xytext=(14, -16), textcoords="offset points", fontsize=8,
+                    color=CLASS_COLORS[r0.cls],
+                    arrowprops=dict(arrowstyle="-", color=CLASS_COLORS[r0.cls], lw=0.8),
+                    zorder=10)
+    ax.set_xlabel("x")
+    ax.set_ylabel("y")
+    ax.grid(True, linewidth=0.3, alpha=0.5)
+    if legend:
+        ax.legend(loc="best", fontsize=7.5, framealpha=0.9)
+
+
+def _zoom_points(report, task):
+    """The reference path and the nominal contact points of every sample with contacts."""
+    pts = [_f(r.configuration[:2]) for r in report.configurations]
+    for r in report.configurations:
+        for cr in r.contacts:
+            pts.append(nominal_contact_frame(task, r.configuration, cr.contact)[0])
+    return pts
+
+
+def _extent(points):
+    x0, x1, y0, y1 = _outline_bbox(points)
+    return max(x1 - x0, y1 - y0)
+
+
+def plot_path(report, task, filename, *, max_outlines: int = 8, max_ghosts: int = 12) -> str:
+    """Draw ``task``'s scene and ``report``'s sampled path to ``filename`` (format from
+    the suffix). Samples (the object's reference point) are coloured by configuration
+    class; the object outline is drawn at the start, the end and at up to
+    ``max_outlines`` blocking configurations (spread over them), faintly at
+    ``max_ghosts`` samples along the path; the possible contacts of the first blocking
+    configuration are circled; legend with counts; equal axes; the title names the path
+    class. When the path and its contacts occupy a small part of the scene a second panel
+    zooms on them. Returns ``filename``."""
+    plt = require_matplotlib()
+    results = report.configurations
+    view_pts = []
+    for r in results:
+        view_pts.extend(object_outline(task, r.configuration))
+    if not view_pts:
+        view_pts = [_f(v) for ob in task.obstacles for v in ob.vertices] or [(0, 0), (1, 1)]
+    zoom_pts = _zoom_points(report, task) if results else []
+    zoom = bool(zoom_pts) and _extent(zoom_pts) < 0.4 * _extent(view_pts)
+    if zoom:
+        w, h = _figsize(view_pts, width=6.0)
+        fig, (ax, az) = plt.subplots(1, 2, figsize=(13, max(6.0, min(h, 9.0))), dpi=110,
+                                     gridspec_kw={"width_ratios": [1, 1.3]})
+    else:
+        fig, ax = plt.subplots(figsize=_figsize(view_pts), dpi=110)
+        az = None
+    try:
+        _draw_path_panel(ax, report, task, max_outlines=max_outlines, max_ghosts=max_ghosts,
+                         legend=az is None)
+        _set_view(ax, view_pts)
+        _label_obstacles(ax, task)
+        if az is not None:
+            _draw_path_panel(az, report, task, max_outlines=max_outlines,
+                             max_ghosts=max_ghosts, legend=True)
+            _set_view(az, zoom_pts, pad_frac=0.35, min_pad=0.5)
+            _label_obstacles(az, task)
+            az.set_title("zoom on the path of the reference point and its contacts",
+                         fontsize=9)
+            ax.set_title("scene", fontsize=9)
+        feas = "feasible" if report.feasible else "NOT feasible"
+        head = (f"{task.name}: path {report.path_class.upper()} ({feas}); "
+                f"{len(results)} samples, step {float(task.path.step):g}")
+        if az is None:
+            ax.set_title(head, fontsize=11)
+        else:
+            fig.suptitle(head, fontsize=11)
+        fig.tight_layout()
+        fig.savefig(filename)
+    finally:
+        plt.close(fig)
+    return str(filename)
+
+
+# ------------------------------------------------------------------ contact figures
+
+
+def plot_contact_world(ax, task, c, contact, v, *, mu=None):
+    """World view of ``contact`` (a BasicContact or None) at configuration ``c`` for the
+    command ``v = (v_x, v_y, ω)``, drawn on the matplotlib axes ``ax``: the obstacles (the
+    contact's own one emphasised), the object outline at ``c``, its reference point, the
+    contact point, the friction cone as the two rays ``ν ± μ t̂`` (reaction directions on
+    the object, μ the upper friction bound unless ``mu`` is given) and the commanded
+    velocity as an arrow at the reference point. The view is centred on the contact point
+    and the reference point. Display only (floats, no uncertainty)."""
+    require_matplotlib()
+    outline = object_outline(task, c)
+    _draw_obstacles(ax, task, highlight=None if contact is None else contact.obstacle)
+    _draw_outline(ax, task, c, "#1f77b4", lw=1.5, label="object at c")
+    r = (float(c[0]), float(c[1]))
+    ax.plot([r[0]], [r[1]], marker="+", color="#1f77b4", markersize=10, zorder=6,
+            linestyle="none", label="reference point r")
+    if contact is not None:
+        p, nu = nominal_contact_frame(task, c, contact)
+        size = max(math.hypot(p[0] - r[0], p[1] - r[1]), 1.0)
+    else:
+        p, nu = None, None
+        size = max(_extent(outline), 1.0)
+    view = [r]
+    if p is not None:
+        t_hat = (nu[1], -nu[0])
+        m = float(task.control.mu_hi if mu is None else mu)
+        L = 0.6 * size
+        for sgn in (1, -1):
+            d = _unit((nu[0] + sgn * m * t_hat[0], nu[1] + sgn * m * t_hat[1]))
+            ax.plot([p[0], p[0] + L * d[0]], [p[1], p[1] + L * d[1]], color="#d62728",
+                    linewidth=1.4, zorder=7,
+                    label=f"friction cone, mu = {m:g} (reaction on the object)" if sgn == 1 else None)
+            view.append((p[0] + L * d[0], p[1] + L * d[1]))
+        ax.plot([p[0], p[0] + 0.5 * L * nu[0]], [p[1], p[1] + 0.5 * L * nu[1]], color="#d62728",
+                linewidth=0.8, linestyle=":", zorder=7, label="contact normal")
+        ax.plot([p[0]], [p[1]], marker="o", color="#d62728", markersize=6, zorder=8,
+                linestyle="none", label="contact point")
+        view.append(p)
+        ax.set_title(f"world: {contact.describe()}", fontsize=9)
+    else:
+        view.extend(outline)
+        ax.set_title("world: no compatible contact", fontsize=9)
+    vx, vy, om = (float(x) for x in v)
+    vn = math.hypot(vx, vy)
+    if vn > 0:
+        A = 0.6 * size
+        tip = (r[0] + A * vx / vn, r[1] + A * vy / vn)
+        ax.annotate("", xy=tip, xytext=r,
+                    arrowprops=dict(arrowstyle="-|>", color="#2ca02c", lw=1.8), zorder=9)
+        ax.plot([], [], color="#2ca02c", lw=1.8,
+                label=f"command v (|v| = {vn:.3g}, omega = {om:.3g})")
+        view.append(tip)
+    elif om != 0:
+        ax.plot([], [], color="#2ca02c", lw=1.8, label=f"command: rotation only, omega = {om:.3g}")
+    _set_view(ax, view, pad_frac=0.3, min_pad=0.5)
+    ax.grid(True, linewidth=0.3, alpha=0.5)
+    ax.set_xlabel("x")
+    ax.set_ylabel("y")
+    ax.legend(loc="best", fontsize=7, framealpha=0.85)
+    return ax
+
+
+def _dual_panel(ax, task, c, contact, v):
+    """The dual-plane panel from :mod:`pathval.dualplane` when it exists, or a
+    placeholder text; returns a short note saying which was drawn."""
+    try:
+        from .dualplane import plot_dual_plane  # written by another helper; optional
+    except ImportError:
+        plot_dual_plane = None
+    if plot_dual_plane is None or contact is None:
+        ax.set_axis_off()
+        why = ("no compatible contact" if contact is None
+               else "the dual-plane view is not available (pathval.dualplane is missing)")
+        ax.text(0.5, 0.5, why, ha="center", va="center", wrap=True, fontsize=10,
+                transform=ax.transAxes)
+        ax.set_title("dual plane", fontsize=9)
+        return "placeholder"
+    try:
+        plot_dual_plane(ax, task, c, contact, v)
+    except (PathvalError, ExactGeoError) as e:
+        # the dual-plane construction has no answer here (e.g. a degenerate contact)
+        ax.cla()
+        ax.set_axis_off()
+        ax.text(0.5, 0.5, "dual-plane view unavailable:\n" + " ".join(str(e).split()),
+                ha="center", va="center", wrap=True, fontsize=9, transform=ax.transAxes)
+        ax.set_title("dual plane", fontsize=9)
+        return "placeholder"
+    return "dual plane"
+
+
+def plot_explain(task, c, contact, v, filename, *, title=None) -> str:
+    """Two panels written to ``filename``: :func:`plot_contact_world` and the dual plane
+    (or a placeholder when :mod:`pathval.dualplane` is unavailable or has no answer);
+    only the world view when ``contact`` is None. Returns ``filename``."""
+    plt = require_matplotlib()
+    if contact is None:
+        fig, a1 = plt.subplots(figsize=(7, 6), dpi=110)
+        a2 = None
+    else:
+        fig, (a1, a2) = plt.subplots(1, 2, figsize=(13, 6), dpi=110)
+    try:
+        plot_contact_world(a1, task, c, contact, v)
+        if a2 is not None:
+            _dual_panel(a2, task, c, contact, v)
+        if title:
+            fig.suptitle(title, fontsize=11)
+        fig.tight_layout()
+        fig.savefig(filename)
+    finally:
+        plt.close(fig)
+    return str(filename)

@@ -1,0 +1,320 @@
+"""Path-Evaluation (paper §3.3) with a full report.
+
+:func:`evaluate_path` samples the nominal path (:func:`~pathval.evaluation.discretize_path`),
+classifies every sample with :func:`~pathval.evaluation.evaluate_configuration` and the path
+with the table of §3.1 (:func:`~pathval.evaluation.path_class_of`). Unlike the paper's
+pseudo-code it does not return at the first ambiguous configuration (unless asked to with
+``stop_at_first_ambiguous=True``): a report lists every configuration that blocks the path.
+The path class is the same either way, because "ambiguous" dominates the table.
+
+Guarantee (certified, inherited from the configuration evaluation): a path reported
+``free`` or ``compliant`` is so for every realization of the uncertainty at every sample;
+``guarded`` means some sample needs a recovery motion and the contact there is identified
+with certainty; ``ambiguous`` means the method could not certify the path (some sample is
+ambiguous, possibly colliding, or colliding). The path is *feasible* when its class is
+free, compliant or guarded and no sample is colliding.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from dataclasses import dataclass, field
+from typing import Callable
+
+from flint import fmpq
+
+from .evaluation import (
+    AMBIGUOUS,
+    COLLIDING,
+    COMPLIANT,
+    CONFIGURATION_CLASSES,
+    FREE,
+    GUARDED,
+    ConfigurationResult,
+    discretize_path,
+    evaluate_configuration,
+    path_class_of,
+)
+
+__all__ = [
+    "PathReport",
+    "evaluate_path",
+    "configuration_as_dict",
+    "format_number",
+    "format_tuple",
+    "FEASIBLE_PATH_CLASSES",
+]
+
+#: Path classes that the paper calls feasible (§3.1).
+FEASIBLE_PATH_CLASSES = (FREE, COMPLIANT, GUARDED)
+
+_BLOCKING = (GUARDED, AMBIGUOUS, COLLIDING)
+
+
+def _num(q) -> float:
+    return float(q)
+
+
+def _exact(q) -> str:
+    return str(q)
+
+
+def format_number(q, digits: int = 6) -> str:
+    """A short human rendering of an exact rational: the exact form when short, otherwise
+    a decimal with ``digits`` significant digits prefixed by ``~``."""
+    s = str(q)
+    if len(s) <= 10:
+        return s
+    return f"~{float(q):.{digits}g}"
+
+
+def format_tuple(t) -> str:
+    """``(x, y, θ)`` rendered with :func:`format_number`."""
+    return "(" + ", ".join(format_number(x) for x in t) + ")"
+
+
+def configuration_as_dict(r: ConfigurationResult) -> dict:
+    """A JSON-ready dict of one configuration result: ``index``, ``configuration`` (floats)
+    and ``configuration_exact`` (exact strings), the same for ``velocity``, ``class``,
+    ``collision`` ("free"/"colliding"/"possible"), ``distinguishable``, ``contacts`` (one
+    object per compatible basic contact: kind, features, obstacle, region, region_name,
+    reason and witness of a −1, error_corrective true/false/null and its reason) and
+    ``reasons`` (why the configuration is not free/compliant, in words)."""
+    return {
+        "index": r.index,
+        "configuration": [_num(x) for x in r.configuration],
+        "configuration_exact": [_exact(x) for x in r.configuration],
+        "velocity": [_num(x) for x in r.velocity],
+        "velocity_exact": [_exact(x) for x in r.velocity],
+        "class": r.cls,
+        "collision": r.collision,
+        "distinguishable": bool(r.distinguishable),
+        "contacts": [cr.as_dict() for cr in r.contacts],
+        "reasons": list(r.reasons),
+    }
+
+
+@dataclass(frozen=True)
+class PathReport:
+    """The result of :func:`evaluate_path`.
+
+    ``path_class``: "free", "compliant", "guarded" or "ambiguous" (§3.1 table);
+    ``feasible``: class free/compliant/guarded and no colliding sample;
+    ``configurations``: one :class:`~pathval.evaluation.ConfigurationResult` per evaluated
+    sample, in path order (all samples unless ``stopped_early``);
+    ``total_samples``: the number of samples of the discretized path;
+    ``seconds``: wall time of the evaluation.
+    """
+
+    task_name: str
+    source: str | None
+    path_class: str
+    configurations: tuple[ConfigurationResult, ...]
+    total_samples: int
+    seconds: float
+    stopped_early: bool = False
+    step: fmpq | None = None
+
+    # ---------------------------------------------------------------- derived facts
+    @property
+    def feasible(self) -> bool:
+        """Free, compliant or guarded, and no sample where every realization collides."""
+        return self.path_class in FEASIBLE_PATH_CLASSES and not self.colliding
+
+    @property
+    def counts(self) -> dict[str, int]:
+        """Number of evaluated samples per configuration class (every class present)."""
+        out = {k: 0 for k in CONFIGURATION_CLASSES}
+        for r in self.configurations:
+            out[r.cls] = out.get(r.cls, 0) + 1
+        return out
+
+    def _indices(self, *classes) -> tuple[int, ...]:
+        return tuple(r.index for r in self.configurations if r.cls in classes)
+
+    @property
+    def guarded(self) -> tuple[int, ...]:
+        """Indices of the guarded samples: a recovery motion is needed there."""
+        return self._indices(GUARDED)
+
+    @property
+    def ambiguous(self) -> tuple[int, ...]:
+        """Indices of the ambiguous samples (the method cannot certify them)."""
+        return self._indices(AMBIGUOUS)
+
+    @property
+    def colliding(self) -> tuple[int, ...]:
+        """Indices of samples whose collision status is "colliding": every realization
+        penetrates an obstacle, the nominal path is not feasible there."""
+        return tuple(r.index for r in self.configurations if r.collision == "colliding")
+
+    @property
+    def blocking(self) -> tuple[ConfigurationResult, ...]:
+        """The samples that make the path guarded or ambiguous: the guarded, ambiguous
+        and colliding ones when the path is ambiguous, the guarded ones when it is
+        guarded, none otherwise."""
+        if self.path_class == AMBIGUOUS:
+            return tuple(r for r in self.configurations if r.cls in (AMBIGUOUS, COLLIDING))
+        if self.path_class == GUARDED:
+            return tuple(r for r in self.configurations if r.cls == GUARDED)
+        return ()
+
+    @property
+    def configurations_per_second(self) -> float:
+        n = len(self.configurations)
+        return n / self.seconds if self.seconds > 0 else float("inf")
+
+    # ---------------------------------------------------------------- output
+    def as_dict(self) -> dict:
+        """JSON-ready dict (``json.dumps`` works on it as is): ``task``, ``source``,
+        ``path_class``, ``feasible``, ``counts``, ``guarded``/``ambiguous``/``colliding``
+        (indices), ``blocking`` (indices), ``samples``, ``evaluated``, ``stopped_early``,
+        ``timing`` ({seconds, configurations_per_second}) and ``configurations`` (see
+        :func:`configuration_as_dict`)."""
+        cps = self.configurations_per_second
+        return {
+            "task": self.task_name,
+            "source": self.source,
+            "path_class": self.path_class,
+            "feasible": self.feasible,
+            "counts": self.counts,
+            "guarded": list(self.guarded),
+            "ambiguous": list(self.ambiguous),
+            "colliding": list(self.colliding),
+            "blocking": [r.index for r in self.blocking],
+            "samples": self.total_samples,
+            "evaluated": len(self.configurations),
+            "stopped_early": self.stopped_early,
+            "step": None if self.step is None else float(self.step),
+            "step_exact": None if self.step is None else str(self.step),
+            "timing": {
+                "seconds": self.seconds,
+                "configurations_per_second": cps if cps != float("inf") else None,
+            },
+            "configurations": [configuration_as_dict(r) for r in self.configurations],
+        }
+
+    def summary(self, *, max_blocking: int = 3, max_contacts: int = 6) -> str:
+        """A short human-readable summary: the path class and what it means, counts per
+        class, the first ``max_blocking`` blocking configurations with their reasons (and
+        the contacts of the first one, at most ``max_contacts``), and the timing."""
+        lines = []
+        name = self.task_name + (f" ({self.source})" if self.source else "")
+        lines.append(f"task: {name}")
+        meaning = {
+            FREE: "feasible: no contact is possible, follow it as a gross-motion path",
+            COMPLIANT: "feasible: follow it complying at the contacts that may occur",
+            GUARDED: "feasible: a contact may block it, is identified with certainty, and a "
+                     "recovery motion must be planned there",
+            AMBIGUOUS: "NOT feasible: success cannot be guaranteed and no sure recovery "
+                       "can be planned",
+        }[self.path_class]
+        if self.colliding:
+            meaning = "NOT feasible: the nominal path penetrates an obstacle"
+        lines.append(f"path class: {self.path_class.upper()} ({meaning})")
+        counts = self.counts
+        parts = [f"{k} {counts[k]}" for k in CONFIGURATION_CLASSES if counts[k] or k != COLLIDING]
+        evaluated = len(self.configurations)
+        head = f"configurations: {evaluated} of {self.total_samples} samples evaluated"
+        if self.stopped_early:
+            head += " (stopped at the first ambiguous one)"
+        lines.append(head + ": " + ", ".join(parts))
+        block = self.blocking
+        if block:
+            what = ("recovery motion needed at" if self.path_class == GUARDED
+                    else "blocked at")
+            shown = block[:max_blocking]
+            plural = "configuration" if len(block) == 1 else "configurations"
+            lines.append(f"{what} {len(block)} {plural}" + (f", first {len(shown)} shown:"
+                                                             if len(shown) < len(block) else ":"))
+            for k, r in enumerate(shown):
+                lines.append(f"  #{r.index} at {format_tuple(r.configuration)}: {r.cls}: "
+                             f"{_main_reason(r)}")
+                if k == 0:
+                    # the contacts of the first one, with their regions and reasons
+                    for cr in r.contacts[:max_contacts]:
+                        lines.append(f"      {cr.contact.describe()}: {_contact_text(cr)}")
+                    if len(r.contacts) > max_contacts:
+                        lines.append(f"      ... and {len(r.contacts) - max_contacts} more "
+                                     "contacts")
+            if self.source and os.path.isfile(self.source):
+                r = block[0]
+                lines.append("  details: pathval explain "
+                             f"{_shell_word(self.source)} --at {_csv(r.configuration)} "
+                             f"--velocity {_csv(r.velocity)}")
+        lines.append(f"time: {self.seconds:.2f} s ({_rate(self.configurations_per_second)} "
+                     "configurations/s)")
+        return "\n".join(lines)
+
+
+def _csv(t) -> str:
+    return ",".join(str(x) for x in t)
+
+
+def _shell_word(s: str) -> str:
+    import shlex
+
+    return shlex.quote(s)
+
+
+def _rate(x: float) -> str:
+    return "inf" if x == float("inf") else f"{x:.1f}"
+
+
+def _main_reason(r: ConfigurationResult) -> str:
+    if r.reasons:
+        return "; ".join(r.reasons)
+    if r.cls == COLLIDING:
+        return "every realization of the uncertainty overlaps an obstacle"
+    return "no reason recorded"
+
+
+def _contact_text(cr) -> str:
+    """One line for a contact: region, error-corrective answer and reasons."""
+    m = cr.region
+    s = f"region {m.label} ({m.name})"
+    if m.label == -1 and m.reason:
+        s += f" because {m.reason}"
+    if cr.corrective is not None:
+        ec = cr.corrective.as_json()
+        s += "; error-corrective " + {True: "yes", False: "NO", None: "undetermined"}[ec]
+        if ec is not True and cr.corrective.reason:
+            s += f" ({cr.corrective.reason})"
+    return s
+
+
+def evaluate_path(task, *, progress: Callable[[int, int], None] | None = None,
+                  stop_at_first_ambiguous: bool = False) -> PathReport:
+    """Path-Evaluation of ``task``'s nominal path (paper §3.3), reporting every sample.
+
+    Certified: the path class follows the §3.1 table from certified configuration
+    classes (see :mod:`pathval.evaluation`); a free or compliant verdict holds for every
+    realization of the uncertainty. ``progress(done, total)`` is called after each sample.
+    With ``stop_at_first_ambiguous`` the evaluation stops at the first ambiguous or
+    colliding sample, as the paper's pseudo-code does (the class is the same).
+    """
+    t0 = time.perf_counter()
+    samples = discretize_path(task)
+    total = len(samples)
+    results: list[ConfigurationResult] = []
+    stopped = False
+    for i, (c, v) in enumerate(samples):
+        r = evaluate_configuration(task, c, v, index=i)
+        results.append(r)
+        if progress is not None:
+            progress(i + 1, total)
+        if stop_at_first_ambiguous and r.cls in (AMBIGUOUS, COLLIDING) and i + 1 < total:
+            stopped = True
+            break
+    seconds = time.perf_counter() - t0
+    return PathReport(
+        task_name=task.name,
+        source=task.source,
+        path_class=path_class_of(r.cls for r in results),
+        configurations=tuple(results),
+        total_samples=total,
+        seconds=seconds,
+        stopped_early=stopped,
+        step=task.path.step,
+    )

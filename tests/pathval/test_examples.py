@@ -1,0 +1,143 @@
+"""Golden verdicts of the example tasks (examples/*.toml and the bundled example).
+
+Each test is a real run of evaluate_path. The golden verdicts were found by running the
+evaluation and reading the per-configuration reasons (see each file's top comment); a
+change in the method that changes a verdict makes these tests fail, and the example's
+comment must then be revisited.
+"""
+
+from __future__ import annotations
+
+import re
+from importlib import resources
+from pathlib import Path
+
+import pytest
+
+from pathval import load_task
+from pathval.report import evaluate_path
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+
+GOLDEN = {
+    "peg_in_hole_compliant.toml": "compliant",
+    "peg_in_hole_ambiguous.toml": "ambiguous",
+    "guarded_wedge_on_floor.toml": "guarded",
+    "free_cluttered.toml": "free",
+}
+
+_REPORTS: dict = {}
+
+
+def _report(name):
+    if name not in _REPORTS:
+        task = load_task(EXAMPLES / name)
+        _REPORTS[name] = (task, evaluate_path(task))
+    return _REPORTS[name]
+
+
+def test_every_example_has_a_golden_verdict():
+    """Fails when an example is added without a golden verdict (or one is removed)."""
+    assert sorted(p.name for p in EXAMPLES.glob("*.toml")) == sorted(GOLDEN)
+
+
+@pytest.mark.parametrize("name", sorted(GOLDEN))
+def test_top_comment_states_the_verdict(name):
+    """The file's top comment says what it shows and the verdict it gets; fails when the
+    comment and the golden verdict disagree."""
+    text = (EXAMPLES / name).read_text()
+    head = []
+    for line in text.splitlines():
+        if not line.startswith("#"):
+            break
+        head.append(line)
+    assert head, f"{name} has no top comment"
+    assert head[0].startswith(f"# {GOLDEN[name].upper()}:")
+    m = re.search(r"Verdict: path class (\w+)", " ".join(head))
+    assert m and m.group(1).lower() == GOLDEN[name]
+
+
+@pytest.mark.parametrize("name", sorted(GOLDEN))
+def test_golden_verdict(name):
+    """A real evaluation gives the golden path class, and feasibility agrees with it."""
+    task, rep = _report(name)
+    assert rep.path_class == GOLDEN[name], rep.summary()
+    assert rep.feasible == (GOLDEN[name] != "ambiguous")
+    assert len(rep.configurations) == rep.total_samples  # nothing skipped
+
+
+def test_compliant_example_details():
+    """Compliant: some samples are compliant (a contact is possible on the chamfer and is
+    error-corrective), none guarded or ambiguous; every compliant sample's contacts agree
+    on one region and are certified error-corrective."""
+    task, rep = _report("peg_in_hole_compliant.toml")
+    c = rep.counts
+    assert c["compliant"] >= 1 and c["guarded"] == c["ambiguous"] == c["colliding"] == 0
+    for r in rep.configurations:
+        if r.cls == "compliant":
+            active = [cr for cr in r.contacts if cr.region.label != 0]
+            assert active and len({cr.region.label for cr in active}) == 1
+            assert all(cr.corrective.as_json() is True for cr in active)
+            assert all(cr.contact.obstacle == "left" for cr in active)  # the left chamfer
+
+
+def test_ambiguous_example_details():
+    """Ambiguous: the blocking samples are at the hole entrance and inside it (the peg's
+    bottom near or below the wall tops at y = -3), with several contacts (not
+    distinguishable) whose motions are not the same certain region (different regions,
+    or an undetermined one)."""
+    task, rep = _report("peg_in_hole_ambiguous.toml")
+    assert rep.ambiguous and not rep.guarded and not rep.colliding
+    for r in rep.blocking:
+        assert float(r.configuration[1]) < -2.5
+        assert not r.distinguishable and len(r.contacts) >= 2 and r.reasons
+        labels = {cr.region.label for cr in r.contacts if cr.region.label != 0}
+        assert -1 in labels or len(labels) > 1
+    # before the hole, the approach on the chamfer is compliant as in the compliant example
+    assert rep.counts["compliant"] >= 1
+
+
+def test_ambiguous_example_is_the_compliant_one_with_more_uncertainty():
+    """The two insertion examples differ only in the name and the gripper's x bound
+    (fails if the files drift apart, which would make the comparison meaningless)."""
+    a = load_task(EXAMPLES / "peg_in_hole_compliant.toml")
+    b = load_task(EXAMPLES / "peg_in_hole_ambiguous.toml")
+    assert b.uncertainty.gripper.x > a.uncertainty.gripper.x
+    same = b.replace(name=a.name, uncertainty=a.uncertainty)
+    assert same == a
+
+
+def test_guarded_example_details():
+    """Guarded: the blocking samples are the last ones, each with exactly one compatible
+    contact (the tip on the floor), sticking (region 5 or 6); the last one is certainly
+    not error-corrective."""
+    task, rep = _report("guarded_wedge_on_floor.toml")
+    n = rep.total_samples
+    g = rep.guarded
+    assert g and g == tuple(range(n - len(g), n))
+    for i in g:
+        r = rep.configurations[i]
+        assert r.distinguishable and len(r.contacts) == 1
+        cr = r.contacts[0]
+        assert cr.contact.obstacle == "floor" and cr.contact.kind == "vertex-edge"
+        assert cr.region.label in (5, 6)
+    assert rep.configurations[-1].contacts[0].corrective.as_json() is False
+
+
+def test_free_example_details():
+    """Free: no sample has a compatible contact."""
+    task, rep = _report("free_cluttered.toml")
+    assert all(not r.contacts and r.collision == "free" for r in rep.configurations)
+    assert len(task.obstacles) >= 4  # a cluttered scene
+
+
+def test_bundled_example():
+    """The bundled example loads through importlib.resources (as after a plain install),
+    is the compliant peg-in-hole example and gets its verdict."""
+    ref = resources.files("pathval.data").joinpath("peg_in_hole.toml")
+    with resources.as_file(ref) as path:
+        task = load_task(path)
+    assert task == load_task(EXAMPLES / "peg_in_hole_compliant.toml")
+    _, rep = _report("peg_in_hole_compliant.toml")
+    rep2 = evaluate_path(task)
+    assert rep2.path_class == "compliant" and rep2.counts == rep.counts
