@@ -24,8 +24,11 @@ Guarantees (``docs/model.md``, "Contact identification"):
 
 from __future__ import annotations
 
+import math
 import weakref
 from dataclasses import dataclass, field
+
+import numpy as np
 
 from exactgeo import Interval, Q, Truth
 
@@ -84,6 +87,7 @@ class _Scene:
     def __init__(self, task):
         self.vertex_boxes = {}
         self.bbox = {}
+        self.float_boxes = {}  # name -> (vertex lo/hi, edge lo/hi) as outward float arrays
         for ob in task.obstacles:
             pb = ob.placement
             rot = g.rotation(Interval(-pb.theta, pb.theta))
@@ -95,6 +99,34 @@ class _Scene:
                 boxes.append(g.add(g.add(g.rotate(rot, g.sub(vb, o)), o), s))
             self.vertex_boxes[ob.name] = boxes
             self.bbox[ob.name] = g.box_hull(boxes)
+            vlo = np.array([[_down(b[0].lo), _down(b[1].lo)] for b in boxes])
+            vhi = np.array([[_up(b[0].hi), _up(b[1].hi)] for b in boxes])
+            elo = np.minimum(vlo, np.roll(vlo, -1, axis=0))
+            ehi = np.maximum(vhi, np.roll(vhi, -1, axis=0))
+            self.float_boxes[ob.name] = (vlo, vhi, elo, ehi)
+        names = [ob.name for ob in task.obstacles]
+        self.names = names
+        if names:
+            self.obs_lo = np.array([[_down(self.bbox[n][0].lo), _down(self.bbox[n][1].lo)] for n in names])
+            self.obs_hi = np.array([[_up(self.bbox[n][0].hi), _up(self.bbox[n][1].hi)] for n in names])
+
+
+def _down(q) -> float:
+    """A float <= q (outward rounding of an exact rational)."""
+    f = float(q)
+    return f if Q(f) <= q else math.nextafter(f, -math.inf)
+
+
+def _up(q) -> float:
+    f = float(q)
+    return f if Q(f) >= q else math.nextafter(f, math.inf)
+
+
+def _overlapping(lo, hi, blo, bhi):
+    """Indices of the rows whose float boxes [lo, hi] may overlap the box [blo, bhi]
+    (outward floats: a row left out certainly does not overlap)."""
+    keep = np.all((lo <= bhi) & (hi >= blo), axis=1)
+    return np.nonzero(keep)[0]
 
 
 _SCENES: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
@@ -156,16 +188,25 @@ def identify_contacts(task, c, measured_wrench=None) -> ContactIdentification:
     notes: list[str] = []
     examined = 0
     near_obstacles = []
-    for ob in task.obstacles:
+    blo = np.array([_down(obj_bbox[0].lo), _down(obj_bbox[1].lo)])
+    bhi = np.array([_up(obj_bbox[0].hi), _up(obj_bbox[1].hi)])
+    near_idx = _overlapping(scene.obs_lo, scene.obs_hi, blo, bhi) if scene.names else []
+    edge_boxes_obj = [g.box_hull([obj_boxes[k], obj_boxes[(k + 1) % n]]) for k in range(n)]
+    for idx in near_idx:
+        ob = task.obstacles[int(idx)]
         if not g.boxes_may_overlap(obj_bbox, scene.bbox[ob.name]):
             continue
         near_obstacles.append(ob)
         m = len(ob.vertices)
         ob_boxes = scene.vertex_boxes[ob.name]
         frame = _PoseFrame(task, c, ob, parameter_box(task, ob))
-        edge_boxes_ob = [g.box_hull([ob_boxes[j], ob_boxes[(j + 1) % m]]) for j in range(m)]
-        edge_boxes_obj = [g.box_hull([obj_boxes[k], obj_boxes[(k + 1) % n]]) for k in range(n)]
-        for contact in candidate_contacts(task, ob):
+        vlo, vhi, elo, ehi = scene.float_boxes[ob.name]
+        near_vertices = _overlapping(vlo, vhi, blo, bhi)
+        near_edges = _overlapping(elo, ehi, blo, bhi)
+        edge_boxes_ob = {int(j): g.box_hull([ob_boxes[j], ob_boxes[(j + 1) % m]]) for j in near_edges}
+        pairs = [BasicContact(VERTEX_EDGE, i, ob.name, int(j)) for i in range(n) for j in near_edges]
+        pairs += [BasicContact(EDGE_VERTEX, k, ob.name, int(j)) for k in range(n) for j in near_vertices]
+        for contact in pairs:
             if contact.kind == VERTEX_EDGE:
                 if not g.boxes_may_overlap(obj_boxes[contact.object_feature],
                                            edge_boxes_ob[contact.obstacle_feature]):
