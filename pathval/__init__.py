@@ -25,6 +25,8 @@ from .evaluation import (
 from .identification import ContactIdentification, identify_contacts
 from .motion import MotionRegion, motion_region
 from .task import *  # noqa: F401,F403
+from .forces import force_compatible, force_domain
+from .report import FEASIBLE_PATH_CLASSES, PathReport, configuration_as_dict, evaluate_path
 
 __version__ = "0.1.0"
 
@@ -53,6 +55,12 @@ __all__ = sorted(
             "identify_contacts",
             "MotionRegion",
             "motion_region",
+            "force_compatible",
+            "force_domain",
+            "FEASIBLE_PATH_CLASSES",
+            "PathReport",
+            "configuration_as_dict",
+            "evaluate_path",
         ]
     )
 )
