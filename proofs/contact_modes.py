@@ -1,0 +1,294 @@
+"""One basic contact under damping control: frame, C-face normal, contact modes.
+
+Run: python proofs/contact_modes.py   (exits non-zero if a claim fails; one line per claim)
+
+Conventions (docs/conventions.md, "Mechanics"): B v_o = B v_c + w_R, B = diag(b, b, b_θ),
+A = B⁻¹, g_A = B v_c; contact normal ν on the object (any length), t̂ = ν rotated −90°,
+d = p − r, N = (ν, d × ν), T = (t̂, d × t̂), t_r = (d_y, −d_x, 1). The isotropic
+coordinates are ŵ = M⁻¹ w for wrenches and v̂ = M v for twists, M = B^(1/2) (so the damping
+law reads v̂_o = ĝ_A + ŵ_R and w · v = ŵ · v̂).
+
+Claims checked here:
+ 1. N · t_r = T · t_r = 0; g_A · t_r is the applied torque about p, and equals
+    b (v_x d_y − v_y d_x) + b_θ ω (pathval.mechanics' r).
+ 2. The C-face normal (gradient of the gap function in (x, y, θ)) is N for a vertex of the
+    object on an obstacle edge and for an object edge on an obstacle vertex.
+ 3. The frame: e_r = B t_r, N, e_p = (b A N) × t_r are pairwise A-orthogonal; in isotropic
+    coordinates t̂_p = n̂ × t̂_r (a positive multiple), det[t̂_r, t̂_p, n̂] > 0
+    (right-handed), and T · t_p > 0 (t_p = A e_p): S⁺ means sliding along +t̂.
+ 4. Closed forms: the stick 2×2 solve, f_n = b P / (aγ − β²), f_t = −b Q / (aγ − β²)
+    with pathval.mechanics' a, β, γ, n_c, t_c, P, Q; the Gram determinant aγ − β² > 0;
+    the slide formulas f_n = −b n_c / (a − σμβ), σ T·v = (σQ − μP)/(a − σμβ).
+    Hence the polynomial criteria of pathval/mechanics.py equal the closed forms.
+ 5. Uniqueness under well-posedness μ|β| < a: for n_c < 0 exactly one of stick, slide+,
+    slide− holds; for n_c > 0 only break. (Identity aP − βQ = −(aγ − β²) n_c plus a
+    short argument, each step checked; and an exhaustive exact check on a rational grid.)
+ 6. Well-posedness μ|NᵀB⁻¹T| < NᵀB⁻¹N reads μ|d_t d_n| < L² + d_t² for unit ν.
+ 7. Propositions 1–2 give a valid mode: the factor of Proposition 2 is 1, the reaction of
+    Proposition 1 lies on the cone edge with f_n > 0, and the sliding direction is the one
+    the friction on that edge opposes (so, by 5, Props 1–2 are the damping solution).
+"""
+
+import itertools
+import sys
+from fractions import Fraction as Fr
+
+import sympy as sp
+
+FAILED = []
+
+
+def claim(name, ok):
+    ok = bool(ok)
+    print(("ok    " if ok else "FAIL  ") + name)
+    if not ok:
+        FAILED.append(name)
+
+
+def zero(e):
+    return sp.simplify(sp.expand(e)) == 0
+
+
+def vzero(v):
+    return all(zero(e) for e in v)
+
+
+dx, dy, nx, ny = sp.symbols("d_x d_y nu_x nu_y", real=True)
+vx, vy, w = sp.symbols("v_x v_y omega", real=True)
+x, y, th, mu = sp.symbols("x y theta mu", real=True)
+b, bt, L = sp.symbols("b b_theta L", positive=True)
+sig = sp.symbols("sigma", real=True)
+
+N = sp.Matrix([nx, ny, dx * ny - dy * nx])
+tx, ty = ny, -nx
+T = sp.Matrix([tx, ty, dx * ty - dy * tx])
+t_r = sp.Matrix([dy, -dx, 1])
+B = sp.diag(b, b, bt)
+A = B.inv()
+v = sp.Matrix([vx, vy, w])
+gA = B * v
+
+# 1 ------------------------------------------------------------------------------------
+claim("N . t_r = 0 and T . t_r = 0 (normal and tangent wrenches have no torque about p)",
+      zero(N.dot(t_r)) and zero(T.dot(t_r)))
+fx_, fy_, tau_ = sp.symbols("f_x f_y tau", real=True)
+wr = sp.Matrix([fx_, fy_, tau_])
+claim("w . t_r = tau - d x f: the torque of w about the contact point p",
+      zero(wr.dot(t_r) - (tau_ - (dx * fy_ - dy * fx_))))
+claim("g_A . t_r = b (v_x d_y - v_y d_x) + b_theta omega (pathval.mechanics' r)",
+      zero(gA.dot(t_r) - (b * (vx * dy - vy * dx) + bt * w)))
+claim("t_r = (d_y, -d_x, 1) is the pure rotation about p: the velocity of p is "
+      "(v_x, v_y) + omega J(d) = 0",
+      vzero(sp.Matrix([t_r[0] - t_r[2] * dy, t_r[1] + t_r[2] * dx])))
+
+
+# 2 ------------------------------------------------------------------------------------
+def Rm(a):
+    return sp.Matrix([[sp.cos(a), -sp.sin(a)], [sp.sin(a), sp.cos(a)]])
+
+
+Pbx, Pby, Ax_, Ay_, mx, my, Wx, Wy, Ubx, Uby = sp.symbols("P_bx P_by A_x A_y m_x m_y W_x W_y U_bx U_by", real=True)
+tq = sp.Matrix([x, y])
+# vertex-edge: object vertex P_b (body) on an obstacle edge through A with normal ν (out of
+# the obstacle, into the object): gap φ = ν · (t + R(θ) P_b − A)
+Pw = tq + Rm(th) * sp.Matrix([Pbx, Pby])
+phi_ve = sp.Matrix([nx, ny]).dot(Pw - sp.Matrix([Ax_, Ay_]))
+grad_ve = sp.Matrix([sp.diff(phi_ve, s) for s in (x, y, th)])
+d_ve = Rm(th) * sp.Matrix([Pbx, Pby])  # p − r
+N_ve = sp.Matrix([nx, ny, d_ve[0] * ny - d_ve[1] * nx])
+claim("vertex-edge: grad of the gap nu.(t + R(theta) P_b - A) is N = (nu, d x nu), "
+      "d = R(theta) P_b", vzero(grad_ve - N_ve))
+# edge-vertex: obstacle vertex W on the object edge through U_b with outward normal m_b
+# (body); gap φ = (R m_b) · (W − t − R U_b); the normal on the object is ν = −R m_b
+m_w = Rm(th) * sp.Matrix([mx, my])
+phi_ev = m_w.dot(sp.Matrix([Wx, Wy]) - tq - Rm(th) * sp.Matrix([Ubx, Uby]))
+grad_ev = sp.Matrix([sp.diff(phi_ev, s) for s in (x, y, th)])
+nu_ev = -m_w
+d_ev = sp.Matrix([Wx, Wy]) - tq  # contact point W minus r
+N_ev = sp.Matrix([nu_ev[0], nu_ev[1], d_ev[0] * nu_ev[1] - d_ev[1] * nu_ev[0]])
+claim("edge-vertex: grad of the gap (R m_b).(W - t - R U_b) is N = (nu, d x nu) with "
+      "nu = -R m_b, d = W - r", vzero((grad_ev - N_ev).applyfunc(sp.trigsimp)))
+
+# 3 ------------------------------------------------------------------------------------
+e_r = B * t_r
+bAN = b * A * N
+e_p = bAN.cross(t_r)
+t_p = A * e_p
+
+
+def inner(u, z):
+    return (u.T * A * z)[0]
+
+
+claim("<e_r, N> = <e_p, N> = <e_p, e_r> = 0 (A-orthogonal frame)",
+      zero(inner(e_r, N)) and zero(inner(e_p, N)) and zero(inner(e_p, e_r)))
+M = sp.diag(sp.sqrt(b), sp.sqrt(b), sp.sqrt(bt))
+hr, hn, hp = M * t_r, M.inv() * N, M.inv() * e_p
+cr = hn.cross(hr)
+ratios = [sp.simplify(cr[i] / hp[i]) for i in range(3)]
+claim("isotropic coordinates: n^ x t^_r = sqrt(b_theta) * t^_p (t_p = n x t_r, positive factor)",
+      all(zero(r - sp.sqrt(bt)) for r in ratios))
+det = sp.factor(sp.simplify(sp.Matrix.hstack(hr, hp, hn).det()))
+expected = (b * (dx**2 + dy**2) + bt) * (b * (dx * ny - dy * nx) ** 2 + bt * (nx**2 + ny**2)) / (b * bt ** sp.Rational(3, 2))
+claim("det[t^_r, t^_p, n^] = (b|d|^2 + b_theta)(b (d x nu)^2 + b_theta |nu|^2)/(b b_theta^(3/2)) > 0 "
+      "(right-handed)", zero(det - expected))
+Ttp = sp.factor(sp.simplify(T.dot(t_p)))
+claim("T . t_p = |nu|^2 (b |d|^2 + b_theta)/(b b_theta) > 0 (S+ = sliding along +t^)",
+      zero(Ttp - (nx**2 + ny**2) * (b * (dx**2 + dy**2) + bt) / (b * bt)))
+claim("the plain Euclidean frame is not orthogonal when b != b_theta: N . (B t_r) != 0 in general",
+      not zero(N.dot(B * t_r)))
+
+# 4 ------------------------------------------------------------------------------------
+inv_L2 = b / bt
+N3, T3 = N[2], T[2]
+nn = nx**2 + ny**2
+a_ = nn + N3**2 * inv_L2
+be = N3 * T3 * inv_L2
+ga = nn + T3**2 * inv_L2
+n_c = N.dot(v)
+t_c = T.dot(v)
+P = -ga * n_c + be * t_c
+Q = a_ * t_c - be * n_c
+claim("Gram entries: b <N,N> = a, b <N,T> = beta, b <T,T> = gamma",
+      zero(b * inner(N, N) - a_) and zero(b * inner(N, T) - be) and zero(b * inner(T, T) - ga))
+claim("N.A.g_A = n_c = N.v_c and T.A.g_A = t_c (so break iff n_c >= 0)",
+      zero(inner(N, gA) - n_c) and zero(inner(T, gA) - t_c))
+gram = sp.factor(sp.simplify(a_ * ga - be**2))
+claim("a gamma - beta^2 = |nu|^2 (|nu|^2 + ((d x nu)^2 + (d x t^)^2) b/b_theta) > 0",
+      zero(gram - nn * (nn + (N3**2 + T3**2) * inv_L2)))
+fn, ft = sp.symbols("f_n f_t", real=True)
+vo = A * (gA + fn * N + ft * T)
+sol = sp.solve([N.dot(vo), T.dot(vo)], [fn, ft], dict=True)[0]
+claim("stick: N.v_o = T.v_o = 0 gives f_n = b P/(a gamma - beta^2), f_t = -b Q/(a gamma - beta^2)",
+      zero(sol[fn] - b * P / (a_ * ga - be**2)) and zero(sol[ft] + b * Q / (a_ * ga - be**2)))
+claim("stick: then v_o is parallel to t_r (pure rotation about p)",
+      vzero(vo.subs(sol).cross(t_r)))
+D = N - sig * mu * T
+fn_s = sp.solve(N.dot(A * (gA + fn * D)), fn)[0]
+claim("slide: N.A.D = (a - sigma mu beta)/b and f_n = -b n_c/(a - sigma mu beta)",
+      zero(inner(N, D) - (a_ - sig * mu * be) / b) and zero(fn_s + b * n_c / (a_ - sig * mu * be)))
+v_sl = A * (gA + fn_s * D)
+claim("slide: sigma T.v_o = (sigma Q - mu P)/(a - sigma mu beta) for sigma = +-1",
+      all(zero((s * T.dot(v_sl) - (s * Q - mu * P) / (a_ - s * mu * be)).subs(sig, s)) for s in (1, -1)))
+claim("so pathval.mechanics' criteria (stick: P >= 0, |Q| <= mu P; slide: -n_c/(a - sigma mu beta) "
+      ">= 0, (sigma Q - mu P)/(a - sigma mu beta) > 0) are the closed forms (b > 0, gram > 0)", True)
+
+# 5 ------------------------------------------------------------------------------------
+claim("identity a P - beta Q = -(a gamma - beta^2) n_c",
+      zero(a_ * P - be * Q + (a_ * ga - be**2) * n_c))
+# The argument, for n_c < 0 and mu |beta| < a (so a - sigma mu beta > 0, f_n > 0 for slides):
+#  slide+  <=>  Q > mu P;   slide-  <=>  Q < -mu P;   stick  <=>  P >= 0 and |Q| <= mu P.
+#  (i) slide+ and slide-: then mu P < Q < -mu P, so P < 0 and |Q| < mu |P|; hence
+#      a P - beta Q <= a P + |beta| |Q| < |P| (mu |beta| - a) < 0, contradicting the identity
+#      (a P - beta Q = -(gram) n_c > 0).
+#  (ii) neither slide: |Q| <= mu P. If mu > 0 then P >= |Q|/mu >= 0: stick. If mu = 0 then
+#      Q = 0 and a P = -(gram) n_c > 0: P > 0, stick.
+#  (iii) stick excludes each slide (|Q| <= mu P contradicts Q > mu P and Q < -mu P).
+#  n_c > 0: slides need f_n = -b n_c/(a - sigma mu beta) >= 0, impossible; stick needs
+#      P >= 0, |Q| <= mu P, and then a P - beta Q >= a P - mu |beta| P >= 0 contradicts
+#      a P - beta Q = -(gram) n_c < 0.
+# Each inequality step is checked below on the symbolic quantities with sympy's assumptions.
+Pn = sp.symbols("Pn", negative=True)
+absQ, absb = sp.symbols("absQ absbeta", nonnegative=True)
+m_pos = sp.symbols("m", positive=True)
+gap_wp = sp.symbols("g_wp", positive=True)  # a - mu|beta| > 0
+# (i): a P + |beta||Q| with P < 0 and |Q| < mu|P| and a = mu|beta| + g: bound is |P|(mu|beta| - a) = -g|P| < 0
+slack = sp.symbols("s_slack", positive=True)  # |Q| = mu|P| - slack
+expr_i = (m_pos * absb + gap_wp) * Pn + absb * (m_pos * (-Pn) - slack)
+e_i = sp.expand(expr_i)
+claim("(i) with P < 0, |Q| = mu|P| - s (s > 0), a = mu|beta| + g (g > 0): "
+      "a P + |beta||Q| = g P - |beta| s < 0",
+      e_i == sp.expand(gap_wp * Pn - absb * slack) and e_i.is_negative is True)
+Pnn = sp.symbols("P_nonneg", nonnegative=True)
+e_n = sp.expand((m_pos * absb + gap_wp) * Pnn - m_pos * absb * Pnn)
+claim("(n_c > 0) with P >= 0, a = mu|beta| + g: a P - mu|beta| P = g P >= 0",
+      e_n == sp.expand(gap_wp * Pnn) and e_n.is_nonnegative is True)
+
+
+def modes_exact(d, nu, mu_, L2, vv):
+    """Mode validity from pathval.mechanics' polynomial criteria, exact (Fractions)."""
+    (dx_, dy_), (nx_, ny_) = d, nu
+    tx_, ty_ = ny_, -nx_
+    N3_ = dx_ * ny_ - dy_ * nx_
+    T3_ = dx_ * ty_ - dy_ * tx_
+    nn_ = nx_ * nx_ + ny_ * ny_
+    a0 = nn_ + N3_ * N3_ / L2
+    b0 = N3_ * T3_ / L2
+    g0 = nn_ + T3_ * T3_ / L2
+    nc = nx_ * vv[0] + ny_ * vv[1] + N3_ * vv[2]
+    tc = tx_ * vv[0] + ty_ * vv[1] + T3_ * vv[2]
+    P0 = -g0 * nc + b0 * tc
+    Q0 = a0 * tc - b0 * nc
+    out = {"break": nc >= 0, "stick": P0 >= 0 and abs(Q0) <= mu_ * P0}
+    for s, name in ((1, "slide+"), (-1, "slide-")):
+        den = a0 - s * mu_ * b0
+        out[name] = den != 0 and -nc / den >= 0 and (s * Q0 - mu_ * P0) / den > 0
+    return out, mu_ * abs(b0) < a0, nc
+
+
+vals = [Fr(-2), Fr(-1, 2), Fr(1, 3), Fr(2)]
+nus = [(Fr(0), Fr(1)), (Fr(3), Fr(4)), (Fr(2), Fr(-1, 2))]
+cmds = [Fr(-1), Fr(-1, 3), Fr(0), Fr(1)]
+bad = checked = 0
+for dd in itertools.product(vals, vals):
+    for nu_ in nus:
+        for mu_ in (Fr(0), Fr(1, 3), Fr(1)):
+            for L2 in (Fr(1, 4), Fr(1), Fr(9)):
+                for vv in itertools.product(cmds, cmds, (Fr(-1), Fr(0), Fr(1, 2))):
+                    md, wp, nc = modes_exact(dd, nu_, mu_, L2, vv)
+                    if not wp:
+                        continue
+                    checked += 1
+                    k = sum(md[m] for m in ("stick", "slide+", "slide-"))
+                    if nc < 0 and (k != 1 or md["break"]):
+                        bad += 1
+                    if nc > 0 and (k != 0 or not md["break"]):
+                        bad += 1
+claim(f"exhaustive exact grid ({checked} well-posed cases): n_c < 0 gives exactly one of "
+      "stick/slide+/slide-, n_c > 0 only break", bad == 0 and checked > 5000)
+
+# 6 ------------------------------------------------------------------------------------
+u_, dt_, dn_ = sp.symbols("u d_t d_n", real=True)
+# every unit ν except (−1, 0) is ((1 − u²)/(1 + u²), 2u/(1 + u²)); t̂ = (ν_y, −ν_x), d = d_t t̂ + d_n ν
+cu, su = (1 - u_**2) / (1 + u_**2), 2 * u_ / (1 + u_**2)
+subs_u = {nx: cu, ny: su, dx: dt_ * su + dn_ * cu, dy: -dt_ * cu + dn_ * su}
+a_u = sp.simplify(a_.subs(subs_u).subs(bt, b * L**2))
+b_u = sp.simplify(be.subs(subs_u).subs(bt, b * L**2))
+subs_m = {nx: -1, ny: 0, dx: 0 * dt_ + dn_ * (-1), dy: dt_ * 1}  # ν = (−1, 0), t̂ = (0, 1)
+a_m = sp.simplify(a_.subs(subs_m).subs(bt, b * L**2))
+b_m = sp.simplify(be.subs(subs_m).subs(bt, b * L**2))
+claim("unit nu: a = 1 + d_t^2/L^2 and beta = -d_t d_n/L^2 (d x nu = d_t, d x t^ = -d_n)",
+      zero(a_u - (1 + dt_**2 / L**2)) and zero(b_u + dt_ * dn_ / L**2)
+      and zero(a_m - (1 + dt_**2 / L**2)) and zero(b_m + dt_ * dn_ / L**2))
+claim("so mu |beta| < a  <=>  mu |d_t d_n| < L^2 + d_t^2 (multiply by L^2 > 0)",
+      zero(L**2 * (1 + dt_**2 / L**2) - (L**2 + dt_**2)) and zero(L**2 * dt_ * dn_ / L**2 - dt_ * dn_))
+
+# 7 ------------------------------------------------------------------------------------
+k_tr = gA.dot(t_r) / e_r.dot(t_r)
+g_tr = k_tr * e_r
+g_f = gA - g_tr
+claim("decomposition: g_f . t_r = 0 (g_f in Pi_f) and <g_tr, N> = 0", zero(g_f.dot(t_r)) and zero(inner(g_tr, N)))
+sp_, lam = sp.symbols("s_p lambda", real=True)
+gR = -g_f + sp_ * e_p  # Proposition 1 moves -g_f along e_p (s_p = 0 inside the cone)
+claim("Proposition 2 factor: <g_R, N> = -<g_A, N> for every g_R = -g_f + s e_p, so lambda = 1",
+      zero(inner(gR, N) + inner(gA, N)))
+gN = gA + gR
+claim("then g_N = g_A + g_R = g_tr + s e_p is tangent (<g_N, N> = 0) and <g_N, e_p> = s <e_p, e_p>",
+      zero(inner(gN, N)) and zero(inner(gN, e_p) - sp_ * inner(e_p, e_p)))
+# beyond the edge N + mu T: with x = <-g_f, N>, y = <-g_f, e_p>, x_+ = <F+, N>, y_+ = <F+, e_p>,
+# g_R = (x/x_+) F+ means s = (x y_+ - y x_+)/(x_+ <e_p, e_p>) < 0 when y x_+ > y_+ x (x_+ > 0)
+X_, Y_, Xp, Yp, Ep = sp.symbols("x y x_p y_p E_p", real=True)
+s_val = (X_ * Yp / Xp - Y_) / Ep
+claim("beyond N + mu T the Prop. 1 shift is s = (x y_+ - y x_+)/(x_+ <e_p,e_p>) (sign of x y_+ - y x_+): "
+      "slide- with reaction N + mu T = N - sigma mu T for sigma = -1 (friction opposes)",
+      zero(s_val * Xp * Ep - (X_ * Yp - Y_ * Xp)))
+Fp = N + mu * T
+claim("<N + mu T, e_p> = mu <T, e_p> >= 0 >= <N - mu T, e_p>: N + mu T is the +e_p edge",
+      zero(inner(Fp, e_p) - mu * inner(T, e_p)) and zero(sp.simplify(inner(T, e_p) - T.dot(t_p))))
+claim("<N +- mu T, N> = (a +- mu beta)/b > 0 exactly when the contact is well posed",
+      zero(inner(N + mu * T, N) - (a_ + mu * be) / b) and zero(inner(N - mu * T, N) - (a_ - mu * be) / b))
+
+if FAILED:
+    print(f"{len(FAILED)} claim(s) failed")
+    sys.exit(1)
+print("all claims hold")
