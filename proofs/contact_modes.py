@@ -35,22 +35,9 @@ from fractions import Fraction as Fr
 
 import sympy as sp
 
-FAILED = []
+from _check import FAILED, claim, finish, vzero, zero  # noqa: F401
 
 
-def claim(name, ok):
-    ok = bool(ok)
-    print(("ok    " if ok else "FAIL  ") + name)
-    if not ok:
-        FAILED.append(name)
-
-
-def zero(e):
-    return sp.simplify(sp.expand(e)) == 0
-
-
-def vzero(v):
-    return all(zero(e) for e in v)
 
 
 dx, dy, nx, ny = sp.symbols("d_x d_y nu_x nu_y", real=True)
@@ -288,7 +275,4 @@ claim("<N + mu T, e_p> = mu <T, e_p> >= 0 >= <N - mu T, e_p>: N + mu T is the +e
 claim("<N +- mu T, N> = (a +- mu beta)/b > 0 exactly when the contact is well posed",
       zero(inner(N + mu * T, N) - (a_ + mu * be) / b) and zero(inner(N - mu * T, N) - (a_ - mu * be) / b))
 
-if FAILED:
-    print(f"{len(FAILED)} claim(s) failed")
-    sys.exit(1)
-print("all claims hold")
+finish()

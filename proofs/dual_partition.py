@@ -23,22 +23,9 @@ from fractions import Fraction as Fr
 
 import sympy as sp
 
-FAILED = []
+from _check import FAILED, claim, finish, vzero, zero  # noqa: F401
 
 
-def claim(name, ok):
-    ok = bool(ok)
-    print(("ok    " if ok else "FAIL  ") + name)
-    if not ok:
-        FAILED.append(name)
-
-
-def zero(e):
-    return sp.simplify(sp.expand(e)) == 0
-
-
-def vzero(v):
-    return all(zero(e) for e in v)
 
 
 def proportional(u, w, positive=True):
@@ -271,7 +258,4 @@ claim(f"dense exact grid ({checked} well-posed cases, ties included): the dual-p
 if bad:
     print("   first disagreement:", bad[0])
 
-if FAILED:
-    print(f"{len(FAILED)} claim(s) failed")
-    sys.exit(1)
-print("all claims hold")
+finish()

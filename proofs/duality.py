@@ -19,22 +19,9 @@ dx, dy, s = sp.symbols("d_x d_y s", real=True)
 spos = sp.symbols("s_pos", positive=True)
 vx, vy = sp.symbols("nu_x nu_y", real=True)
 
-FAILED = []
+from _check import FAILED, claim, finish, vzero, zero  # noqa: F401
 
 
-def claim(name, ok):
-    ok = bool(ok)
-    print(("ok    " if ok else "FAIL  ") + name)
-    if not ok:
-        FAILED.append(name)
-
-
-def zero(e):
-    return sp.simplify(sp.expand(e)) == 0
-
-
-def vzero(v):
-    return all(zero(e) for e in v)
 
 
 Hm = sp.Matrix([[0, -1, 0], [1, 0, 0], [0, 0, 1]])  # H(w) = Hm w
@@ -257,7 +244,4 @@ ok &= meet(plane_dual_line(N_q), plane_dual_line(tr_q)) == wrench_dual(tp_q)
 ok &= isinstance(plane_dual_line(N_q), Line)
 claim("exactgeo's duality functions compute exactly these maps at sample rationals", ok)
 
-if FAILED:
-    print(f"{len(FAILED)} claim(s) FAILED")
-    sys.exit(1)
-print("all claims hold")
+finish()

@@ -14,18 +14,8 @@ px, py, qx, qy, rx, ry, t = sp.symbols("p_x p_y q_x q_y r_x r_y t", real=True)
 a, b, c, a1, b1, c1, a2, b2, c2 = sp.symbols("a b c a1 b1 c1 a2 b2 c2", real=True)
 X, Y, W, X2, Y2, W2, X3, Y3, W3 = sp.symbols("X Y W X2 Y2 W2 X3 Y3 W3", real=True)
 
-FAILED = []
+from _check import FAILED, claim, finish, vzero, zero  # noqa: F401
 
-
-def claim(name, ok):
-    ok = bool(ok)
-    print(("ok    " if ok else "FAIL  ") + name)
-    if not ok:
-        FAILED.append(name)
-
-
-def zero(e):
-    return sp.simplify(sp.expand(e)) == 0
 
 
 def cross2(u, v):
@@ -152,7 +142,4 @@ for p_, q_, r_ in samples:
     ok &= ln.evaluate(m_) == 0 and l2_.evaluate(m_) == 0
 claim("exactgeo's line_through, side and meet agree with these formulas at sample rationals", ok)
 
-if FAILED:
-    print(f"{len(FAILED)} claim(s) FAILED")
-    sys.exit(1)
-print("all claims hold")
+finish()

@@ -24,18 +24,8 @@ A = sp.Matrix([Ax, Ay])
 B = sp.Matrix([Bx, By])
 C = sp.Matrix([Cx, Cy])
 
-FAILED = []
+from _check import FAILED, claim, finish, vzero, zero  # noqa: F401
 
-
-def claim(name, ok):
-    ok = bool(ok)
-    print(("ok    " if ok else "FAIL  ") + name)
-    if not ok:
-        FAILED.append(name)
-
-
-def zero(e):
-    return sp.simplify(sp.expand(e)) == 0
 
 
 def vzero(v):
@@ -219,7 +209,4 @@ ok &= int(signed_orientation(P_, Q_, R_)) == int(
 ) * int(P_.sign) * int(Q_.sign) * int(R_.sign)
 claim("exactgeo's signed hull pieces and signed_orientation agree at sample rationals", ok)
 
-if FAILED:
-    print(f"{len(FAILED)} claim(s) FAILED")
-    sys.exit(1)
-print("all claims hold")
+finish()
