@@ -9,8 +9,11 @@ uncertainty (sources a-d, friction interval) gives k under the exact one-contact
 solution; otherwise −1, with a reason. The enclosure of the contact geometry
 (:mod:`pathval.contacts`) is evaluated on the whole parameter box, and the box is bisected
 (object rotation, obstacle rotation, friction) up to a budget while the label is
-undetermined. When two parameter points give different certain labels the −1 carries
-them as a witness.
+undetermined. When two sub-boxes of the parameters give different certain labels, the −1
+carries them as a witness. Each witness box gives its label for every realization inside
+it, and the contact is not excluded there. pathval does not prove that the contact really
+occurs in both boxes, so a witness is strong evidence that the ambiguity is real, not a
+proof.
 """
 
 from __future__ import annotations
@@ -32,8 +35,8 @@ DEFAULT_SPLIT_BUDGET = 32
 @dataclass(frozen=True)
 class MotionRegion:
     """The result of :func:`motion_region`. ``label`` is the region number (−1..6);
-    ``reason`` explains a −1; ``witness`` holds two parameter points with different
-    labels when the ambiguity was shown to be real (``None`` otherwise)."""
+    ``reason`` explains a −1; ``witness`` holds two parameter sub-boxes, each with one
+    certain label, when two different labels were found (``None`` otherwise)."""
 
     label: int
     reason: str | None = None
