@@ -126,7 +126,7 @@ def motion_region(task, c, contact: BasicContact, v, *, budget: int = DEFAULT_SP
         (k1, b1), (k2, b2) = list(labels.items())[:2]
         return MotionRegion(
             -1,
-            f"the uncertainty allows different outcomes: {REGION_NAMES[k1]} and {REGION_NAMES[k2]}",
+            f"different parts of the uncertainty give different outcomes: {REGION_NAMES[k1]} and {REGION_NAMES[k2]}",
             ((b1, k1), (b2, k2)),
             evaluated,
         )
@@ -142,7 +142,7 @@ def motion_region(task, c, contact: BasicContact, v, *, budget: int = DEFAULT_SP
         (b1, k1), (b2, k2) = witness
         return MotionRegion(
             -1,
-            f"the uncertainty allows different outcomes: {REGION_NAMES[k1]} and {REGION_NAMES[k2]}",
+            f"different parts of the uncertainty give different outcomes: {REGION_NAMES[k1]} and {REGION_NAMES[k2]}",
             witness,
             evaluated,
         )
