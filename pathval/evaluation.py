@@ -19,8 +19,7 @@ one whose status is "possible" cannot be certified and is AMBIGUOUS.
 
 from __future__ import annotations
 
-import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from exactgeo import Q, Truth
 from flint import fmpq
@@ -28,7 +27,7 @@ from flint import fmpq
 from .contacts import BasicContact
 from .corrective import CorrectiveResult, error_corrective
 from .identification import COLLIDING as ST_COLLIDING
-from .identification import FREE_OF_COLLISION, POSSIBLY_COLLIDING, identify_contacts
+from .identification import POSSIBLY_COLLIDING, identify_contacts
 from .motion import MotionRegion, motion_region
 
 __all__ = [

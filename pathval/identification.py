@@ -38,7 +38,6 @@ from .contacts import (
     ContactGeometry,
     _PoseFrame,
     body_pose_error_bound,
-    candidate_contacts,
     contact_geometry,
     parameter_box,
     VERTEX_EDGE,

@@ -18,7 +18,7 @@ proof.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from exactgeo import Interval, Q
 

@@ -30,7 +30,6 @@ Claims checked here:
 """
 
 import itertools
-import sys
 from fractions import Fraction as Fr
 
 import sympy as sp

@@ -18,7 +18,6 @@ triangle, and T'_r is the point p/L² (claims below).
 """
 
 import itertools
-import sys
 from fractions import Fraction as Fr
 
 import sympy as sp

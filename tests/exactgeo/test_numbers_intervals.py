@@ -4,13 +4,12 @@ Oracles: fractions.Fraction for exact values; for the interval inclusion propert
 evaluation at sampled points of the operand intervals; for sin/cos enclosures, mpmath at
 high precision at sampled angles (an enclosure that misses a sampled value is unsound)."""
 
-import math
 from fractions import Fraction
 
 import mpmath
 import pytest
 from flint import fmpq
-from hypothesis import assume, given
+from hypothesis import given
 from hypothesis import strategies as st
 
 from exactgeo import (

@@ -17,7 +17,6 @@ import pytest
 
 from exactgeo import Q
 from pathval.contacts import (
-    BasicContact,
     body_pose_error_bound,
     candidate_contacts,
     contact_geometry,

@@ -6,7 +6,6 @@ check the class for every permutation of S (the literal pseudo-code would depend
 order; ours must not)."""
 
 import itertools
-from fractions import Fraction as F
 
 import pytest
 

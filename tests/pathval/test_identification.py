@@ -14,7 +14,7 @@ import pytest
 from exactgeo import Q
 from pathval import identify_contacts
 from pathval.contacts import BasicContact
-from pathval.identification import COLLIDING, FREE_OF_COLLISION, POSSIBLY_COLLIDING
+from pathval.identification import COLLIDING, FREE_OF_COLLISION
 from pathval.task import parse_task
 from pathval.transform import transform_task
 

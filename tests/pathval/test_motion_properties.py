@@ -10,7 +10,6 @@ from fractions import Fraction as F
 
 import pytest
 
-from exactgeo import Q
 from pathval import error_corrective, identify_contacts, motion_region
 from pathval.contacts import BasicContact
 from pathval.task import parse_task

@@ -18,7 +18,7 @@ from exactgeo import Q
 from pathval import load_task
 from pathval import report as report_mod
 from pathval.evaluation import ConfigurationResult, path_class_of
-from pathval.report import PathReport, configuration_as_dict, evaluate_path
+from pathval.report import configuration_as_dict, evaluate_path
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 CLASSES = ("free", "compliant", "guarded", "ambiguous", "colliding")
