@@ -659,6 +659,12 @@ _HALF_PI = _arb_const(lambda: arb.pi() / 2)
 _PI = _arb_const(lambda: arb.pi())
 _TWO_PI = _arb_const(lambda: 2 * arb.pi())
 
+_INV_TWO_PI = _arb_const(lambda: 1 / (2 * arb.pi()))
+#: the phases of the extrema: pi/2, -pi/2, 0, pi (rows), outward
+_PHASES = FloatIntervalArray._make(
+    np.array([[_HALF_PI[0]], [-_HALF_PI[1]], [0.0], [_PI[0]]]),
+    np.array([[_HALF_PI[1]], [-_HALF_PI[0]], [0.0], [_PI[1]]]))
+
 #: pi/2 = _C1 + _C2: _C1 has 32 significant bits, _C2 is enclosed (from arb, outward)
 _C1 = math.floor(math.pi / 2 * 2.0**31) / 2.0**31
 _C2 = _arb_const(lambda: arb.pi() / 2 - arb(_C1))
@@ -739,13 +745,15 @@ def _sin_cos_points(cls, x: np.ndarray):
     return s_lo, s_hi, c_lo, c_hi
 
 
-def _may_contain_phase(cls, a, b, phase) -> np.ndarray:
-    """Could ``[a, b]`` contain ``phase + 2 pi j`` for an integer j?  True whenever it does
-    (and when the float bounds are too loose to exclude it)."""
-    two_pi = _const(cls, _TWO_PI)
-    ph = _const(cls, phase)
-    ta = (cls._make(a, a) - ph) / two_pi
-    tb = (cls._make(b, b) - ph) / two_pi
+def _may_contain_phases(cls, a, b) -> np.ndarray:
+    """Row r: could ``[a, b]`` contain ``phase_r + 2 pi j`` for an integer j, for the
+    phases pi/2 (max of sin), -pi/2 (min of sin), 0 (max of cos), pi (min of cos)?  True
+    whenever it does (and when the float bounds are too loose to exclude it): j >= (a -
+    phase)/2pi >= ceil(lower bound) and j <= floor(upper bound of (b - phase)/2pi)."""
+    ph = _PHASES if cls._upr is FloatIntervalArray._upr else cls._make(_PHASES.lo, _PHASES.hi)
+    inv = cls._make(np.array(_INV_TWO_PI[0]), np.array(_INV_TWO_PI[1]))
+    ta = (cls._make(a, a) - ph) * inv  # (4, N)
+    tb = (cls._make(b, b) - ph) * inv
     with np.errstate(invalid="ignore"):
         return ~(np.ceil(ta.lo) > np.floor(tb.hi))
 
@@ -774,10 +782,11 @@ def _sin_cos_taylor(x: FloatIntervalArray):
     if not point.all():
         wide = ~((cls._make(uhi, uhi) - cls._make(ulo, ulo)).hi < _TWO_PI[0])
         wide |= ~np.isfinite(ulo) | ~np.isfinite(uhi)
-        sh_ = np.where(~point & _may_contain_phase(cls, ulo, uhi, _HALF_PI), 1.0, sh_)
-        sl = np.where(~point & _may_contain_phase(cls, ulo, uhi, (-_HALF_PI[1], -_HALF_PI[0])), -1.0, sl)
-        ch = np.where(~point & _may_contain_phase(cls, ulo, uhi, (0.0, 0.0)), 1.0, ch)
-        cl = np.where(~point & _may_contain_phase(cls, ulo, uhi, _PI), -1.0, cl)
+        crit = _may_contain_phases(cls, ulo, uhi) & ~point
+        sh_ = np.where(crit[0], 1.0, sh_)
+        sl = np.where(crit[1], -1.0, sl)
+        ch = np.where(crit[2], 1.0, ch)
+        cl = np.where(crit[3], -1.0, cl)
         sl, sh_ = np.where(wide, -1.0, sl), np.where(wide, 1.0, sh_)
         cl, ch = np.where(wide, -1.0, cl), np.where(wide, 1.0, ch)
     if inv is not None:

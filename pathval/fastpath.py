@@ -6,10 +6,11 @@ discretized path at once, with :class:`exactgeo.floatintervals.FloatIntervalArra
 place of exact rational intervals: the same formulas (``pathval.contacts._PoseFrame``,
 ``_vertex_edge``, ``_edge_vertex``; ``pathval.mechanics.contact_forms`` /
 ``mode_validity`` / ``region_label``; the margin E of ``pathval.corrective``), the same
-parameter boxes, the same bisection order (:meth:`pathval.contacts.ParameterBox.split`,
-depth-first, the same budgets), vectorised over (configuration sample × basic contact)
-and over the sub-boxes evaluated in one bisection round. The configuration class is then
-decided by the shared :func:`pathval.evaluation.classify_configuration`.
+parameter boxes, the same bisection (:meth:`pathval.contacts.ParameterBox.split`, level by
+level, the same budgets and corner witnesses), vectorised over (configuration sample ×
+basic contact) and over all the sub-boxes of one bisection level. The configuration class
+is then decided by the shared :func:`pathval.evaluation.classify_configuration`; the
+reasons are the exact path's texts.
 
 Modes:
 
@@ -356,13 +357,11 @@ class _TaskData:
         self.omy = cls.from_fmpq([p[1] for p in om])
         self.eO = [ob.tolerance for ob in obs]
         self.eO_zero = np.array([ob.tolerance == 0 for ob in obs])
-        self.eO_box = cls.concatenate([_sym(cls, ob.tolerance).reshape(1) for ob in obs]) \
-            if obs else cls.point(np.zeros(0))
-        self.eO2_box = cls.concatenate([_sym(cls, 2 * ob.tolerance).reshape(1) for ob in obs]) \
-            if obs else cls.point(np.zeros(0))
-        self.pxB = _cat(cls, [_sym(cls, ob.placement.x) for ob in obs])
-        self.pyB = _cat(cls, [_sym(cls, ob.placement.y) for ob in obs])
-        self.pthB = _cat(cls, [_sym(cls, ob.placement.theta) for ob in obs])
+        self.eO_box = _sym(cls, [ob.tolerance for ob in obs])
+        self.eO2_box = _sym(cls, [2 * ob.tolerance for ob in obs])
+        self.pxB = _sym(cls, [ob.placement.x for ob in obs])
+        self.pyB = _sym(cls, [ob.placement.y for ob in obs])
+        self.pthB = _sym(cls, [ob.placement.theta for ob in obs])
         self.orx = cls.from_fmpq([ob.origin[0] for ob in obs])
         self.ory = cls.from_fmpq([ob.origin[1] for ob in obs])
         self.roots = [parameter_box(task, ob) for ob in obs]
@@ -372,17 +371,20 @@ class _TaskData:
         coords += [abs(float(x)) for ob in obs for x in ob.origin]
         self.L_scale = 2.0 * max(coords + [1.0])
         self._trees: dict = {}
-        self.tree_of = [self._tree(r) for r in self.roots]
+        # obstacles with the same placement angle share one root box (the other
+        # parameters are the task's); key on exact integers (fmpq hashing is slow)
+        self.tree_of = [self._tree((int(ob.placement.theta.p), int(ob.placement.theta.q)), r)
+                        for ob, r in zip(obs, self.roots)]
         self._contacts: dict = {}
         self._conv_exact: dict = {}
         self._scene_boxes()
         self._convexity()
         self._edges()
 
-    def _tree(self, root):
-        t = self._trees.get(root)
+    def _tree(self, key, root):
+        t = self._trees.get(key)
         if t is None:
-            t = self._trees[root] = _NodeCache(root)
+            t = self._trees[key] = _NodeCache(root)
         return t
 
     def contact(self, kind, f_obj, o, j):
@@ -491,15 +493,9 @@ def _mid(p, q):
 
 
 def _sym(cls, q):
-    """``[-q, q]`` for an exact q >= 0, outward."""
+    """``[-q, q]`` for exact q >= 0 (a number or a list of them), outward."""
     h = cls.from_fmpq(q)
     return cls._make(-h.hi, h.hi.copy())
-
-
-def _cat(cls, parts):
-    if not parts:
-        return cls.point(np.zeros(0))
-    return cls.concatenate([p.reshape(1) for p in parts])
 
 
 def _tol(cls, p, box, zero):
@@ -579,12 +575,17 @@ class _Geom:
         return (self.gap.is_zero() != _F) & (_in_edge(self.along, self.along_max) != _F)
 
 
-def _geometry(td: _TaskData, sm, items, params, tolerances=True, exact_conv=True) -> _Geom:
+def _geometry(td: _TaskData, sm, items, params, tolerances=True, exact_conv=True,
+              need: str = "all") -> _Geom:
     """Vectorised port of contacts._PoseFrame / _vertex_edge / _edge_vertex.
 
     ``sm``: per-item sample arrays (cx, cy, cth); ``items``: (kind, f_obj, obs, g) arrays
     (kind 0 = vertex-edge, 1 = edge-vertex; g the global index of the obstacle feature);
-    ``params``: (obj_rot, obs_rot, mu) arrays of the items' parameter boxes."""
+    ``params``: (obj_rot, obs_rot, mu) arrays of the items' parameter boxes. ``need``:
+    "ident" (gap, position along the edge, applicability), "motion" (also d, ν),
+    "corrective" (also the fields of the error-corrective margin) or "all"."""
+    motion = need in ("motion", "all")
+    corr = need in ("corrective", "all")
     cls = td.cls
     kind, f_obj, obs, g = items
     K = kind.size
@@ -613,8 +614,12 @@ def _geometry(td: _TaskData, sm, items, params, tolerances=True, exact_conv=True
     G.along = cls.empty_like_shape(K)
     G.along_max = cls.empty_like_shape(K)
     G.app = np.zeros(K, dtype=np.int8)
-    for name in ("dx", "dy", "nux", "nuy", "gap_c", "curv", "drx", "dry", "nrx", "nry",
-                 "a_x", "a_y", "rel_x", "rel_y"):
+    names = ["a_x", "a_y", "rel_x", "rel_y"]
+    if motion:
+        names += ["dx", "dy", "nux", "nuy"]
+    if corr:
+        names += ["gap_c", "curv", "drx", "dry", "nrx", "nry"]
+    for name in names:
         setattr(G, name, cls.empty_like_shape(K))
     G.dtx, G.dty, G.dth = delta_tx, delta_ty, delta_theta
     G.rot_obs = rot_obs
@@ -659,17 +664,19 @@ def _geometry(td: _TaskData, sm, items, params, tolerances=True, exact_conv=True
         if exact_conv:
             conv = _refine_conv(td, conv, i, obj=True, tolerances=tolerances)
         G.app[I] = truth_and(app, conv)
-        ro = (rot_obj[0][I], rot_obj[1][I])
-        G.dx[I], G.dy[I] = _rotate(ro, Pbx, Pby)
-        rb = (rot_obs[0][I], rot_obs[1][I])
-        G.nux[I], G.nuy[I] = _rotate(rb, nox, noy)
-        rc = (rot_c[0][I], rot_c[1][I])
-        pcx, pcy = _rotate(rc, Pbx, Pby)
-        Pcx, Pcy = cx[I] + pcx, cy[I] + pcy
-        G.gap_c[I] = -(ax * (Pcy - Aby) - ay * (Pcx - Abx))
-        G.curv[I] = ((abs(nox) + abs(noy)) * (abs(Pbx) + abs(Pby))) * delta_theta[I].square() * 0.5
-        G.drx[I], G.dry[I] = px, py
-        G.nrx[I], G.nry[I] = nox, noy
+        if motion:
+            ro = (rot_obj[0][I], rot_obj[1][I])
+            G.dx[I], G.dy[I] = _rotate(ro, Pbx, Pby)
+            rb = (rot_obs[0][I], rot_obs[1][I])
+            G.nux[I], G.nuy[I] = _rotate(rb, nox, noy)
+        if corr:
+            rc = (rot_c[0][I], rot_c[1][I])
+            pcx, pcy = _rotate(rc, Pbx, Pby)
+            Pcx, Pcy = cx[I] + pcx, cy[I] + pcy
+            G.gap_c[I] = -(ax * (Pcy - Aby) - ay * (Pcx - Abx))
+            G.curv[I] = ((abs(nox) + abs(noy)) * (abs(Pbx) + abs(Pby))) * delta_theta[I].square() * 0.5
+            G.drx[I], G.dry[I] = px, py
+            G.nrx[I], G.nry[I] = nox, noy
         G.a_x[I], G.a_y[I], G.rel_x[I], G.rel_y[I] = ax, ay, relx, rely
     if ev.size:
         I = ev
@@ -704,22 +711,25 @@ def _geometry(td: _TaskData, sm, items, params, tolerances=True, exact_conv=True
         if exact_conv:
             conv = _refine_conv(td, conv, gj, obj=False, tolerances=tolerances)
         G.app[I] = truth_and(app, conv)
-        lam = _clip_half(cls, along, along_max)
-        pbx, pby = Ubx + ax * lam, Uby + ay * lam
-        ro = (rot_obj[0][I], rot_obj[1][I])
-        G.dx[I], G.dy[I] = _rotate(ro, pbx, pby)
-        G.nux[I], G.nuy[I] = _rotate(ro, -ay, ax)
-        rci = (rot_c_inv[0][I], rot_c_inv[1][I])
-        wcx, wcy = _rotate(rci, Wbx - cx[I], Wby - cy[I])
-        G.gap_c[I] = -(ax * (wcy - Uby) - ay * (wcx - Ubx))
-        dti = (delta_tx[I], delta_ty[I])
-        l1dt = abs(dti[0]) + abs(dti[1])
-        w_dist = (abs(Wbx - cx[I]) + abs(Wby - cy[I])) + l1dt
-        dth = delta_theta[I]
-        G.curv[I] = (abs(ax) + abs(ay)) * (w_dist * dth.square() * 0.5 + l1dt * abs(dth))
-        rr = (rot_rel[0][I], rot_rel[1][I])
-        G.drx[I], G.dry[I] = _rotate(rr, pbx, pby)
-        G.nrx[I], G.nry[I] = _rotate(rr, -ay, ax)
+        if motion or corr:
+            lam = _clip_half(cls, along, along_max)
+            pbx, pby = Ubx + ax * lam, Uby + ay * lam
+        if motion:
+            ro = (rot_obj[0][I], rot_obj[1][I])
+            G.dx[I], G.dy[I] = _rotate(ro, pbx, pby)
+            G.nux[I], G.nuy[I] = _rotate(ro, -ay, ax)
+        if corr:
+            rci = (rot_c_inv[0][I], rot_c_inv[1][I])
+            wcx, wcy = _rotate(rci, Wbx - cx[I], Wby - cy[I])
+            G.gap_c[I] = -(ax * (wcy - Uby) - ay * (wcx - Ubx))
+            dti = (delta_tx[I], delta_ty[I])
+            l1dt = abs(dti[0]) + abs(dti[1])
+            w_dist = (abs(Wbx - cx[I]) + abs(Wby - cy[I])) + l1dt
+            dth = delta_theta[I]
+            G.curv[I] = (abs(ax) + abs(ay)) * (w_dist * dth.square() * 0.5 + l1dt * abs(dth))
+            rr = (rot_rel[0][I], rot_rel[1][I])
+            G.drx[I], G.dry[I] = _rotate(rr, pbx, pby)
+            G.nrx[I], G.nry[I] = _rotate(rr, -ay, ax)
         G.a_x[I], G.a_y[I], G.rel_x[I], G.rel_y[I] = ax, ay, relx, rely
     return G
 
@@ -964,7 +974,7 @@ def _identify(td: _TaskData, ch: _Chunk, stats):
     inS = np.zeros(smp.size, dtype=bool)
     if smp.size:
         params = _root_params(td, obs)
-        G = _geometry(td, ch.sample_arrays(smp), (kind, f_obj, obs, g), params)
+        G = _geometry(td, ch.sample_arrays(smp), (kind, f_obj, obs, g), params, need="ident")
         touch = G.touch()
         inS = touch & (G.app != _F)
     return near, (smp, kind, f_obj, obs, g), touch, inS
@@ -1210,7 +1220,8 @@ def _eval_boxes(td, ch, items, nodes=None, boxes=None, tolerances=True, want="la
         params = _corner_params(td, boxes, cls)
     else:
         params = _node_params(td, arr[2], nodes)
-    G = _geometry(td, ch.sample_arrays(smp), arr, params, tolerances=tolerances)
+    G = _geometry(td, ch.sample_arrays(smp), arr, params, tolerances=tolerances,
+                  need="motion" if want == "label" else "corrective")
     comp = G.compatible()
     vx, vy, w = ch.velocity(smp)
     if want == "label":
