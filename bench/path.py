@@ -28,10 +28,11 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from pathval import fastpath  # noqa: E402
-from pathval.evaluation import discretize_path, evaluate_configuration  # noqa: E402
-from pathval.fastpath import FastpathStats, evaluate_samples  # noqa: E402
-from pathval.task import load_task, parse_task, task_to_dict  # noqa: E402
+from pathval import fastpath
+from pathval.errors import PathvalError
+from pathval.evaluation import discretize_path, evaluate_configuration
+from pathval.fastpath import FastpathStats, evaluate_samples
+from pathval.task import load_task, parse_task
 
 PLACE = {"x": "0.05", "y": "0.05", "theta": "0.001"}
 
@@ -100,14 +101,15 @@ def measure(task, repeats, exact_sample, run_exact=True):
     t = best_times(fns, repeats)
     cert, flt = t[0], t[1]
     exact = t[2] / len(sub) * n if run_exact else float("nan")
-    return dict(n=n, cert=cert, float=flt, exact=exact, pre=pre, stats=stats, sub=len(sub))
+    return {"n": n, "cert": cert, "float": flt, "exact": exact, "pre": pre, "stats": stats,
+            "sub": len(sub)}
 
 
 def row(name, m):
     cps = m["n"] / m["cert"]
     fps = m["n"] / m["float"]
     st = m["stats"]
-    fb = st.exact_motion + st.exact_corrective + st.exact_overlap
+    fb = st.exact_motion + st.exact_corrective + st.exact_overlap + st.exact_identify
     return (f"{name:34s} {m['n']:6d} {m['cert'] * 1e3:9.1f} {m['float'] * 1e3:8.1f} "
             f"{cps:9.0f} {fps:9.0f} {m['cert'] / m['float']:6.2f} "
             f"{m['exact'] * 1e3:10.0f} {m['exact'] / m['cert']:8.0f} {m['pre'] * 1e3:7.0f} {fb:5d}")
@@ -137,7 +139,7 @@ def main(argv=None):
     for f in files:
         try:
             task = load_task(f)
-        except Exception as e:  # a file another helper is still writing
+        except PathvalError as e:  # an invalid or unsupported task file
             print(f"{f.relative_to(ROOT)}: skipped ({e})")
             continue
         print(row(str(f.relative_to(ROOT)), measure(task, R, M)))

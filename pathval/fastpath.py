@@ -23,7 +23,11 @@ Modes:
     classified with the rules of :func:`pathval.identification.identify_contacts`; the
     collision status follows ``pathval.identification._collision_status`` (ported; its
     nominal-overlap test runs in floats, and where floats cannot decide it falls back to
-    the exact ``_nominal_overlap``, with plain rationals when the rotation is exact);
+    the exact ``_nominal_overlap``, with plain rationals when the rotation is exact).
+    Those rules are not monotone in the touching pairs (a pair that may touch turns
+    "every realization overlaps" into "treated as contact"), so where the status hangs on
+    a pair that touches only within rounding of its float enclosure, the configuration
+    goes to the exact :func:`pathval.identification.identify_contacts`;
   - *motion regions* and *error-corrective*: certified float labels; where the float
     answer stays undetermined without a witness and some decisive quantity lies within a
     relative distance 1e-10 of 0 (so the exact rationals might decide), the exact
@@ -32,10 +36,12 @@ Modes:
     exact path's reasons and witness semantics (a witness is two parameter boxes with
     different certain labels).
 
-  Guarantee: certified, never wrong; possibly more conservative than the exact path
-  (AMBIGUOUS where it is certain), never the other way except at configurations where an
-  exact bound is within ~1e-10 relative of a decision boundary (the arb enclosures the
-  exact path uses are themselves padded by about that much).
+  Guarantee: certified, never wrong. Every float enclosure contains the exact path's
+  enclosure (same formulas; outward rounding; sine/cosine ranges widened by 2^-27 of their
+  width, more than the padding of exactgeo's arb ranges), so a certain float decision is
+  one the exact path makes too, and S contains the exact S. The configuration class is
+  the exact one or, where only exact arithmetic decides a tie and the thin test
+  (THIN_RELATIVE) misses it, AMBIGUOUS (more conservative).
 * ``"float"``: the same algorithm in plain round-to-nearest float64 (no outward rounding,
   numpy ``sin``/``cos``, no exact fallback). **Uncertified**: for benchmarks only.
 * ``"exact"``: :func:`pathval.evaluation.evaluate_configuration` per sample.
@@ -77,7 +83,7 @@ from .contacts import (
     polygon_vertex_convexity,
 )
 from .corrective import DEFAULT_CORRECTIVE_BUDGET, CorrectiveResult, error_corrective
-from .errors import PathvalError
+from .errors import CertificationError, PathvalError
 from .evaluation import (
     ConfigurationResult,
     ContactResult,
@@ -121,6 +127,7 @@ class FastpathStats:
         self.exact_motion = 0
         self.exact_corrective = 0
         self.exact_overlap = 0
+        self.exact_identify = 0
         self.rational_overlap = 0
         self.rounds = 0
 
@@ -170,11 +177,11 @@ class _PlainFloatArray(FloatIntervalArray):
 
 #: Relative widening of every sine/cosine range enclosure (certified mode). The exact path
 #: takes its ranges from exactgeo.intervals, whose arb union balls have 30-bit radii and so
-#: exceed the true range by up to about 2^-30 of its width; widening ours by 2^-24 of the
+#: exceed the true range by up to about 2^-30 of its width; widening ours by 2^-27 of the
 #: width keeps each float enclosure a superset of the exact path's one, so that the float
 #: path never decides where the exact one cannot (point angles need no widening: arb's
 #: radius is ~2^-96 there, far inside our outward rounding).
-_TRIG_PAD = 2.0**-24
+_TRIG_PAD = 2.0**-27
 
 
 def _sc(angles):
@@ -370,6 +377,11 @@ class _TaskData:
         coords += [abs(float(x)) for ob in obs for v in ob.vertices for x in v]
         coords += [abs(float(x)) for ob in obs for x in ob.origin]
         self.L_scale = 2.0 * max(coords + [1.0])
+        # margins that exceed every float-vs-exact discrepancy of a box bound (length) and
+        # of a gap / along-edge bound (length²); see _touch_robust
+        reach = self.L_scale + float(sum(body_pose_error_bound(task)[:2])) + 1.0
+        self.delta_box = 1e-7 * reach
+        self.delta_len2 = 1e-7 * reach * reach
         self._trees: dict = {}
         # obstacles with the same placement angle share one root box (the other
         # parameters are the task's); key on exact integers (fmpq hashing is slow)
@@ -954,7 +966,11 @@ def _identify(td: _TaskData, ch: _Chunk, stats):
                             td.eby.hi[je][None, None, :])
             a, i, j = np.nonzero(mask)
             if a.size:
-                pairs.append((smp[a], np.zeros(a.size, np.int64), i, np.full(a.size, o), je[j]))
+                m_ = td.delta_box
+                rob = _overlap(ox.lo[a, i] + m_, ox.hi[a, i] - m_, oy.lo[a, i] + m_, oy.hi[a, i] - m_,
+                               td.ebx.lo[je[j]] + m_, td.ebx.hi[je[j]] - m_,
+                               td.eby.lo[je[j]] + m_, td.eby.hi[je[j]] - m_)
+                pairs.append((smp[a], np.zeros(a.size, np.int64), i, np.full(a.size, o), je[j], rob))
         if jv.size:
             ex, ey = EX[smp], EY[smp]
             mask = _overlap(ex.lo[:, :, None], ex.hi[:, :, None], ey.lo[:, :, None],
@@ -963,21 +979,41 @@ def _identify(td: _TaskData, ch: _Chunk, stats):
                             td.vby.hi[jv][None, None, :])
             a, k, j = np.nonzero(mask)
             if a.size:
-                pairs.append((smp[a], np.ones(a.size, np.int64), k, np.full(a.size, o), jv[j]))
+                m_ = td.delta_box
+                rob = _overlap(ex.lo[a, k] + m_, ex.hi[a, k] - m_, ey.lo[a, k] + m_, ey.hi[a, k] - m_,
+                               td.vbx.lo[jv[j]] + m_, td.vbx.hi[jv[j]] - m_,
+                               td.vby.lo[jv[j]] + m_, td.vby.hi[jv[j]] - m_)
+                pairs.append((smp[a], np.ones(a.size, np.int64), k, np.full(a.size, o), jv[j], rob))
     if pairs:
-        smp, kind, f_obj, obs, g = (np.concatenate(p) for p in zip(*pairs))
+        smp, kind, f_obj, obs, g, rob_box = (np.concatenate(p) for p in zip(*pairs))
     else:
         smp = kind = f_obj = obs = g = np.zeros(0, dtype=np.int64)
+        rob_box = np.zeros(0, dtype=bool)
     stats.pairs += smp.size
     td.check_edges(kind, f_obj, g)
     touch = np.zeros(smp.size, dtype=bool)
     inS = np.zeros(smp.size, dtype=bool)
+    robust = np.zeros(smp.size, dtype=bool)
     if smp.size:
         params = _root_params(td, obs)
         G = _geometry(td, ch.sample_arrays(smp), (kind, f_obj, obs, g), params, need="ident")
         touch = G.touch()
         inS = touch & (G.app != _F)
-    return near, (smp, kind, f_obj, obs, g), touch, inS
+        robust = touch & rob_box & _touch_robust(td, G)
+    return near, (smp, kind, f_obj, obs, g), touch, inS, robust
+
+
+def _touch_robust(td, G):
+    """Pairs whose float enclosures say "may touch" with a margin that exceeds any
+    float-vs-exact discrepancy (rounding, the sine/cosine widening): the exact path then
+    finds them touching too. Used where the collision status depends on a pair touching
+    (the exact rules are not monotone there: an extra touching pair can turn "colliding"
+    into "treated as contact")."""
+    d = td.delta_len2
+    gap_ok = (G.gap.lo < -d) & (G.gap.hi > d)
+    half = G.along_max * 0.5
+    edge_ok = (G.along.lo + d < half.hi - d) & (G.along.hi - d > -half.hi + d)
+    return gap_ok & edge_ok
 
 
 def _root_params(td, obs):
@@ -1131,9 +1167,10 @@ def _nominal_overlap_rational(task, c, ob) -> Truth:
     return Truth.FALSE
 
 
-def _collision_status(td, near_obs, touching, S, notes, overlap_of) -> str:
+def _collision_status(td, near_obs, touching, S, notes, overlap_of, robust) -> str | None:
     """Port of identification._collision_status; ``overlap_of(o)`` gives the nominal
-    overlap Truth of obstacle index o."""
+    overlap Truth of obstacle index o. Returns None when the answer depends on a touching
+    pair of an obstacle that is not in ``robust`` (the exact path must decide then)."""
     inapplicable = [t for t in touching if t not in S]
     if inapplicable:
         notes.append(
@@ -1149,6 +1186,8 @@ def _collision_status(td, near_obs, touching, S, notes, overlap_of) -> str:
         name = td.names[o]
         v = overlap_of(o)
         touching_here = name in names_touching
+        if touching_here and v is not Truth.FALSE and name not in robust:
+            return None
         if v is Truth.TRUE and not touching_here:
             notes.append(f"every realization of the uncertainty overlaps obstacle '{name}'")
             return ST_COLLIDING
@@ -1617,10 +1656,12 @@ def evaluate_samples(task, samples, *, mode: str = "certified",
 def _identify_chunk(td, ch, certified, stats):
     """ContactIdentification of every sample of the chunk, with the S pairs' indices."""
     S = ch.S
-    near, pairs, touch, inS = _identify(td, ch, stats)
+    near, pairs, touch, inS, robust = _identify(td, ch, stats)
     smp, kind, f_obj, obs, g = pairs
     order = np.argsort(smp, kind="stable")
     per_touch = [[] for _ in range(S)]
+    per_robust = [set() for _ in range(S)]  # obstacles with a robustly touching pair
+    per_pairs = [[] for _ in range(S)]
     per_S = [[] for _ in range(S)]
     per_examined = np.bincount(smp, minlength=S) if smp.size else np.zeros(S, dtype=np.int64)
     for k in order:
@@ -1628,6 +1669,9 @@ def _identify_chunk(td, ch, certified, stats):
             s = int(smp[k])
             c = td.contact(int(kind[k]), int(f_obj[k]), int(obs[k]), int(td.g_local[g[k]]))
             per_touch[s].append(c)
+            per_pairs[s].append((c, k))
+            if robust[k] or not certified:
+                per_robust[s].add(c.obstacle)
             if inS[k]:
                 per_S[s].append((c, k))
     # collision status (needs the nominal overlap only where nothing inapplicable touches)
@@ -1668,7 +1712,20 @@ def _identify_chunk(td, ch, certified, stats):
             stats.exact_overlap += 1
             return _ident._nominal_overlap(td.task, c, ob)
 
-        collision = _collision_status(td, near_lists[s], touching, Sc, notes, overlap_of)
+        collision = _collision_status(td, near_lists[s], touching, Sc, notes, overlap_of,
+                                      per_robust[s])
+        if collision is None:
+            # the status hangs on a pair that only the float enclosures may consider
+            # touching: take the exact identification for this configuration
+            stats.exact_identify += 1
+            ex = _ident.identify_contacts(td.task, c)
+            k_of = {t: k for t, k in per_pairs[s]}
+            missing = [t for t in ex.contacts if t not in k_of]
+            if missing:  # the float S contains the exact S: this is a bug, never an answer
+                raise CertificationError(
+                    f"fast identification missed {missing[0].describe()} at {c}")
+            results_ident.append((ex, [(t, k_of[t]) for t in ex.contacts]))
+            continue
         d = len(Sc) <= 1
         if len(Sc) > 1:
             notes.append(

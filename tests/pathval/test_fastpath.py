@@ -401,3 +401,30 @@ def test_identify_samples_accepts_bare_configurations():
     b = identify_samples(task, [c for c, _ in smp])
     assert [x.contacts for x in a] == [x.contacts for x in b]
     assert all(x.geometry == {} for x in a)
+
+
+def test_collision_status_that_hangs_on_a_tie_goes_to_the_exact_path():
+    """The exact collision rules are not monotone in the touching pairs (a pair that may
+    touch turns "every realization overlaps" into "treated as contact"). Here, without
+    uncertainty, a block rests exactly on a floor (touching pairs with gap exactly 0,
+    which floats cannot tell from "apart") while a spike of the floor pokes into it (the
+    nominal configuration overlaps): the fast path must hand the configuration to the
+    exact identification and then give the exact class, status and reasons."""
+    task = parse_task({
+        "name": "spike",
+        "object": {"vertices": [[-5, 0], [5, 0], [5, 4], [-5, 4]]},
+        "obstacle": [{"name": "floor", "vertices": [[-50, -10], [50, -10], [50, -1], [3, -1],
+                                                    [2, 2], [1, -1], [0, -1], [0, 0],
+                                                    [-50, 0]]}],
+        "control": {"damping": {"b": "1", "b_theta": "100"}, "friction": "0.3"},
+        "path": {"configurations": [[0, 0, 0]], "step": "1"},
+    })
+    c = (Q(0), Q(0), Q(0))
+    smp = [(c, (Q(0), Q(-1), Q(0))), (c, (Q(-1), Q(0), Q(0)))]
+    stats = FastpathStats()
+    fast = evaluate_samples(task, smp, stats=stats)
+    assert stats.exact_identify == len(smp)
+    for (cc, v), f in zip(smp, fast):
+        e = evaluate_configuration(task, cc, v)
+        assert "treated as contact" in " ".join(e.reasons)
+        assert (e.cls, e.collision, e.reasons) == (f.cls, f.collision, f.reasons)
