@@ -1167,41 +1167,17 @@ def _nominal_overlap_rational(task, c, ob) -> Truth:
     return Truth.FALSE
 
 
-def _collision_status(td, near_obs, touching, S, notes, overlap_of, robust) -> str | None:
-    """Port of identification._collision_status; ``overlap_of(o)`` gives the nominal
-    overlap Truth of obstacle index o. Returns None when the answer depends on a touching
-    pair of an obstacle that is not in ``robust`` (the exact path must decide then)."""
-    inapplicable = [t for t in touching if t not in S]
-    if inapplicable:
-        notes.append(
-            "features may touch in a way that is not a valid contact (the object would "
-            f"penetrate): {inapplicable[0].describe()}"
-        )
-        return POSSIBLY_COLLIDING
-    if not near_obs:
-        return FREE_OF_COLLISION
-    verdicts = []
-    names_touching = {t.obstacle for t in touching}
-    for o in near_obs:
-        name = td.names[o]
-        v = overlap_of(o)
-        touching_here = name in names_touching
-        if touching_here and v is not Truth.FALSE and name not in robust:
-            return None
-        if v is Truth.TRUE and not touching_here:
-            notes.append(f"every realization of the uncertainty overlaps obstacle '{name}'")
-            return ST_COLLIDING
-        if v is Truth.TRUE:
-            notes.append(
-                f"the nominal configuration overlaps obstacle '{name}' by less than the "
-                "uncertainty: treated as contact"
-            )
-        elif v is Truth.UNDETERMINED and not touching_here:
-            verdicts.append(POSSIBLY_COLLIDING)
-            notes.append(f"overlap with obstacle '{name}' could not be decided")
-    if POSSIBLY_COLLIDING in verdicts:
-        return POSSIBLY_COLLIDING
-    return FREE_OF_COLLISION
+def _collision_status(td, c, near_obs, touching, S, notes, overlap_of, robust) -> str | None:
+    """identification._collision_status (shared rules) with the fast nominal overlap
+    ``overlap_of(o)`` of obstacle index o. Returns None when the answer depends on a
+    touching pair of an obstacle that is not in ``robust`` (the exact path must decide)."""
+    index = {td.names[o]: o for o in near_obs}
+    return _ident._collision_status(
+        td.task, c, [td.obstacles[o] for o in near_obs], touching, S, notes,
+        overlap_of=lambda ob: overlap_of(index[ob.name]),
+        defer=lambda ob, touching_here, v: (touching_here and v is not Truth.FALSE
+                                            and ob.name not in robust),
+    )
 
 
 # =========================================================================== bisection
@@ -1712,7 +1688,7 @@ def _identify_chunk(td, ch, certified, stats):
             stats.exact_overlap += 1
             return _ident._nominal_overlap(td.task, c, ob)
 
-        collision = _collision_status(td, near_lists[s], touching, Sc, notes, overlap_of,
+        collision = _collision_status(td, c, near_lists[s], touching, Sc, notes, overlap_of,
                                       per_robust[s])
         if collision is None:
             # the status hangs on a pair that only the float enclosures may consider

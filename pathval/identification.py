@@ -12,7 +12,10 @@ Guarantees (``docs/model.md``, "Contact identification"):
 * **Collision status.** ``"free"`` only when no realization makes the object overlap an
   obstacle; ``"colliding"`` only when every realization does; ``"possible"`` otherwise.
   The proof is by connectivity: when no feature pair can touch for any realization, the
-  overlap status is the same for all realizations, and it is decided at one of them.
+  overlap status is the same for all realizations, and it is decided at one of them. A
+  nominal overlap is treated as contact only when every piece of evidence of it (a vertex
+  inside the other polygon, a proper edge crossing) involves a feature pair that may
+  touch; evidence that involves none persists in every realization: colliding.
 * **Distinguishability.** d is TRUE only when S holds at most one basic contact. Any two
   compatible basic contacts are assumed able to occur together; the forces of the double
   contact then include the forces of each single one (zero force at the other), so the
@@ -248,8 +251,15 @@ def frame_params(task, ob):
     return parameter_box(task, ob)
 
 
-def _collision_status(task, c, near_obstacles, touching, S, notes) -> str:
-    """Certified overlap status (see module docstring)."""
+def _collision_status(task, c, near_obstacles, touching, S, notes, overlap_of=None,
+                      defer=None) -> str | None:
+    """Certified overlap status (see module docstring).
+
+    ``overlap_of(ob)`` gives the nominal overlap (default: :func:`_nominal_overlap`);
+    ``defer(ob, touching_here, overlap)`` lets a caller (the fast path) ask for None when
+    its own enclosures cannot settle an obstacle. Shared by every evaluation backend.
+    """
+    overlap_of = overlap_of or (lambda ob: _nominal_overlap(task, c, ob))
     inapplicable = [t for t in touching if t not in S]
     if inapplicable:
         notes.append(
@@ -261,12 +271,23 @@ def _collision_status(task, c, near_obstacles, touching, S, notes) -> str:
         return FREE_OF_COLLISION
     verdicts = []
     for ob in near_obstacles:
-        v = _nominal_overlap(task, c, ob)
-        touching_here = any(t.obstacle == ob.name for t in touching)
+        v = overlap_of(ob)
+        touching_here = [t for t in touching if t.obstacle == ob.name]
+        if defer is not None and defer(ob, bool(touching_here), v):
+            return None
         if v is Truth.TRUE and not touching_here:
             notes.append(f"every realization of the uncertainty overlaps obstacle '{ob.name}'")
             return COLLIDING
         if v is Truth.TRUE:
+            e, why = _overlap_explained(task, c, ob, touching_here)
+            if e is Truth.FALSE:
+                notes.append(f"every realization of the uncertainty overlaps obstacle "
+                             f"'{ob.name}': {why}")
+                return COLLIDING
+            if e is Truth.UNDETERMINED:
+                verdicts.append(POSSIBLY_COLLIDING)
+                notes.append(f"overlap with obstacle '{ob.name}' could not be decided")
+                continue
             notes.append(
                 f"the nominal configuration overlaps obstacle '{ob.name}' by less than the "
                 "uncertainty: treated as contact"
@@ -276,9 +297,53 @@ def _collision_status(task, c, near_obstacles, touching, S, notes) -> str:
             notes.append(f"overlap with obstacle '{ob.name}' could not be decided")
     if POSSIBLY_COLLIDING in verdicts:
         return POSSIBLY_COLLIDING
-    # No realization touches except through valid contacts (S); without touching the
-    # status is that of the nominal configuration, which is free.
+    # No realization touches except through valid contacts (S), and every nominal overlap
+    # can vanish through them: the overlap is the contact the compliant controller keeps.
     return FREE_OF_COLLISION
+
+
+def _overlap_explained(task, c, ob, touching) -> tuple[Truth, str | None]:
+    """For an object that overlaps obstacle ``ob`` at the nominal c: can every piece of
+    evidence of the overlap vanish through a feature pair that may touch?
+
+    The evidence is each vertex of one polygon strictly inside the other and each proper
+    crossing of two edges. A vertex stays inside, and a crossing stays a crossing, in every
+    realization unless one of the feature pairs involved can touch (the realization set is
+    connected). FALSE (with the reason) when some evidence involves no pair that can
+    touch: then every realization overlaps. TRUE when all of it does. UNDETERMINED when
+    the nominal tests cannot be decided."""
+    n, m = len(task.object.vertices), len(ob.vertices)
+    ve = {(t.object_feature, t.obstacle_feature) for t in touching if t.kind == VERTEX_EDGE}
+    ev = {(t.object_feature, t.obstacle_feature) for t in touching if t.kind == EDGE_VERTEX}
+    obj_v_touch = {i for i, _ in ve}
+    obs_v_touch = {j for _, j in ev}
+    rot = g.rotation(Q(c[2]))
+    t = g.box((c[0], c[1]))
+    P = [g.add(t, g.rotate(rot, g.box(v))) for v in task.object.vertices]
+    O = [g.box(v) for v in ob.vertices]
+    unsure = False
+    for i, pt in enumerate(P):
+        r = _point_strictly_inside(pt, O)
+        if r is Truth.UNDETERMINED:
+            unsure = True
+        elif r is Truth.TRUE and i not in obj_v_touch:
+            return Truth.FALSE, f"object vertex {i} is inside it and cannot reach its boundary"
+    for j, pt in enumerate(O):
+        r = _point_strictly_inside(pt, P)
+        if r is Truth.UNDETERMINED:
+            unsure = True
+        elif r is Truth.TRUE and j not in obs_v_touch:
+            return Truth.FALSE, f"its vertex {j} is inside the object and cannot reach its boundary"
+    for k in range(n):
+        for j in range(m):
+            r = _proper_crossing(P[k], P[(k + 1) % n], O[j], O[(j + 1) % m])
+            if r is Truth.UNDETERMINED:
+                unsure = True
+            elif r is Truth.TRUE:
+                pairs = {(k, j) in ev, (k, (j + 1) % m) in ev, (k, j) in ve, ((k + 1) % n, j) in ve}
+                if True not in pairs:
+                    return Truth.FALSE, f"object edge {k} crosses its edge {j} and cannot stop crossing"
+    return (Truth.UNDETERMINED, None) if unsure else (Truth.TRUE, None)
 
 
 def _nominal_overlap(task, c, ob) -> Truth:

@@ -404,12 +404,12 @@ def test_identify_samples_accepts_bare_configurations():
 
 
 def test_collision_status_that_hangs_on_a_tie_goes_to_the_exact_path():
-    """The exact collision rules are not monotone in the touching pairs (a pair that may
-    touch turns "every realization overlaps" into "treated as contact"). Here, without
-    uncertainty, a block rests exactly on a floor (touching pairs with gap exactly 0,
-    which floats cannot tell from "apart") while a spike of the floor pokes into it (the
-    nominal configuration overlaps): the fast path must hand the configuration to the
-    exact identification and then give the exact class, status and reasons."""
+    """The collision status depends on the touching pairs. Here, without uncertainty, a
+    block rests exactly on a floor (touching pairs with gap exactly 0, which floats cannot
+    tell from "apart") while a spike of the floor pokes 2 deep into it: the fast path must
+    hand the configuration to the exact identification and then give the exact class,
+    status and reasons. The spike's tip (floor vertex 4) cannot leave the block, so every
+    realization overlaps: colliding, not "treated as contact"."""
     task = parse_task({
         "name": "spike",
         "object": {"vertices": [[-5, 0], [5, 0], [5, 4], [-5, 4]]},
@@ -426,5 +426,5 @@ def test_collision_status_that_hangs_on_a_tie_goes_to_the_exact_path():
     assert stats.exact_identify == len(smp)
     for (cc, v), f in zip(smp, fast):
         e = evaluate_configuration(task, cc, v)
-        assert "treated as contact" in " ".join(e.reasons)
+        assert e.cls == "colliding" and "cannot reach" in " ".join(e.reasons)
         assert (e.cls, e.collision, e.reasons) == (f.cls, f.collision, f.reasons)

@@ -208,3 +208,18 @@ def test_sampled_contacts_are_in_S():
         assert VE(i, "floor", 2) in r.contacts, (c, i)
         hits += 1
     assert hits == 40
+
+
+def test_deep_overlap_is_colliding_even_when_another_pair_may_touch():
+    """A bar lies across the gap of a U-shaped obstacle: its right end is 0.05 from the
+    inner face of the right arm (a valid contact that may occur), but its left end is 5
+    deep inside the left arm and cannot leave it in any realization. The status must be
+    colliding; 'treated as contact' would call a penetrating configuration contact."""
+    U = {"name": "U", "vertices": [[-20, -10], [20, -10], [20, 10], [10, 10], [10, 0],
+                                   [-10, 0], [-10, 10], [-20, 10]]}
+    bar = [[-15, 4], [9.95, 4], [9.95, 6], [-15, 6]]
+    t = parse_task(task_dict(bar, [U], grip={"x": "0.1", "y": "0.1", "theta": "0"}))
+    res = identify_contacts(t, (0, 0, 0))
+    assert {VE(1, "U", 3), VE(2, "U", 3)} <= set(res.contacts)
+    assert res.collision == COLLIDING, res.notes
+    assert any("cannot" in n for n in res.notes)
