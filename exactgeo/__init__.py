@@ -11,6 +11,7 @@ from . import (
     constructions,
     duality,
     errors,
+    floatintervals,
     hulls,
     intervals,
     numbers,
@@ -22,6 +23,7 @@ from .bands import *  # noqa: F401,F403
 from .constructions import *  # noqa: F401,F403
 from .duality import *  # noqa: F401,F403
 from .errors import *  # noqa: F401,F403
+from .floatintervals import *  # noqa: F401,F403
 from .hulls import *  # noqa: F401,F403
 from .intervals import *  # noqa: F401,F403
 from .numbers import *  # noqa: F401,F403
@@ -43,5 +45,6 @@ __all__ = sorted(
         + duality.__all__
         + hulls.__all__
         + bands.__all__
+        + floatintervals.__all__
     )
 )

@@ -26,6 +26,7 @@ from .identification import ContactIdentification, identify_contacts
 from .motion import MotionRegion, motion_region
 from .task import *  # noqa: F401,F403
 from .forces import force_compatible, force_domain
+from .fastpath import evaluate_samples, identify_samples
 from .report import FEASIBLE_PATH_CLASSES, PathReport, configuration_as_dict, evaluate_path
 
 __version__ = "0.1.0"
@@ -61,6 +62,8 @@ __all__ = sorted(
             "PathReport",
             "configuration_as_dict",
             "evaluate_path",
+            "evaluate_samples",
+            "identify_samples",
         ]
     )
 )

@@ -285,28 +285,43 @@ def _contact_text(cr) -> str:
 
 
 def evaluate_path(task, *, progress: Callable[[int, int], None] | None = None,
-                  stop_at_first_ambiguous: bool = False) -> PathReport:
+                  stop_at_first_ambiguous: bool = False, mode: str = "certified") -> PathReport:
     """Path-Evaluation of ``task``'s nominal path (paper §3.3), reporting every sample.
 
     Certified: the path class follows the §3.1 table from certified configuration
     classes (see :mod:`pathval.evaluation`); a free or compliant verdict holds for every
     realization of the uncertainty. ``progress(done, total)`` is called after each sample.
-    With ``stop_at_first_ambiguous`` the evaluation stops at the first ambiguous or
-    colliding sample, as the paper's pseudo-code does (the class is the same).
+    With ``stop_at_first_ambiguous`` the report stops at the first ambiguous or colliding
+    sample, as the paper's pseudo-code does (the class is the same).
+
+    ``mode="certified"`` (default) evaluates all samples at once with the vectorised
+    float-interval fast path (:mod:`pathval.fastpath`), which hands every decision its
+    enclosures cannot settle to the exact rational path; ``mode="exact"`` uses only exact
+    rational interval arithmetic (slower, same guarantees). ``mode="float"`` is the
+    uncertified float variant, for benchmarks only.
     """
     t0 = time.perf_counter()
     samples = discretize_path(task)
     total = len(samples)
     results: list[ConfigurationResult] = []
     stopped = False
-    for i, (c, v) in enumerate(samples):
-        r = evaluate_configuration(task, c, v, index=i)
-        results.append(r)
-        if progress is not None:
-            progress(i + 1, total)
-        if stop_at_first_ambiguous and r.cls in (AMBIGUOUS, COLLIDING) and i + 1 < total:
-            stopped = True
-            break
+    if mode == "exact":
+        for i, (c, v) in enumerate(samples):
+            r = evaluate_configuration(task, c, v, index=i)
+            results.append(r)
+            if progress is not None:
+                progress(i + 1, total)
+            if stop_at_first_ambiguous and r.cls in (AMBIGUOUS, COLLIDING) and i + 1 < total:
+                stopped = True
+                break
+    else:
+        from .fastpath import evaluate_samples
+
+        results = list(evaluate_samples(task, samples, mode=mode, progress=progress))
+        if stop_at_first_ambiguous:
+            k = next((i for i, r in enumerate(results) if r.cls in (AMBIGUOUS, COLLIDING)), None)
+            if k is not None and k + 1 < total:
+                results, stopped = results[:k + 1], True
     seconds = time.perf_counter() - t0
     return PathReport(
         task_name=task.name,

@@ -141,3 +141,15 @@ def test_bundled_example():
     _, rep = _report("peg_in_hole_compliant.toml")
     rep2 = evaluate_path(task)
     assert rep2.path_class == "compliant" and rep2.counts == rep.counts
+
+
+@pytest.mark.parametrize("name", sorted(GOLDEN))
+def test_fast_path_and_exact_path_agree_on_every_sample(name):
+    """The default (vectorised, certified) evaluation and the exact-only evaluation give
+    every sample the same class and the same contacts (fails if the fast path decided
+    anything the exact path does not, or missed a contact)."""
+    task, fast = _report(name)
+    exact = evaluate_path(task, mode="exact")
+    assert [r.cls for r in fast.configurations] == [r.cls for r in exact.configurations]
+    assert [tuple(c.contact for c in r.contacts) for r in fast.configurations] == \
+        [tuple(c.contact for c in r.contacts) for r in exact.configurations]

@@ -92,7 +92,7 @@ def scripted(monkeypatch):
             return _fake_result(c, v, classes[index], index)
 
         monkeypatch.setattr(report_mod, "evaluate_configuration", fake_eval)
-        return evaluate_path(task, **kw), calls
+        return evaluate_path(task, mode="exact", **kw), calls
 
     return run
 
@@ -108,7 +108,7 @@ def test_report_counts_and_class(classes):
         mp.setattr(report_mod, "discretize_path", lambda t: samples)
         mp.setattr(report_mod, "evaluate_configuration",
                    lambda t, c, v, *, index=None: _fake_result(c, v, classes[index], index))
-        rep = evaluate_path(task)
+        rep = evaluate_path(task, mode="exact")
     finally:
         mp.undo()
     expected = table_oracle(classes)
