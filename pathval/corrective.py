@@ -32,7 +32,7 @@ from . import geometry as g
 from .contacts import BasicContact, ParameterBox, contact_geometry, parameter_box
 from .mechanics import BREAK, SLIDE_NEG, SLIDE_POS, STICK, contact_forms, mode_validity, well_posed
 
-__all__ = ["CorrectiveResult", "error_corrective", "DEFAULT_CORRECTIVE_BUDGET"]
+__all__ = ["CorrectiveResult", "error_corrective", "corrective_verdict", "DEFAULT_CORRECTIVE_BUDGET"]
 
 DEFAULT_CORRECTIVE_BUDGET = 16
 
@@ -141,6 +141,13 @@ def error_corrective(task, c, contact: BasicContact, v, *, T=1,
                     total = m if total is None else total.hull(m)
             break
         level = [half for pair in halves for half in pair]
+    return corrective_verdict(saw_true, saw_false, undecided, total)
+
+
+def corrective_verdict(saw_true: bool, saw_false: bool, undecided: bool, total) -> CorrectiveResult:
+    """The answer from what the sub-boxes showed (shared by every backend): TRUE only when
+    every sub-box where the contact may occur proved E <= 0, FALSE only when every one
+    proved E > 0."""
     if not (saw_true or saw_false or undecided):
         return CorrectiveResult(Truth.TRUE, "the contact cannot occur here", total)
     if saw_true and not saw_false and not undecided:

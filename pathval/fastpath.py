@@ -82,7 +82,8 @@ from .contacts import (
     parameter_box,
     polygon_vertex_convexity,
 )
-from .corrective import DEFAULT_CORRECTIVE_BUDGET, CorrectiveResult, error_corrective
+from .corrective import (DEFAULT_CORRECTIVE_BUDGET, corrective_verdict,
+                         error_corrective)
 from .errors import CertificationError, PathvalError
 from .evaluation import (
     ConfigurationResult,
@@ -91,9 +92,9 @@ from .evaluation import (
     evaluate_configuration,
 )
 from .identification import COLLIDING as ST_COLLIDING
-from .identification import FREE_OF_COLLISION, POSSIBLY_COLLIDING, ContactIdentification
-from .mechanics import REGION_NAMES
-from .motion import DEFAULT_SPLIT_BUDGET, MotionRegion, motion_region
+from .identification import ContactIdentification
+from .motion import (DEFAULT_SPLIT_BUDGET, NOT_OCCURRING, MotionRegion, motion_region,
+                     undecided_reason, witness_reason)
 
 __all__ = ["MODES", "THIN_RELATIVE", "FastpathStats", "evaluate_samples", "identify_samples"]
 
@@ -1309,13 +1310,12 @@ def _motion_batch(td, ch, items, budget, stats, certified):
             continue
         if len(it.labels) > 1:
             (k1, n1), (k2, n2) = list(it.labels.items())[:2]
-            it.result = MotionRegion(-1, _witness_reason(k1, k2),
+            it.result = MotionRegion(-1, witness_reason(k1, k2),
                                      ((tree.box(n1), k1), (tree.box(n2), k2)), it.evaluated)
             continue
         if not it.undecided:
             if not it.labels:
-                it.result = MotionRegion(0, "the contact cannot occur at this configuration",
-                                         None, it.evaluated)
+                it.result = MotionRegion(0, NOT_OCCURRING, None, it.evaluated)
             else:
                 (k,) = it.labels
                 it.result = MotionRegion(k, None, None, it.evaluated)
@@ -1326,19 +1326,7 @@ def _motion_batch(td, ch, items, budget, stats, certified):
                 it.kind, it.f_obj, it.obs, int(td.g_local[it.g])), ch.v_exact[it.smp],
                 budget=budget)
             continue
-        if it.ill:
-            reason = ("the contact may be ill-posed (mu |<N,T>| >= <N,N>): several contact modes "
-                      "can hold at once, or the bound could not be tightened")
-        else:
-            reason = (f"the bound could not be tightened within {it.evaluated} sub-boxes: the command "
-                      "lies on or near a region border under the uncertainty")
-        it.result = MotionRegion(-1, reason, None, it.evaluated)
-
-
-def _witness_reason(k1, k2):
-    # the text of pathval.motion.motion_region
-    return (f"different parts of the uncertainty give different outcomes: {REGION_NAMES[k1]} "
-            f"and {REGION_NAMES[k2]}")
+        it.result = MotionRegion(-1, undecided_reason(it.ill, it.evaluated), None, it.evaluated)
 
 
 def _corner_witnesses(td, ch, items):
@@ -1370,7 +1358,7 @@ def _corner_witnesses(td, ch, items):
             found[idx].setdefault(lab, flat_boxes[k][0])
             if len(found[idx]) > 1:
                 (k1, b1), (k2, b2) = list(found[idx].items())[:2]
-                it.result = MotionRegion(-1, _witness_reason(k1, k2), ((b1, k1), (b2, k2)),
+                it.result = MotionRegion(-1, witness_reason(k1, k2), ((b1, k1), (b2, k2)),
                                          it.evaluated)
 
 
@@ -1536,21 +1524,7 @@ def _corrective_batch(td, ch, items, budget, stats, certified):
                 it.kind, it.f_obj, it.obs, int(td.g_local[it.g])), ch.v_exact[it.smp],
                 budget=budget)
             continue
-        st, sf, und = it.saw_t, it.saw_f, it.und
-        if not (st or sf or und):
-            it.result = CorrectiveResult(Truth.TRUE, "the contact cannot occur here", total)
-        elif st and not sf and not und:
-            it.result = CorrectiveResult(Truth.TRUE, None, total)
-        elif sf and not st and not und:
-            it.result = CorrectiveResult(Truth.FALSE, "the contact motion moves the object away from "
-                                         "the nominal path for every contact configuration", total)
-        elif st and sf:
-            it.result = CorrectiveResult(Truth.UNDETERMINED, "the answer depends on the contact "
-                                         "configuration c_A (the paper's independence claim fails here)",
-                                         total)
-        else:
-            it.result = CorrectiveResult(Truth.UNDETERMINED, "could not prove the distance does not grow "
-                                         "for every contact configuration in the domain", total)
+        it.result = corrective_verdict(it.saw_t, it.saw_f, it.und, total)
 
 
 def _total_interval(t):

@@ -124,35 +124,38 @@ def motion_region(task, c, contact: BasicContact, v, *, budget: int = DEFAULT_SP
         level = [half for pair in halves for half in pair]
     if len(labels) > 1:
         (k1, b1), (k2, b2) = list(labels.items())[:2]
-        return MotionRegion(
-            -1,
-            f"different parts of the uncertainty give different outcomes: {REGION_NAMES[k1]} and {REGION_NAMES[k2]}",
-            ((b1, k1), (b2, k2)),
-            evaluated,
-        )
+        return MotionRegion(-1, witness_reason(k1, k2), ((b1, k1), (b2, k2)), evaluated)
     if not undecided:
         if not labels:
             # no sub-box admits the contact: the caller asked about an incompatible contact
-            return MotionRegion(0, "the contact cannot occur at this configuration", None, evaluated)
+            return MotionRegion(0, NOT_OCCURRING, None, evaluated)
         (k,) = labels
         return MotionRegion(k, None, None, evaluated)
     # try to find a real witness among parameter corners of the undecided boxes
     witness = _corner_witness(task, c, contact, v, [root] + undecided, labels)
     if witness is not None:
         (b1, k1), (b2, k2) = witness
-        return MotionRegion(
-            -1,
-            f"different parts of the uncertainty give different outcomes: {REGION_NAMES[k1]} and {REGION_NAMES[k2]}",
-            witness,
-            evaluated,
-        )
+        return MotionRegion(-1, witness_reason(k1, k2), witness, evaluated)
+    return MotionRegion(-1, undecided_reason(ill_posed, evaluated), None, evaluated)
+
+
+#: The reason of a 0 label for a contact that no sub-box admits.
+NOT_OCCURRING = "the contact cannot occur at this configuration"
+
+
+def witness_reason(k1: int, k2: int) -> str:
+    """The reason of a −1 with a witness (shared by every backend)."""
+    return (f"different parts of the uncertainty give different outcomes: {REGION_NAMES[k1]} "
+            f"and {REGION_NAMES[k2]}")
+
+
+def undecided_reason(ill_posed: bool, evaluated: int) -> str:
+    """The reason of a −1 without a witness (shared by every backend)."""
     if ill_posed:
-        reason = ("the contact may be ill-posed (mu |<N,T>| >= <N,N>): several contact modes "
-                  "can hold at once, or the bound could not be tightened")
-    else:
-        reason = (f"the bound could not be tightened within {evaluated} sub-boxes: the command "
-                  "lies on or near a region border under the uncertainty")
-    return MotionRegion(-1, reason, None, evaluated)
+        return ("the contact may be ill-posed (mu |<N,T>| >= <N,N>): several contact modes "
+                "can hold at once, or the bound could not be tightened")
+    return (f"the bound could not be tightened within {evaluated} sub-boxes: the command "
+            "lies on or near a region border under the uncertainty")
 
 
 def _corner_witness(task, c, contact, v, undecided, labels):
