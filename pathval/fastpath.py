@@ -919,6 +919,22 @@ def _overlap(ax0, ax1, ay0, ay1, bx0, bx1, by0, by1):
     return ~((ax1 < bx0) | (bx1 < ax0) | (ay1 < by0) | (by1 < ay0))
 
 
+
+def _screen_pairs(smp, kind_code, o, feats, ox, oy, bx, by, m_):
+    """The (sample, object feature, obstacle feature) triples whose float boxes may
+    overlap, with a flag for pairs that overlap robustly (by more than ``m_``)."""
+    mask = _overlap(ox.lo[:, :, None], ox.hi[:, :, None], oy.lo[:, :, None],
+                    oy.hi[:, :, None], bx.lo[feats][None, None, :],
+                    bx.hi[feats][None, None, :], by.lo[feats][None, None, :],
+                    by.hi[feats][None, None, :])
+    a, i, j = np.nonzero(mask)
+    if not a.size:
+        return []
+    rob = _overlap(ox.lo[a, i] + m_, ox.hi[a, i] - m_, oy.lo[a, i] + m_, oy.hi[a, i] - m_,
+                   bx.lo[feats[j]] + m_, bx.hi[feats[j]] - m_,
+                   by.lo[feats[j]] + m_, by.hi[feats[j]] - m_)
+    return [(smp[a], np.full(a.size, kind_code, np.int64), i, np.full(a.size, o), feats[j], rob)]
+
 def _identify(td: _TaskData, ch: _Chunk, stats):
     """Per sample: near obstacles, candidate pairs surviving the boxes, root geometry."""
     cls = td.cls
@@ -959,32 +975,12 @@ def _identify(td: _TaskData, ch: _Chunk, stats):
                          td.vby.lo[gidx], td.vby.hi[gidx])
         je = gidx[ve_ok]
         jv = gidx[ev_ok]
-        if je.size:
-            ox, oy = OX[smp], OY[smp]
-            mask = _overlap(ox.lo[:, :, None], ox.hi[:, :, None], oy.lo[:, :, None],
-                            oy.hi[:, :, None], td.ebx.lo[je][None, None, :],
-                            td.ebx.hi[je][None, None, :], td.eby.lo[je][None, None, :],
-                            td.eby.hi[je][None, None, :])
-            a, i, j = np.nonzero(mask)
-            if a.size:
-                m_ = td.delta_box
-                rob = _overlap(ox.lo[a, i] + m_, ox.hi[a, i] - m_, oy.lo[a, i] + m_, oy.hi[a, i] - m_,
-                               td.ebx.lo[je[j]] + m_, td.ebx.hi[je[j]] - m_,
-                               td.eby.lo[je[j]] + m_, td.eby.hi[je[j]] - m_)
-                pairs.append((smp[a], np.zeros(a.size, np.int64), i, np.full(a.size, o), je[j], rob))
-        if jv.size:
-            ex, ey = EX[smp], EY[smp]
-            mask = _overlap(ex.lo[:, :, None], ex.hi[:, :, None], ey.lo[:, :, None],
-                            ey.hi[:, :, None], td.vbx.lo[jv][None, None, :],
-                            td.vbx.hi[jv][None, None, :], td.vby.lo[jv][None, None, :],
-                            td.vby.hi[jv][None, None, :])
-            a, k, j = np.nonzero(mask)
-            if a.size:
-                m_ = td.delta_box
-                rob = _overlap(ex.lo[a, k] + m_, ex.hi[a, k] - m_, ey.lo[a, k] + m_, ey.hi[a, k] - m_,
-                               td.vbx.lo[jv[j]] + m_, td.vbx.hi[jv[j]] - m_,
-                               td.vby.lo[jv[j]] + m_, td.vby.hi[jv[j]] - m_)
-                pairs.append((smp[a], np.ones(a.size, np.int64), k, np.full(a.size, o), jv[j], rob))
+        for kind_code, feats, (fx, fy), (bx, by) in (
+                (0, je, (OX, OY), (td.ebx, td.eby)),   # object vertex on obstacle edge
+                (1, jv, (EX, EY), (td.vbx, td.vby))):  # object edge on obstacle vertex
+            if feats.size:
+                pairs.extend(_screen_pairs(smp, kind_code, o, feats, fx[smp], fy[smp], bx, by,
+                                           td.delta_box))
     if pairs:
         smp, kind, f_obj, obs, g, rob_box = (np.concatenate(p) for p in zip(*pairs))
     else:
