@@ -12,6 +12,7 @@ sample. Any sign slip in the reaction, the pairing or the remainder bound makes 
 """
 
 import random
+import zlib
 from fractions import Fraction as F
 
 import pytest
@@ -101,7 +102,7 @@ def test_error_corrective_holds_on_sampled_contact_configurations(cx, cy):
     c = (Q(cx), Q(cy), Q(0))
     v = (Q(0), Q("-0.5"), Q(0))
     res = error_corrective(task, c, TIP, v)
-    samples = sample_contacts(task, (F(cx), F(cy)), random.Random(hash((cx, cy)) & 0xFFFF), 30)
+    samples = sample_contacts(task, (F(cx), F(cy)), random.Random(zlib.crc32(f"{cx},{cy}".encode())), 30)
     if not samples:
         pytest.skip("no contact configuration in the domain at this measured configuration")
     outcomes = set()
