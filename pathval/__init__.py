@@ -24,6 +24,7 @@ from .evaluation import (
 )
 from .identification import ContactIdentification, identify_contacts
 from .motion import MotionRegion, motion_region
+from .witness import ContactRealization, prove_occurrence
 from .task import *  # noqa: F401,F403
 from .forces import force_compatible, force_domain
 from .fastpath import evaluate_samples, identify_samples
@@ -56,6 +57,8 @@ __all__ = sorted(
             "identify_contacts",
             "MotionRegion",
             "motion_region",
+            "ContactRealization",
+            "prove_occurrence",
             "force_compatible",
             "force_domain",
             "FEASIBLE_PATH_CLASSES",

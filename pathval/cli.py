@@ -284,9 +284,16 @@ def _explain_text(task, r, plot_note) -> str:
             if m.label == -1 and m.reason:
                 lines.append(f"      why -1: {m.reason}")
             if m.witness:
-                for params, k in m.witness:
+                occ = m.occurs
+                for j, (params, k) in enumerate(m.witness):
                     desc = ", ".join(f"{key} {val}" for key, val in params.as_dict().items())
                     lines.append(f"      witness: {desc} gives region {k}")
+                    if occ is not None:
+                        lines.append(f"        {occ[j]}")
+                lines.append("      witness proven: the contact occurs in both parts (the "
+                             "ambiguity is real)" if occ is not None else
+                             "      witness not proven: the contact is not excluded in the two "
+                             "parts, but no realization with it was found in both")
             if cr.corrective is None:
                 lines.append("      error-corrective: not evaluated (the command is not in a "
                              "motion region)")

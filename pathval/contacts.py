@@ -256,7 +256,9 @@ class _PoseFrame:
     __slots__ = ("theta_obj", "rot_obj", "rot_rel", "rot_rel_inv", "rot_obs", "t_rel",
                  "delta_t", "delta_theta", "rot_c", "t_c", "rot_c_inv", "t_world")
 
-    def __init__(self, task, c, obstacle, params: ParameterBox):
+    def __init__(self, task, c, obstacle, params: ParameterBox, *, dt_body=None, shift=None):
+        # dt_body: the composed body-frame translation error δt (default: its whole
+        # bounding box); shift: the obstacle placement translation s (default: its box).
         X, Y, _ = body_pose_error_bound(task)
         pb = obstacle.placement
         tc = (Q(c[0]), Q(c[1]))
@@ -272,10 +274,12 @@ class _PoseFrame:
         self.rot_rel = g.rotation(theta_rel)
         self.rot_rel_inv = g.rotation(-theta_rel)
         # actual position of the reference point: t_c + R(θc) δt
-        dt = g.rotate(self.rot_c, (Interval(-X, X), Interval(-Y, Y)))
+        if dt_body is None:
+            dt_body = (Interval(-X, X), Interval(-Y, Y))
+        dt = g.rotate(self.rot_c, dt_body)
         self.t_world = g.add(g.box(tc), dt)
         o = g.box(obstacle.origin)
-        s = (Interval(-pb.x, pb.x), Interval(-pb.y, pb.y))
+        s = shift if shift is not None else (Interval(-pb.x, pb.x), Interval(-pb.y, pb.y))
         inner = g.sub(g.add(g.sub(g.box(tc), o), dt), s)
         self.t_rel = g.add(g.rotate(rot_obs_inv, inner), o)
         self.delta_t = g.sub(self.t_rel, g.box(tc))

@@ -94,7 +94,7 @@ from .evaluation import (
 from .identification import COLLIDING as ST_COLLIDING
 from .identification import ContactIdentification
 from .motion import (DEFAULT_SPLIT_BUDGET, NOT_OCCURRING, MotionRegion, motion_region,
-                     undecided_reason, witness_reason)
+                     undecided_reason, witnessed_region)
 
 __all__ = ["MODES", "THIN_RELATIVE", "FastpathStats", "evaluate_samples", "identify_samples"]
 
@@ -1292,6 +1292,11 @@ def _motion_levels(td, ch, items, budget, stats):
         active = nxt
 
 
+def _item_contact(td, it):
+    """The BasicContact of a batch item."""
+    return td.contact(it.kind, it.f_obj, it.obs, int(td.g_local[it.g]))
+
+
 def _motion_batch(td, ch, items, budget, stats, certified):
     """Vectorised port of motion.motion_region over many (sample, contact) items."""
     _motion_levels(td, ch, items, budget, stats)
@@ -1306,8 +1311,8 @@ def _motion_batch(td, ch, items, budget, stats, certified):
             continue
         if len(it.labels) > 1:
             (k1, n1), (k2, n2) = list(it.labels.items())[:2]
-            it.result = MotionRegion(-1, witness_reason(k1, k2),
-                                     ((tree.box(n1), k1), (tree.box(n2), k2)), it.evaluated)
+            it.result = witnessed_region(td.task, ch.c_exact[it.smp], _item_contact(td, it),
+                                         (tree.box(n1), k1), (tree.box(n2), k2), it.evaluated)
             continue
         if not it.undecided:
             if not it.labels:
@@ -1318,9 +1323,8 @@ def _motion_batch(td, ch, items, budget, stats, certified):
             continue
         if thin.get(id(it), False):
             stats.exact_motion += 1
-            it.result = motion_region(td.task, ch.c_exact[it.smp], td.contact(
-                it.kind, it.f_obj, it.obs, int(td.g_local[it.g])), ch.v_exact[it.smp],
-                budget=budget)
+            it.result = motion_region(td.task, ch.c_exact[it.smp], _item_contact(td, it),
+                                      ch.v_exact[it.smp], budget=budget)
             continue
         it.result = MotionRegion(-1, undecided_reason(it.ill, it.evaluated), None, it.evaluated)
 
@@ -1354,8 +1358,8 @@ def _corner_witnesses(td, ch, items):
             found[idx].setdefault(lab, flat_boxes[k][0])
             if len(found[idx]) > 1:
                 (k1, b1), (k2, b2) = list(found[idx].items())[:2]
-                it.result = MotionRegion(-1, witness_reason(k1, k2), ((b1, k1), (b2, k2)),
-                                         it.evaluated)
+                it.result = witnessed_region(td.task, ch.c_exact[it.smp], _item_contact(td, it),
+                                             (b1, k1), (b2, k2), it.evaluated)
 
 
 def _geom_thin(td, G):
@@ -1516,9 +1520,8 @@ def _corrective_batch(td, ch, items, budget, stats, certified):
         total = _total_interval(it.total)
         if thin.get(id(it), False):
             stats.exact_corrective += 1
-            it.result = error_corrective(td.task, ch.c_exact[it.smp], td.contact(
-                it.kind, it.f_obj, it.obs, int(td.g_local[it.g])), ch.v_exact[it.smp],
-                budget=budget)
+            it.result = error_corrective(td.task, ch.c_exact[it.smp], _item_contact(td, it),
+                                         ch.v_exact[it.smp], budget=budget)
             continue
         it.result = corrective_verdict(it.saw_t, it.saw_f, it.und, total)
 
@@ -1731,7 +1734,7 @@ def _evaluate_chunk(td, ch, certified, stats, motion_budget, corrective_budget, 
     per_results = [[] for _ in range(S)]
     for it in items:
         corr = it.corr.result if it.corr is not None else None
-        contact = td.contact(it.kind, it.f_obj, it.obs, int(td.g_local[it.g]))
+        contact = _item_contact(td, it)
         per_results[it.smp].append(ContactResult(contact, it.result, corr))
     out = []
     for s, (ident, _) in enumerate(results_ident):

@@ -10,23 +10,28 @@ solution; otherwise −1, with a reason. The enclosure of the contact geometry
 (:mod:`pathval.contacts`) is evaluated on the whole parameter box, and the box is bisected
 (object rotation, obstacle rotation, friction) up to a budget while the label is
 undetermined. When two sub-boxes of the parameters give different certain labels, the −1
-carries them as a witness. Each witness box gives its label for every realization inside
-it, and the contact is not excluded there. pathval does not prove that the contact really
-occurs in both boxes, so a witness is strong evidence that the ambiguity is real, not a
-proof.
+carries them as a witness: each witness box gives its label for every realization inside
+it. :attr:`MotionRegion.occurs` (computed on first access, by
+:func:`pathval.witness.prove_occurrence`) looks in each of the two boxes for a realization
+at which the contact really occurs; when both are found the ambiguity is proven real: two
+realizations of the stated uncertainty, each with the contact, give different motions.
+Otherwise the witness only shows that the contact is not excluded in the two boxes.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from functools import cached_property
 
 from exactgeo import Interval, Q
 
 from .contacts import BasicContact, ContactGeometry, ParameterBox, contact_geometry, parameter_box
 from .mechanics import REGION_NAMES, contact_forms, region_label, well_posed
+from .witness import prove_occurrence
 from exactgeo import Truth
 
-__all__ = ["MotionRegion", "motion_region", "region_of_geometry", "DEFAULT_SPLIT_BUDGET"]
+__all__ = ["MotionRegion", "motion_region", "region_of_geometry", "witnessed_region",
+           "DEFAULT_SPLIT_BUDGET"]
 
 #: How many sub-boxes :func:`motion_region` may evaluate before it gives up on a −1.
 DEFAULT_SPLIT_BUDGET = 32
@@ -36,12 +41,26 @@ DEFAULT_SPLIT_BUDGET = 32
 class MotionRegion:
     """The result of :func:`motion_region`. ``label`` is the region number (−1..6);
     ``reason`` explains a −1; ``witness`` holds two parameter sub-boxes, each with one
-    certain label, when two different labels were found (``None`` otherwise)."""
+    certain label, when two different labels were found (``None`` otherwise);
+    :attr:`occurs` proves (on first access) that the contact occurs in both witness
+    boxes."""
 
     label: int
     reason: str | None = None
     witness: tuple | None = None
     boxes_evaluated: int = 1
+    _prover: object = field(default=None, compare=False, repr=False)
+
+    @cached_property
+    def occurs(self):
+        """For a witness: one :class:`pathval.witness.ContactRealization` per witness box,
+        each proving a realization in that box at which the contact occurs, so the two
+        different certain labels are outcomes of real contacts and the ambiguity is real.
+        None when there is no witness or no proof was found (computed on first access,
+        a few milliseconds of exact arithmetic per box)."""
+        if self.witness is None or self._prover is None:
+            return None
+        return self._prover()
 
     def __int__(self) -> int:
         return self.label
@@ -65,9 +84,13 @@ class MotionRegion:
         if self.reason:
             out["reason"] = self.reason
         if self.witness:
+            occ = self.occurs or (None, None)
             out["witness"] = [
-                {"parameters": p.as_dict(), "region": k} for (p, k) in self.witness
+                {"parameters": p.as_dict(), "region": k,
+                 "contact_occurs": r.as_dict() if r is not None else None}
+                for (p, k), r in zip(self.witness, occ)
             ]
+            out["witness_proven"] = self.occurs is not None
         return out
 
 
@@ -124,7 +147,7 @@ def motion_region(task, c, contact: BasicContact, v, *, budget: int = DEFAULT_SP
         level = [half for pair in halves for half in pair]
     if len(labels) > 1:
         (k1, b1), (k2, b2) = list(labels.items())[:2]
-        return MotionRegion(-1, witness_reason(k1, k2), ((b1, k1), (b2, k2)), evaluated)
+        return witnessed_region(task, c, contact, (b1, k1), (b2, k2), evaluated)
     if not undecided:
         if not labels:
             # no sub-box admits the contact: the caller asked about an incompatible contact
@@ -134,8 +157,7 @@ def motion_region(task, c, contact: BasicContact, v, *, budget: int = DEFAULT_SP
     # try to find a real witness among parameter corners of the undecided boxes
     witness = _corner_witness(task, c, contact, v, [root] + undecided, labels)
     if witness is not None:
-        (b1, k1), (b2, k2) = witness
-        return MotionRegion(-1, witness_reason(k1, k2), witness, evaluated)
+        return witnessed_region(task, c, contact, witness[0], witness[1], evaluated)
     return MotionRegion(-1, undecided_reason(ill_posed, evaluated), None, evaluated)
 
 
@@ -156,6 +178,33 @@ def undecided_reason(ill_posed: bool, evaluated: int) -> str:
                 "can hold at once, or the bound could not be tightened")
     return (f"the bound could not be tightened within {evaluated} sub-boxes: the command "
             "lies on or near a region border under the uncertainty")
+
+
+class _OccurrenceProof:
+    """The deferred proof of :attr:`MotionRegion.occurs` (run on first access)."""
+
+    __slots__ = ("task", "c", "contact", "boxes")
+
+    def __init__(self, task, c, contact, boxes):
+        self.task, self.c, self.contact, self.boxes = task, c, contact, boxes
+
+    def __call__(self):
+        found = []
+        for box in self.boxes:
+            r = prove_occurrence(self.task, self.c, self.contact, box)
+            if r is None:
+                return None
+            found.append(r)
+        return tuple(found)
+
+
+def witnessed_region(task, c, contact, w1, w2, evaluated: int) -> MotionRegion:
+    """The −1 for two witness boxes ``w1 = (box, k1)``, ``w2 = (box, k2)`` with certain
+    labels k1 != k2 (shared by every backend). The proof that the contact occurs in both
+    boxes (:attr:`MotionRegion.occurs`) runs when it is first asked for."""
+    (b1, k1), (b2, k2) = w1, w2
+    return MotionRegion(-1, witness_reason(k1, k2), (w1, w2), evaluated,
+                        _OccurrenceProof(task, c, contact, (b1, b2)))
 
 
 def _corner_witness(task, c, contact, v, undecided, labels):

@@ -328,3 +328,35 @@ def test_subprocess_exit_codes_and_no_traceback(tmp_path):
     assert "duplicate key" in p.stderr
     p = _cli("verify", "--format")
     assert p.returncode == 2 and "Traceback" not in p.stderr
+
+
+WITNESS = Path(__file__).resolve().parent / "data" / "witness_friction.toml"
+
+
+def test_explain_proven_witness(capsys):
+    """A −1 whose two witness boxes (low and high friction) are proven to contain a real
+    contact: the text says so and the JSON carries the realizations. (Whether the proof
+    is right is tested against an independent mpmath oracle in test_motion_oracle.)"""
+    args = ("explain", WITNESS, "--at", "3/4,13/8,0", "--velocity=-2.152,-0.788,0.039")
+    code, out, err = run(capsys, *args)
+    assert code == 0, err
+    assert "witness proven: the contact occurs in both parts" in out
+    assert out.count("the contact occurs between") == 2
+    code, out, err = run(capsys, *args, "--format", "json")
+    c = json.loads(out)["contacts"][0]
+    assert c["region"] == -1 and c["witness_proven"] is True
+    assert sorted(w["region"] for w in c["witness"]) == [2, 6]
+    for w in c["witness"]:
+        seg = w["contact_occurs"]["segment"]
+        assert len(seg) == 2 and set(seg[0]) >= {"gripper", "object_in_gripper", "placement"}
+
+
+def test_explain_unproven_witness(capsys):
+    """The ambiguous peg at the hole's entrance: the witnessed −1 of the obstacle vertex
+    near the peg's corner is not proven (docs/model.md explains why), and says so."""
+    code, out, err = run(capsys, "explain", EXAMPLES / "peg_in_hole_ambiguous.toml", "--at",
+                         "0,-14/5,0", "--velocity", "0,-1/20,0", "--format", "json")
+    assert code == 0, err  # explain reports; only verify's exit code carries the verdict
+    ws = [c for c in json.loads(out)["contacts"] if "witness" in c]
+    assert ws and all(c["witness_proven"] is False for c in ws)
+    assert all(w["contact_occurs"] is None for c in ws for w in c["witness"])

@@ -496,6 +496,8 @@ def _compose(r1, r2):
 # The sampler runs in fmpq (5x faster than Fraction; exact all the same); the oracle
 # converts its input to Fraction.
 def _q(x):
+    if isinstance(x, fmpq):
+        return x
     x = F(x)
     return fmpq(x.numerator, x.denominator)
 
@@ -711,3 +713,148 @@ def test_motion_region_sound_with_uncertainty(record_property):
     record_property("soundness", msg)
     assert certain >= N_UNCERTAIN and samples_checked >= 20 * certain
     assert minus >= N_UNCERTAIN // 4
+
+
+# ======================================================================================
+# proven witnesses: the contact really occurs at a realization of each witness box
+
+N_WITNESS = 400 if THOROUGH else 100
+
+
+def _mp_realized(spec, R, mp):
+    """World geometry of the realization R of pathval.witness (θ_meas = 0), in mpmath:
+    r = c + t_c + R(θ_c) t_d, the object rotated by θ_c + θ_d, vertex i of the object at
+    r + R(θ_c + θ_d)(P_i + e_i); obstacle vertex j at o + R(φ)(V_j + e_j − o) + s."""
+    def rot(t, p):
+        ct, st = mp.cos(t), mp.sin(t)
+        return (ct * p[0] - st * p[1], st * p[0] + ct * p[1])
+
+    q = lambda x: mp.mpf(int(_q(x).p)) / int(_q(x).q)  # noqa: E731
+    gc, gd, pl = R.gripper, R.object_in_gripper, R.placement
+    th_c, th_d, phi = q(gc.theta), q(gd.theta), q(pl.theta)
+    rd = rot(th_c, (q(gd.x), q(gd.y)))
+    c = spec["c"]
+    r = (q(c[0]) + q(gc.x) + rd[0], q(c[1]) + q(gc.y) + rd[1])
+    obj = []
+    for i, P in enumerate(spec["obj"]):
+        e = R.object_vertices.get(i, (0, 0))
+        w = rot(th_c + th_d, (q(P[0]) + q(e[0]), q(P[1]) + q(e[1])))
+        obj.append((r[0] + w[0], r[1] + w[1]))
+    o = [q(x) for x in spec["origin"]]
+    obs = []
+    for j, V in enumerate(spec["obs"]):
+        e = R.obstacle_vertices.get(j, (0, 0))
+        w = rot(phi, (q(V[0]) + q(e[0]) - o[0], q(V[1]) + q(e[1]) - o[1]))
+        obs.append((o[0] + w[0] + q(pl.x), o[1] + w[1] + q(pl.y)))
+    return r, obj, obs
+
+
+def _mp_contact(spec, R, mp):
+    """(gap, along/along_max from the edge's start, applicable, d, ν) of a realization."""
+    r, obj, obs = _mp_realized(spec, R, mp)
+    if spec["kind"] == "vertex-edge":
+        P, A, B, adj = obj[0], obs[0], obs[1], (obj[1], obj[2])
+        a = (B[0] - A[0], B[1] - A[1])
+        nu = (a[1], -a[0])
+        n_out = nu
+    else:
+        A, B, P, adj = obj[0], obj[1], obs[0], (obs[1], obs[2])
+        a = (B[0] - A[0], B[1] - A[1])
+        n_out = (a[1], -a[0])
+        nu = (-n_out[0], -n_out[1])
+    rel = (P[0] - A[0], P[1] - A[1])
+    gap = -(a[0] * rel[1] - a[1] * rel[0])
+    lam = (rel[0] * a[0] + rel[1] * a[1]) / (a[0] ** 2 + a[1] ** 2)
+    app = all(n_out[0] * (x[0] - P[0]) + n_out[1] * (x[1] - P[1]) >= 0 for x in adj)
+    return gap, lam, app, (P[0] - r[0], P[1] - r[1]), nu
+
+
+def _lerp_realization(Ra, Rb, t):
+    from pathval.witness import PoseError, Realization
+
+    def mix(x, y):
+        return fmpq(x) + t * (fmpq(y) - fmpq(x))
+
+    def pe(a, b):
+        return PoseError(mix(a.x, b.x), mix(a.y, b.y), mix(a.theta, b.theta))
+
+    def vs(a, b):
+        return {k: (mix(a[k][0], b[k][0]), mix(a[k][1], b[k][1])) for k in a}
+
+    return Realization(pe(Ra.gripper, Rb.gripper), pe(Ra.object_in_gripper, Rb.object_in_gripper),
+                       pe(Ra.placement, Rb.placement), vs(Ra.object_vertices, Rb.object_vertices),
+                       vs(Ra.obstacle_vertices, Rb.obstacle_vertices))
+
+
+def _within_bounds(spec, R):
+    """Exact check that a realization respects every bound of the task (sources a-d)."""
+    gc, gd, pl = R.gripper, R.object_in_gripper, R.placement
+    ok = True
+    for err, name in ((gc, "gc"), (gd, "gd"), (pl, "pl")):
+        bx, by, bt = (_q(x) for x in spec[name])
+        ok = ok and abs(err.x) <= bx and abs(err.y) <= by and abs(err.theta) <= bt
+    for vs, tol in ((R.object_vertices, spec["eo"]), (R.obstacle_vertices, spec["eO"])):
+        ok = ok and all(fmpq(x) ** 2 + fmpq(y) ** 2 <= _q(tol) ** 2 for x, y in vs.values())
+    return ok
+
+
+def test_proven_witnesses_are_real_contacts(record_property):
+    """Every proven witness (MotionRegion.occurs) is checked independently, in 50-digit
+    mpmath from the task's raw numbers: both ends of each segment respect every bound of
+    the uncertainty; the gap changes sign between them; at the zero of the gap (the gap
+    is affine along the segment, so the zero is found by interpolation) the contact point
+    is strictly within the edge and the adjacent edges are outside; and the one-contact
+    oracle at that realization gives the witness box's label, while the two labels
+    differ. Fails on a proof that claims a contact where none occurs, a realization
+    outside the stated uncertainty, or a witness label that a real contact contradicts.
+    Reported: how many witnesses were proven."""
+    import mpmath
+
+    mp = mpmath.mp
+    mp.dps = 50
+    rng = random.Random(777)
+    witnesses = proven = checked = 0
+    for i in range(N_WITNESS):
+        kind = "vertex-edge" if i % 2 == 0 else "edge-vertex"
+        unc = random_uncertainty(rng)
+        task_d, c, contact, d0, nu0, spec = synthetic_contact(rng, kind, unc)
+        task = parse_task(task_d)
+        mu_mid = (spec["mu"][0] + spec["mu"][1]) / 2
+        for _ in range(2):
+            v = _near_border_command(rng, d0, nu0, mu_mid, spec["b"], spec["bt"],
+                                     unc["scale"] * rng.choice((1, 10, 50)))
+            m = motion_region(task, c, contact, v)
+            if m.label != -1 or m.witness is None:
+                continue
+            witnesses += 1
+            occ = m.occurs
+            if occ is None:
+                continue
+            proven += 1
+            labels = [k for _, k in m.witness]
+            assert labels[0] != labels[1]
+            for (box, k), cr in zip(m.witness, occ):
+                assert box.mu.lo <= cr.mu <= box.mu.hi
+                rho = fmpq(cr.a.gripper.theta) + fmpq(cr.a.object_in_gripper.theta)
+                assert box.obj_rot.lo <= rho <= box.obj_rot.hi
+                assert box.obs_rot.lo <= cr.a.placement.theta <= box.obs_rot.hi
+                for R in (cr.a, cr.b):
+                    assert _within_bounds(spec, R), (task_d, c, v, R)
+                ga, *_ = _mp_contact(spec, cr.a, mp)
+                gb, *_ = _mp_contact(spec, cr.b, mp)
+                assert ga * gb < 0, (ga, gb, task_d, c, v)
+                tq = _q(F(mpmath.nstr(ga / (ga - gb), 40)))
+                Rz = _lerp_realization(cr.a, cr.b, tq)
+                gz, lam, app, d, nu = _mp_contact(spec, Rz, mp)
+                assert abs(gz) < mpmath.mpf(10) ** -25
+                assert 0 < lam < 1 and app, (lam, app, task_d, c, v)
+                to_f = lambda x: F(mpmath.nstr(x, 45))  # noqa: E731
+                o = oracle(tuple(map(to_f, d)), tuple(map(to_f, nu)), _frac(cr.mu), spec["b"],
+                           spec["bt"], v)
+                assert o.label == k, (o, k, task_d, c, v)
+                checked += 1
+    msg = (f"witnesses: {witnesses} -1 answers carry one, {proven} proven "
+           f"({checked} realizations checked independently)")
+    print(msg)
+    record_property("witnesses", msg)
+    assert witnesses >= 5 and proven >= witnesses // 2
