@@ -234,15 +234,22 @@ def prove_occurrence(task, c, contact: BasicContact, box: ParameterBox,
             break
         pr = _Problem(task, c, contact, pt)
         r = _attempt(pr)
+        if r is _HOPELESS:
+            return None
         if r is not None:
             return r
     return None
 
 
-def _attempt(pr: _Problem) -> ContactRealization | None:
+#: _attempt's answer when the translations cannot come near the contact (other rotation
+#: points of the box would not change that: they move the contact point much less).
+_HOPELESS = object()
+
+
+def _attempt(pr: _Problem):
     live = [i for i in range(8) if pr.half[i] > 0]
     if not live:
-        return None  # nothing to close the gap with
+        return _HOPELESS  # nothing to close the gap with
 
     def z_of(u):
         z = [_ZERO] * 8
@@ -265,7 +272,10 @@ def _attempt(pr: _Problem) -> ContactRealization | None:
     G, A = np.array(G), np.array(A)
     gn = float(G @ G)
     if not gn > 0:
-        return None
+        return _HOPELESS
+    # linear reach over the box: far short of the edge or of a zero gap -> give up
+    if abs(al0) - 0.5 > 2 * float(np.abs(A).sum()) or abs(gap0) > 2 * float(np.abs(G).sum()):
+        return _HOPELESS
     cands = []
     M = np.vstack([G, A])
     MM = M @ M.T
