@@ -459,6 +459,13 @@ class _Checker:
         if area2 == 0:  # impossible for a simple polygon; kept as a guard
             self.fail(fld, "polygon has zero area")
 
+    def check_tolerance(self, pts: tuple[Point, ...], tol: fmpq, fld: str) -> None:
+        bad = _tolerance_breaks_simplicity(pts, tol)
+        if bad is not None:
+            i, j, how = bad
+            self.fail(fld, f"a tolerance of {_fmt(tol)} can make the polygon non-simple: "
+                           f"edges {i} and {j} {how}")
+
     def pose_bound(self, value, fld: str, extra: tuple[str, ...] = ()) -> tuple[PoseBound, dict]:
         t = self.table(value, fld, ("x", "y", "theta") + extra, ("x", "y", "theta"))
         pb = PoseBound(
@@ -563,6 +570,76 @@ def _first_non_simple_pair(pts) -> tuple[int, int, str] | None:
     return min(found) if found else None
 
 
+def _seg_dist2(p, q, r) -> fmpq:
+    """Squared distance from point r to segment pq (p != q), exact."""
+    dx, dy = q[0] - p[0], q[1] - p[1]
+    t = ((r[0] - p[0]) * dx + (r[1] - p[1]) * dy) / (dx * dx + dy * dy)
+    t = max(fmpq(0), min(fmpq(1), t))
+    ex, ey = p[0] + t * dx - r[0], p[1] + t * dy - r[1]
+    return ex * ex + ey * ey
+
+
+def _tolerance_breaks_simplicity(pts, tol) -> tuple[int, int, str] | None:
+    """The first pair of edges (i < j) of a simple polygon that could touch or cross when
+    every vertex moves anywhere within distance ``tol`` (source (a)), or None when every
+    such realization stays simple. Exact, sufficient conditions:
+
+    * non-adjacent edges at distance > 2·tol stay disjoint (each moved edge lies within
+      tol of its nominal edge: a point λp' + (1−λ)q' differs from λp + (1−λ)q by at most
+      λ|e_p| + (1−λ)|e_q| <= tol);
+    * adjacent edges s→u, s→w can only meet away from s when u', s', w' become collinear
+      with u', w' on the same side of s'. With A = u − s, B = w − s and |u' − s' − A|,
+      |w' − s' − B| <= 2·tol, cross and dot move by at most
+      2·tol·(|A| + |B|) + 4·tol² <= 2·tol·sqrt(2(|A|² + |B|²)) + 4·tol²; excluded when
+      |cross(A, B)| or −dot(A, B) exceeds that bound (compared squared, exactly;
+      ``proofs/tolerance_simplicity.py``).
+    """
+    if tol == 0:
+        return None
+    n = len(pts)
+    edges = [(pts[j], pts[(j + 1) % n]) for j in range(n)]
+    lim = 4 * tol * tol
+    found: list[tuple[int, int, str]] = []
+    boxes = [(min(p[0], q[0]) - tol, max(p[0], q[0]) + tol, min(p[1], q[1]) - tol,
+              max(p[1], q[1]) + tol) for p, q in edges]
+    order = sorted(range(n), key=lambda j: boxes[j][0])
+
+    def clear(x, aa, bb):
+        # x > 2 tol (|A| + |B|) + 4 tol^2 follows from x - 4 tol^2 > 0 and
+        # (x - 4 tol^2)^2 > 8 tol^2 (|A|^2 + |B|^2)
+        m = x - 4 * tol * tol
+        return m > 0 and m * m > 8 * tol * tol * (aa + bb)
+
+    for s_i in range(n):  # adjacent pairs: edge s_i-1 (u -> s) and edge s_i (s -> w)
+        s, u, w = pts[s_i], pts[s_i - 1], pts[(s_i + 1) % n]
+        A = (u[0] - s[0], u[1] - s[1])
+        B = (w[0] - s[0], w[1] - s[1])
+        cross = A[0] * B[1] - A[1] * B[0]
+        dot = A[0] * B[0] + A[1] * B[1]
+        aa, bb = A[0] * A[0] + A[1] * A[1], B[0] * B[0] + B[1] * B[1]
+        if not (clear(abs(cross), aa, bb) or clear(-dot, aa, bb)):
+            i, j = sorted(((s_i - 1) % n, s_i))
+            found.append((i, j, "meet at a corner too sharp for it (they may fold onto each "
+                                "other)"))
+    for oi, i in enumerate(order):
+        x0i, x1i, y0i, y1i = boxes[i]
+        for j in order[oi + 1:]:
+            x0j, x1j, y0j, y1j = boxes[j]
+            if x0j > x1i:
+                break
+            if y0j > y1i or y0i > y1j:
+                continue
+            a, b = min(i, j), max(i, j)
+            if b == a + 1 or (a == 0 and b == n - 1):
+                continue
+            (p, q), (r, t) = edges[a], edges[b]
+            d2 = min(_seg_dist2(p, q, r), _seg_dist2(p, q, t), _seg_dist2(r, t, p),
+                     _seg_dist2(r, t, q))
+            if d2 <= lim:
+                found.append((a, b, "come within twice the tolerance of each other"))
+    return min(found) if found else None
+
+
 # --------------------------------------------------------------------------------------
 # parsing
 # --------------------------------------------------------------------------------------
@@ -587,6 +664,7 @@ def parse_task(data: dict, source: str = "<dict>", *, default_name: str = "task"
         c.polygon(o["vertices"], "object.vertices"),
         c.nonneg(o["tolerance"], "object.tolerance", "tolerance") if "tolerance" in o else _ZERO,
     )
+    c.check_tolerance(obj.vertices, obj.tolerance, "object.tolerance")
 
     # obstacles ------------------------------------------------------------------------
     obstacles: list[Obstacle] = []
@@ -610,6 +688,7 @@ def parse_task(data: dict, source: str = "<dict>", *, default_name: str = "task"
                 placement, pt = c.pose_bound(t["placement"], f"{f}.placement", ("origin",))
                 if "origin" in pt:
                     origin = c.point(pt["origin"], f"{f}.placement.origin")
+            c.check_tolerance(verts, tol, f"{f}.tolerance")
             obstacles.append(Obstacle(oname, verts, tol, placement, origin))
 
     # uncertainty ----------------------------------------------------------------------

@@ -18,7 +18,7 @@ from fractions import Fraction as F
 from pathlib import Path
 
 import pytest
-from hypothesis import given, settings
+from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from exactgeo import Interval, Q
@@ -475,8 +475,10 @@ def oracle_area2(pts):
 
 
 def task_with_object(vertices) -> dict:
+    """The example with the object replaced (and no object tolerance)."""
     d = tomllib.loads(EXAMPLE_TEXT)
     d["object"]["vertices"] = [list(v) for v in vertices]
+    d["object"].pop("tolerance", None)
     return d
 
 
@@ -558,3 +560,177 @@ def test_simplicity_test_is_fast_on_a_large_polygon():
     t0 = time.perf_counter()
     parse_task(task_with_object(pts))
     assert time.perf_counter() - t0 < 5.0
+
+
+# --------------------------------------------------------------------------------------
+# tolerances that could make a polygon non-simple are refused
+# --------------------------------------------------------------------------------------
+
+
+def _disc_point(rng, tol):
+    """A rational displacement of length <= tol (on the circle half of the time)."""
+    while True:
+        a, b = rng.randint(-60, 60), rng.randint(-60, 60)
+        if 0 < a * a + b * b <= 3600:
+            break
+    k = F(60 * 60, a * a + b * b) if rng.random() < 0.5 else F(1)
+    # scale onto (or inside) the circle with a rational factor <= the exact one
+    s = F(1, 60)
+    if k > 1:
+        import math
+        s = F(math.isqrt(int(k * 10**12)), 10**6) / 60  # <= sqrt(k)/60
+    return (a * s * tol, b * s * tol)
+
+
+def _unit_towards(p, q):
+    """A rational vector of length <= 1 pointing (about) from p to q."""
+    dx, dy = float(q[0] - p[0]), float(q[1] - p[1])
+    n = (dx * dx + dy * dy) ** 0.5 or 1.0
+    u = (F(round(dx / n * 10**6), 10**6) * F(999, 1000), F(round(dy / n * 10**6), 10**6) * F(999, 1000))
+    assert u[0] ** 2 + u[1] ** 2 <= 1
+    return u
+
+
+def _nearest_points(p, q, r, s):
+    """The endpoints/projections realising the distance between segments pq and rs."""
+    best = None
+    for a, b, x, flip in ((p, q, r, False), (p, q, s, False), (r, s, p, True), (r, s, q, True)):
+        d = (b[0] - a[0], b[1] - a[1])
+        t = F((x[0] - a[0]) * d[0] + (x[1] - a[1]) * d[1], 1) / (d[0] ** 2 + d[1] ** 2)
+        t = max(F(0), min(F(1), t))
+        y = (a[0] + t * d[0], a[1] + t * d[1])
+        dist = (y[0] - x[0]) ** 2 + (y[1] - x[1]) ** 2
+        pair = (x, y) if flip else (y, x)
+        if best is None or dist < best[0]:
+            best = (dist, pair)
+    return best[1]
+
+
+def _perturbations(pts, tol, rng, k=20):
+    """Random disc displacements; for each non-adjacent edge pair the displacement that
+    pushes the two edges straight towards each other by tol each; for each corner the one
+    that closes it (its two neighbours towards each other, the corner away from them)."""
+    n = len(pts)
+    for c in range(n):
+        u, s_, w = pts[c - 1], pts[c], pts[(c + 1) % n]
+        moved = list(pts)
+        du, dw = _unit_towards(u, w), _unit_towards(w, u)
+        m = ((u[0] + w[0]) / 2, (u[1] + w[1]) / 2)
+        ds = _unit_towards(m, s_) if m != s_ else (F(0), F(0))
+        moved[c - 1] = (u[0] + du[0] * tol, u[1] + du[1] * tol)
+        moved[(c + 1) % n] = (w[0] + dw[0] * tol, w[1] + dw[1] * tol)
+        moved[c] = (s_[0] + ds[0] * tol, s_[1] + ds[1] * tol)
+        yield moved
+    for _ in range(k):
+        e = [_disc_point(rng, tol) for _ in pts]
+        yield [(p[0] + d[0], p[1] + d[1]) for p, d in zip(pts, e)]
+    for i in range(n):
+        for j in range(i + 2, n):
+            if i == 0 and j == n - 1:
+                continue
+            a, b = _nearest_points(pts[i], pts[(i + 1) % n], pts[j], pts[(j + 1) % n])
+            u = _unit_towards(a, b)
+            moved = list(pts)
+            for v in (i, (i + 1) % n):
+                moved[v] = (moved[v][0] + u[0] * tol, moved[v][1] + u[1] * tol)
+            for v in (j, (j + 1) % n):
+                moved[v] = (moved[v][0] - u[0] * tol, moved[v][1] - u[1] * tol)
+            yield moved
+
+
+def _star(ts, radii):
+    """A star-shaped polygon about the origin: rational unit directions
+    ((1 − t²)/(1 + t²), 2t/(1 + t²)) in increasing angle (increasing t), so it is simple
+    and counter-clockwise whenever it is not degenerate."""
+    pts = []
+    for t, r in zip(ts, radii):
+        c, s_ = (1 - t * t) / (1 + t * t), 2 * t / (1 + t * t)
+        pts.append((r * c, r * s_))
+    return pts
+
+
+@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.large_base_example])
+@given(st.lists(st.integers(-32, 32), min_size=3, max_size=8, unique=True).map(sorted),
+       st.lists(st.sampled_from([F(1, 2), F(1), F(3, 2), F(2)]), min_size=3, max_size=8),
+       st.sampled_from([F(1, 50), F(1, 10), F(1, 5), F(1, 3)]), st.randoms(use_true_random=False))
+def test_accepted_tolerance_keeps_polygons_simple(ks, radii, tol, rng):
+    """Soundness of the tolerance check: when a polygon loads with its tolerance, every
+    sampled realization of (a) (random displacements within the discs, and the pushes of
+    each pair of edges towards each other) is simple by the independent parametric
+    oracle. Fails if the loader accepts a tolerance under which the polygon can
+    self-intersect. A refusal must name object.tolerance and two edges."""
+    pts = _star([F(k, 4) for k in ks], radii)
+    if len(pts) < 3:
+        return
+    d = task_with_object(pts)
+    d["object"]["vertices"] = [[str(x), str(y)] for x, y in pts]
+    try:
+        parse_task(d, source="poly")  # nominal validity first (no tolerance)
+    except TaskError:
+        return
+    d["object"]["tolerance"] = str(tol)
+    try:
+        parse_task(d, source="poly")
+    except TaskError as e:
+        assert e.field == "object.tolerance", str(e)
+        assert re.search(r"edges \d+ and \d+", e.reason), str(e)
+        return
+    for moved in _perturbations(pts, tol, rng):
+        assert len(set(moved)) == len(moved)
+        assert oracle_bad_pairs(moved) == [], (pts, tol, moved)
+        # a flipped realization would mean a degenerate one on the way (the area is
+        # continuous over the convex set of displacements)
+        assert oracle_area2(moved) > 0, (pts, tol, moved)
+
+
+@pytest.mark.parametrize("h", [F(1, 1000), F(1, 100), F(1, 20), F(1, 10), F(1, 2)])
+@pytest.mark.parametrize("tol", [F(1, 100), F(1, 20)])
+def test_tolerance_on_thin_triangles(h, tol):
+    """A triangle of base 2 and height h: accepted with tolerance tol only if no
+    realization flattens it. The realization that moves the apex down by tol and the base
+    up by tol has area sign (h − 2 tol); if the loader accepts while that is <= 0 the check
+    is unsound (this is the case only the corner test guards: a triangle has no
+    non-adjacent edges)."""
+    pts = [(F(-1), F(0)), (F(1), F(0)), (F(0), h)]
+    d = task_with_object(pts)
+    d["object"]["vertices"] = [[str(x), str(y)] for x, y in pts]
+    d["object"]["tolerance"] = str(tol)
+    try:
+        parse_task(d, source="thin")
+    except TaskError as e:
+        assert e.field == "object.tolerance" and "too sharp" in e.reason, str(e)
+        return
+    flat = [(F(-1), tol), (F(1), tol), (F(0), h - tol)]
+    assert oracle_area2(flat) > 0 and oracle_bad_pairs(flat) == [], (h, tol)
+
+
+def test_tolerance_closing_a_slot_is_refused():
+    """A U-shaped obstacle with a 0.03-wide slot: tolerance 0.02 could close the slot (two
+    vertices 0.016 towards each other make the oracle find a crossing), so it is refused
+    with the two edges named; tolerance 0.01 is accepted."""
+    u = [(0, 0), (3, 0), (3, 2), (F(303, 200), 2), (F(303, 200), F(1, 2)), (F(297, 200), F(1, 2)),
+         (F(297, 200), 2), (0, 2)]
+    d = tomllib.loads(EXAMPLE_TEXT)
+    d["obstacle"] = [{"name": "u", "vertices": [[str(x), str(y)] for x, y in u], "tolerance": "0.02"}]
+    with pytest.raises(TaskError) as ei:
+        parse_task(d, source="slot")
+    assert ei.value.field == "obstacle[0].tolerance"
+    assert "edges 2 and 5 come within twice the tolerance" in ei.value.reason, ei.value.reason
+    closed = list(u)
+    closed[3] = (closed[3][0] - F(16, 1000), closed[3][1])
+    closed[6] = (closed[6][0] + F(16, 1000), closed[6][1])
+    assert oracle_bad_pairs(closed)  # the refusal is warranted
+    d["obstacle"][0]["tolerance"] = "0.01"
+    parse_task(d, source="slot")
+
+
+def test_tolerance_on_a_sharp_spike_is_refused():
+    """A spike whose tip angle is far smaller than the tolerance allows: refused."""
+    d = tomllib.loads(EXAMPLE_TEXT)
+    d["object"]["vertices"] = [[-1, 0], [1, 0], ["0.001", 5]]
+    d["object"]["tolerance"] = "0.01"
+    parse_task(d, source="spike")  # fine: the tip's edges cannot fold at 0.01
+    d["object"]["vertices"] = [[0, 0], [5, "0.001"], [5, "0.002"]]  # a needle
+    with pytest.raises(TaskError) as ei:
+        parse_task(d, source="spike")
+    assert ei.value.field == "object.tolerance" and "too sharp" in ei.value.reason
