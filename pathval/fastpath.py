@@ -1566,7 +1566,9 @@ def evaluate_samples(task, samples, *, mode: str = "certified",
                      stats: FastpathStats | None = None,
                      motion_budget: int = DEFAULT_SPLIT_BUDGET,
                      corrective_budget: int = DEFAULT_CORRECTIVE_BUDGET,
-                     chunk: int = _CHUNK) -> list[ConfigurationResult]:
+                     chunk: int = _CHUNK,
+                     stop_when: Callable[[ConfigurationResult], bool] | None = None,
+                     ) -> list[ConfigurationResult]:
     """Classify every sample ``(c, v)`` of ``samples`` (the output of
     :func:`pathval.evaluation.discretize_path`; exact numbers) and return one
     :class:`~pathval.evaluation.ConfigurationResult` per sample, in order, with
@@ -1578,6 +1580,8 @@ def evaluate_samples(task, samples, *, mode: str = "certified",
     ``progress(done, total)`` is called after each sample's result is built. ``stats``
     (optional :class:`FastpathStats`) receives counters. Budgets as in
     :func:`pathval.motion.motion_region` and :func:`pathval.corrective.error_corrective`.
+    With ``stop_when``, samples are evaluated ``chunk`` at a time and the results end at
+    the first one for which ``stop_when(result)`` is true (the rest is not evaluated).
     """
     samples = list(samples)
     total = len(samples)
@@ -1587,6 +1591,8 @@ def evaluate_samples(task, samples, *, mode: str = "certified",
             out.append(evaluate_configuration(task, c, v, index=i))
             if progress is not None:
                 progress(i + 1, total)
+            if stop_when is not None and stop_when(out[-1]):
+                break
         return out
     cls = _arith(mode)
     certified = mode == "certified"
@@ -1596,9 +1602,14 @@ def evaluate_samples(task, samples, *, mode: str = "certified",
     for start in range(0, total, max(1, int(chunk))):
         part = samples[start:start + chunk]
         ch = _Chunk(td, part, start)
+        done = len(out)
         out.extend(_evaluate_chunk(td, ch, certified, stats, motion_budget, corrective_budget,
                                    progress, total))
         stats.samples += len(part)
+        if stop_when is not None:
+            k = next((i for i in range(done, len(out)) if stop_when(out[i])), None)
+            if k is not None:
+                return out[:k + 1]
     return out
 
 

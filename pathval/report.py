@@ -284,6 +284,10 @@ def _contact_text(cr) -> str:
     return s
 
 
+#: Samples per block of the fast path when stopping at the first ambiguous sample.
+_STOP_CHUNK = 64
+
+
 def evaluate_path(task, *, progress: Callable[[int, int], None] | None = None,
                   stop_at_first_ambiguous: bool = False, mode: str = "certified") -> PathReport:
     """Path-Evaluation of ``task``'s nominal path (paper §3.3), reporting every sample.
@@ -317,11 +321,14 @@ def evaluate_path(task, *, progress: Callable[[int, int], None] | None = None,
     else:
         from .fastpath import evaluate_samples
 
-        results = list(evaluate_samples(task, samples, mode=mode, progress=progress))
         if stop_at_first_ambiguous:
-            k = next((i for i, r in enumerate(results) if r.cls in (AMBIGUOUS, COLLIDING)), None)
-            if k is not None and k + 1 < total:
-                results, stopped = results[:k + 1], True
+            # blocks of 64 samples: the evaluation ends with the block of the first stop
+            results = list(evaluate_samples(
+                task, samples, mode=mode, progress=progress, chunk=_STOP_CHUNK,
+                stop_when=lambda r: r.cls in (AMBIGUOUS, COLLIDING)))
+            stopped = len(results) < total
+        else:
+            results = list(evaluate_samples(task, samples, mode=mode, progress=progress))
     seconds = time.perf_counter() - t0
     return PathReport(
         task_name=task.name,

@@ -225,3 +225,27 @@ def test_configuration_as_dict_exact_strings():
     assert d["configuration_exact"] == ["1/3", "0", "-1/10"]
     assert d["configuration"] == [1 / 3, 0.0, -0.1]
     assert d["index"] == 7 and d["contacts"] == [] and d["class"] == "free"
+
+
+def test_stop_at_first_ambiguous_skips_the_rest_on_the_fast_path(monkeypatch):
+    """Certified fast path with the option: the report ends at the same first ambiguous
+    sample as the full evaluation, with the same classes up to it, and the samples after
+    the 64-sample block that holds it are never evaluated (fails if the option only
+    truncated a full evaluation)."""
+    from pathval import fastpath
+
+    task = load_task(EXAMPLES / "peg_in_hole_ambiguous.toml")
+    full = evaluate_path(task)
+    first = next(r.index for r in full.configurations if r.cls in ("ambiguous", "colliding"))
+    seen = []
+    real = fastpath._evaluate_chunk
+
+    def counting(td, ch, *a):
+        seen.append(len(ch.c_exact))
+        return real(td, ch, *a)
+
+    monkeypatch.setattr(fastpath, "_evaluate_chunk", counting)
+    rep = evaluate_path(task, stop_at_first_ambiguous=True)
+    assert rep.stopped_early and rep.path_class == full.path_class == "ambiguous"
+    assert [r.cls for r in rep.configurations] == [r.cls for r in full.configurations[:first + 1]]
+    assert sum(seen) == min(full.total_samples, (first // 64 + 1) * 64) < full.total_samples
