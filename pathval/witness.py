@@ -12,11 +12,12 @@ returned, there is a realization of the uncertainty on the segment from ``a`` to
 (both ends have the same rotation errors and the same friction; the translations of
 sources (b), (c), (d) and the manufacturing displacements (a) of the contact's vertex and
 of its edge's two ends are interpolated linearly; every other vertex is nominal) at which
-the basic contact occurs: the gap is zero, the contact point lies within the edge and the
-two adjacent edges stay outside. The proof: the gap is certainly negative at one end and
+the basic contact occurs: the gap is zero, the contact point lies within the edge, the
+two adjacent edges stay outside, and the rest of the object is clear of every obstacle
+(interiors disjoint; the other obstacles at their nominal placement and shape). The proof: the gap is certainly negative at one end and
 certainly positive at the other and continuous along the segment, so it vanishes
-somewhere on it (intermediate values), while the other two conditions are certified for
-every realization in a box around the segment. Both ends are checked *realizable* in exact
+somewhere on it (intermediate values), while the other conditions are certified for
+every realization in a box around the segment (:meth:`_Problem.clear` for the last). Both ends are checked *realizable* in exact
 arithmetic: the object's rotation error is split as ``θ_c + θ_d`` and its translation as
 ``t_c + R(θ_c) t_d`` within the gripper (c) and object-in-gripper (d) bounds, the
 placement (b) within its box, each displaced vertex within its tolerance disc (a)
@@ -38,11 +39,14 @@ from flint import fmpq
 
 from exactgeo import Interval, Truth
 
+from . import geometry as g
+from .identification import _point_strictly_inside
 from .contacts import (
     VERTEX_EDGE,
     BasicContact,
     ParameterBox,
     _PoseFrame,
+    _tol_box,
     _truth_in_edge,
     contact_geometry,
 )
@@ -189,6 +193,51 @@ class _Problem:
         return contact_geometry(task, self.c, self.contact, self.pt, _frame=fr,
                                 tolerances=bool(r_v or r_e))
 
+    def clear(self, lo, hi) -> bool:
+        """Is the realized object certainly clear of every obstacle for every z in
+        [lo, hi], apart from the contact itself? Certified: every pair (object edge,
+        obstacle edge) is proven disjoint (bounding boxes apart, or one segment strictly on
+        one side of the other's line), except the two pairs that meet at the contact
+        point, and for the other obstacles neither polygon holds a vertex of the other.
+        Boundaries that do not cross leave the interiors disjoint or nested; nesting is
+        excluded at the contact by its validity (near the contact the object is outside
+        the obstacle) and elsewhere by the vertex test. Other obstacles are taken at their
+        nominal placement and shape (a realization like any other)."""
+        mid = [(a + b) / 2 for a, b in zip(lo, hi)]
+        rad = [(b - a) / 2 for a, b in zip(lo, hi)]
+        task = self._moved(mid[4:6], mid[6:8], max(rad[4], rad[5]), max(rad[6], rad[7]))
+        ob = task.obstacle(self.contact.obstacle)
+        iv = [Interval(lo[i], hi[i]) for i in range(4)]
+        fr = _PoseFrame(task, self.c, ob, self.pt, dt_body=(iv[0], iv[1]), shift=(iv[2], iv[3]))
+        obj = task.object
+        body = [_tol_box(v, obj.tolerance) for v in obj.vertices]
+        world_obj = [g.add(fr.t_world, g.rotate(fr.rot_obj, b)) for b in body]
+        o = g.box(ob.origin)
+        world_ob = [g.add(g.add(o, g.rotate(fr.rot_obs, g.sub(_tol_box(v, ob.tolerance), o))),
+                          (iv[2], iv[3])) for v in ob.vertices]
+        ct = self.contact
+        n, m = len(world_obj), len(world_ob)
+        if ct.kind == VERTEX_EDGE:
+            i = ct.object_feature
+            skip = {((i - 1) % n, ct.obstacle_feature), (i, ct.obstacle_feature)}
+        else:
+            j = ct.obstacle_feature
+            skip = {(ct.object_feature, (j - 1) % m), (ct.object_feature, j)}
+        for other in task.obstacles:
+            if other.name == ob.name:
+                pts, excluded = world_ob, skip
+            else:  # any realization of the other obstacles will do: the nominal one
+                pts, excluded = [g.box(v) for v in other.vertices], set()
+            if not _polygons_clear(world_obj, pts, excluded):
+                return False
+            # boundaries apart: the interiors are disjoint unless one polygon holds the
+            # other (impossible at the contact, whose neighbourhood is outside)
+            if other.name != ob.name and not (
+                    _point_strictly_inside(pts[0], world_obj) is Truth.FALSE
+                    and _point_strictly_inside(world_obj[0], pts) is Truth.FALSE):
+                return False
+        return True
+
     def realization(self, z) -> Realization:
         gc = self.task.uncertainty.gripper
         dt = z[0:2]
@@ -215,6 +264,32 @@ class _Problem:
         if any(abs(x) > h for x, h in zip(z, self.half)):
             return False
         return (z[4] ** 2 + z[5] ** 2 <= self.t_v ** 2 and z[6] ** 2 + z[7] ** 2 <= self.t_e ** 2)
+
+
+def _orient(a, b, c) -> Interval:
+    return g.cross(g.sub(b, a), g.sub(c, a))
+
+
+def _strictly_one_side(a, b, c, d) -> bool:
+    """Are c and d certainly strictly on the same side of the line ab?"""
+    o1, o2 = _orient(a, b, c), _orient(a, b, d)
+    return (o1.lo > 0 and o2.lo > 0) or (o1.hi < 0 and o2.hi < 0)
+
+
+def _polygons_clear(P, Q_, excluded) -> bool:
+    """Certified: every edge pair (i of P, j of Q_) not in ``excluded`` is disjoint."""
+    n, m = len(P), len(Q_)
+    ep = [(P[i], P[(i + 1) % n]) for i in range(n)]
+    eq = [(Q_[j], Q_[(j + 1) % m]) for j in range(m)]
+    bp = [g.box_hull(e) for e in ep]
+    bq = [g.box_hull(e) for e in eq]
+    for i, (a, b) in enumerate(ep):
+        for j, (c, d) in enumerate(eq):
+            if (i, j) in excluded or not g.boxes_may_overlap(bp[i], bq[j]):
+                continue
+            if not (_strictly_one_side(a, b, c, d) or _strictly_one_side(c, d, a, b)):
+                return False
+    return True
 
 
 def _points(box: ParameterBox):
@@ -301,7 +376,7 @@ def _attempt(pr: _Problem):
             hi = [max(x, y) for x, y in zip(zm, zp)]
             gb = pr.geometry(lo, hi)
             if (_truth_in_edge(gb.along, gb.along_max) is Truth.TRUE
-                    and gb.applicable is Truth.TRUE):
+                    and gb.applicable is Truth.TRUE and pr.clear(lo, hi)):
                 return ContactRealization(pr.contact, pr.realization(zm), pr.realization(zp),
                                           pr.pt.mu.lo)
     return None

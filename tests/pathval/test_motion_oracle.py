@@ -769,6 +769,20 @@ def _mp_contact(spec, R, mp):
     return gap, lam, app, (P[0] - r[0], P[1] - r[1]), nu
 
 
+def _mp_separated(P, Q_, eps=10 ** -30):
+    """Separating-axis test for two convex CCW polygons (mpmath): is there an edge of one
+    with every vertex of the other on its outer side (up to eps)? True iff their
+    interiors are disjoint."""
+    for A, B in ((P, Q_), (Q_, P)):
+        n = len(A)
+        for i in range(n):
+            a, b = A[i], A[(i + 1) % n]
+            if all((b[0] - a[0]) * (q[1] - a[1]) - (b[1] - a[1]) * (q[0] - a[0]) <= eps
+                   for q in B):
+                return True
+    return False
+
+
 def _lerp_realization(Ra, Rb, t):
     from pathval.witness import PoseError, Realization
 
@@ -803,10 +817,12 @@ def test_proven_witnesses_are_real_contacts(record_property):
     mpmath from the task's raw numbers: both ends of each segment respect every bound of
     the uncertainty; the gap changes sign between them; at the zero of the gap (the gap
     is affine along the segment, so the zero is found by interpolation) the contact point
-    is strictly within the edge and the adjacent edges are outside; and the one-contact
-    oracle at that realization gives the witness box's label, while the two labels
-    differ. Fails on a proof that claims a contact where none occurs, a realization
-    outside the stated uncertainty, or a witness label that a real contact contradicts.
+    is strictly within the edge, the adjacent edges are outside and the two triangles'
+    interiors are disjoint (separating axis); and the one-contact oracle at that
+    realization gives the witness box's label, while the two labels differ. Fails on a
+    proof that claims a contact where none occurs (or where the object penetrates the
+    obstacle), a realization outside the stated uncertainty, or a witness label that a
+    real contact contradicts.
     Reported: how many witnesses were proven."""
     import mpmath
 
@@ -848,6 +864,9 @@ def test_proven_witnesses_are_real_contacts(record_property):
                 gz, lam, app, d, nu = _mp_contact(spec, Rz, mp)
                 assert abs(gz) < mpmath.mpf(10) ** -25
                 assert 0 < lam < 1 and app, (lam, app, task_d, c, v)
+                _, obj_w, obs_w = _mp_realized(spec, Rz, mp)
+                assert _mp_separated(obj_w, obs_w), ("the object overlaps the obstacle",
+                                                     task_d, c, v)
                 to_f = lambda x: F(mpmath.nstr(x, 45))  # noqa: E731
                 o = oracle(tuple(map(to_f, d)), tuple(map(to_f, nu)), _frac(cr.mu), spec["b"],
                            spec["bt"], v)
@@ -858,3 +877,33 @@ def test_proven_witnesses_are_real_contacts(record_property):
     print(msg)
     record_property("witnesses", msg)
     assert witnesses >= 5 and proven >= witnesses // 2
+
+
+def _square(name, x0, y0, w):
+    return {"name": name, "vertices": [[str(x0), str(y0)], [str(x0 + w), str(y0)],
+                                       [str(x0 + w), str(y0 + w)], [str(x0), str(y0 + w)]]}
+
+
+@pytest.mark.parametrize("intruder,proven", [
+    (None, True),
+    (("far", F(30), F(30), F(1)), True),                     # far away: no effect
+    (("across", F(31, 10), F(-31, 10), F(1, 5)), False),     # crosses the object's edge 1
+    (("inside", F(13, 4), F(-39, 20), F(1, 10)), False),     # wholly inside the object
+])
+def test_witness_needs_the_object_clear_of_other_obstacles(intruder, proven):
+    """tests/pathval/data/witness_friction.toml has a proven witness (the low and the high
+    friction give regions 2 and 6). An obstacle that the object would overlap at the
+    witness realizations (one crossing its boundary, one nested inside it) must make the
+    proof fail; a far one must not. Fails if prove_occurrence ignores the rest of the
+    scene."""
+    import tomllib
+    from pathlib import Path
+
+    d = tomllib.loads((Path(__file__).parent / "data" / "witness_friction.toml").read_text())
+    if intruder is not None:
+        d["obstacle"].append(_square(*intruder))
+    task = parse_task(d)
+    m = motion_region(task, (F(3, 4), F(13, 8), 0), BasicContact("edge-vertex", 0, "o", 0),
+                      (F(-269, 125), F(-197, 250), F(39, 1000)))
+    assert m.label == -1 and m.witness is not None
+    assert (m.occurs is not None) == proven
