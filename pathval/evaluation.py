@@ -59,9 +59,11 @@ class ContactResult:
     region: MotionRegion
     corrective: CorrectiveResult | None
 
-    def as_dict(self) -> dict:
+    def as_dict(self, prove: bool = True) -> dict:
+        """JSON-ready; ``prove``: attempt the witness proof of a −1 (see
+        :meth:`pathval.motion.MotionRegion.as_dict`)."""
         out = self.contact.as_dict()
-        out.update(self.region.as_dict())
+        out.update(self.region.as_dict(prove))
         out["error_corrective"] = None if self.corrective is None else self.corrective.as_json()
         if self.corrective is not None and self.corrective.reason and \
                 self.corrective.value is not Truth.TRUE:

@@ -79,18 +79,22 @@ class MotionRegion:
     def name(self) -> str:
         return REGION_NAMES[self.label]
 
-    def as_dict(self) -> dict:
+    def as_dict(self, prove: bool = True) -> dict:
+        """JSON-ready: ``region``, ``region_name``, ``reason``; for a witness, ``witness``
+        (each box with its ``region`` and ``contact_occurs``, the proven realization or
+        null) and ``witness_proven`` (true/false; null when ``prove`` is False: the proof
+        was not attempted)."""
         out = {"region": self.label, "region_name": self.name}
         if self.reason:
             out["reason"] = self.reason
         if self.witness:
-            occ = self.occurs or (None, None)
+            occ = self.occurs if prove else None
             out["witness"] = [
                 {"parameters": p.as_dict(), "region": k,
                  "contact_occurs": r.as_dict() if r is not None else None}
-                for (p, k), r in zip(self.witness, occ)
+                for (p, k), r in zip(self.witness, occ or (None, None))
             ]
-            out["witness_proven"] = self.occurs is not None
+            out["witness_proven"] = (occ is not None) if prove else None
         return out
 
 

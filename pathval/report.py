@@ -74,13 +74,14 @@ def format_tuple(t) -> str:
     return "(" + ", ".join(format_number(x) for x in t) + ")"
 
 
-def configuration_as_dict(r: ConfigurationResult) -> dict:
+def configuration_as_dict(r: ConfigurationResult, prove: bool = True) -> dict:
     """A JSON-ready dict of one configuration result: ``index``, ``configuration`` (floats)
     and ``configuration_exact`` (exact strings), the same for ``velocity``, ``class``,
     ``collision`` ("free"/"colliding"/"possible"), ``distinguishable``, ``contacts`` (one
     object per compatible basic contact: kind, features, obstacle, region, region_name,
     reason and witness of a −1, error_corrective true/false/null and its reason) and
-    ``reasons`` (why the configuration is not free/compliant, in words)."""
+    ``reasons`` (why the configuration is not free/compliant, in words). ``prove``:
+    attempt the proofs of the witnesses (``witness_proven`` null otherwise)."""
     return {
         "index": r.index,
         "configuration": [_num(x) for x in r.configuration],
@@ -90,7 +91,7 @@ def configuration_as_dict(r: ConfigurationResult) -> dict:
         "class": r.cls,
         "collision": r.collision,
         "distinguishable": bool(r.distinguishable),
-        "contacts": [cr.as_dict() for cr in r.contacts],
+        "contacts": [cr.as_dict(prove) for cr in r.contacts],
         "reasons": list(r.reasons),
     }
 
@@ -166,13 +167,16 @@ class PathReport:
         return n / self.seconds if self.seconds > 0 else float("inf")
 
     # ---------------------------------------------------------------- output
-    def as_dict(self) -> dict:
+    def as_dict(self, prove_witnesses: int = 20) -> dict:
         """JSON-ready dict (``json.dumps`` works on it as is): ``task``, ``source``,
         ``path_class``, ``feasible``, ``counts``, ``guarded``/``ambiguous``/``colliding``
         (indices), ``blocking`` (indices), ``samples``, ``evaluated``, ``stopped_early``,
         ``timing`` ({seconds, configurations_per_second}) and ``configurations`` (see
-        :func:`configuration_as_dict`)."""
+        :func:`configuration_as_dict`). Witness proofs (a few milliseconds each) are
+        attempted at the first ``prove_witnesses`` blocking configurations only;
+        elsewhere ``witness_proven`` is null (not attempted)."""
         cps = self.configurations_per_second
+        prove = {r.index for r in self.blocking[:max(0, prove_witnesses)]}
         return {
             "task": self.task_name,
             "source": self.source,
@@ -192,7 +196,8 @@ class PathReport:
                 "seconds": self.seconds,
                 "configurations_per_second": cps if cps != float("inf") else None,
             },
-            "configurations": [configuration_as_dict(r) for r in self.configurations],
+            "configurations": [configuration_as_dict(r, r.index in prove)
+                               for r in self.configurations],
         }
 
     def summary(self, *, max_blocking: int = 3, max_contacts: int = 6) -> str:

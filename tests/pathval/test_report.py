@@ -249,3 +249,26 @@ def test_stop_at_first_ambiguous_skips_the_rest_on_the_fast_path(monkeypatch):
     assert rep.stopped_early and rep.path_class == full.path_class == "ambiguous"
     assert [r.cls for r in rep.configurations] == [r.cls for r in full.configurations[:first + 1]]
     assert sum(seen) == min(full.total_samples, (first // 64 + 1) * 64) < full.total_samples
+
+
+def test_json_witness_proofs_only_at_the_first_blocking_configurations():
+    """The report's JSON attempts witness proofs at the first prove_witnesses blocking
+    configurations and marks the rest as not attempted (null), so a long path with many
+    witnesses stays fast; with the default every blocking witness of the ambiguous peg
+    is attempted (and, docs/model.md, not proven)."""
+    task = load_task(EXAMPLES / "peg_in_hole_ambiguous.toml")
+    rep = evaluate_path(task)
+
+    def proven(d):
+        return [c["witness_proven"] for r in d["configurations"] for c in r["contacts"]
+                if "witness" in c]
+
+    full = proven(rep.as_dict())
+    assert full and all(x is False for x in full)
+    assert all(x is None for x in proven(rep.as_dict(prove_witnesses=0)))
+    first = rep.blocking[0].index
+    one = rep.as_dict(prove_witnesses=1)
+    for r in one["configurations"]:
+        for c in r["contacts"]:
+            if "witness" in c:
+                assert (c["witness_proven"] is None) == (r["index"] != first)
