@@ -22,7 +22,7 @@ from fractions import Fraction as Fr
 
 import sympy as sp
 
-from _check import FAILED, claim, finish, vzero, zero  # noqa: F401
+from _check import claim, finish, vzero, zero
 
 
 

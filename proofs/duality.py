@@ -19,7 +19,7 @@ dx, dy, s = sp.symbols("d_x d_y s", real=True)
 spos = sp.symbols("s_pos", positive=True)
 vx, vy = sp.symbols("nu_x nu_y", real=True)
 
-from _check import FAILED, claim, finish, vzero, zero  # noqa: F401
+from _check import claim, finish, vzero, zero
 
 
 

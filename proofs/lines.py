@@ -14,7 +14,7 @@ px, py, qx, qy, rx, ry, t = sp.symbols("p_x p_y q_x q_y r_x r_y t", real=True)
 a, b, c, a1, b1, c1, a2, b2, c2 = sp.symbols("a b c a1 b1 c1 a2 b2 c2", real=True)
 X, Y, W, X2, Y2, W2, X3, Y3, W3 = sp.symbols("X Y W X2 Y2 W2 X3 Y3 W3", real=True)
 
-from _check import FAILED, claim, finish, vzero, zero  # noqa: F401
+from _check import claim, finish, zero
 
 
 

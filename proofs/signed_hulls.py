@@ -24,7 +24,7 @@ A = sp.Matrix([Ax, Ay])
 B = sp.Matrix([Bx, By])
 C = sp.Matrix([Cx, Cy])
 
-from _check import FAILED, claim, finish, zero  # noqa: F401
+from _check import claim, finish, zero
 
 
 

@@ -73,7 +73,6 @@ def oracle_reaction(d, nu, v, mu, b, bt):
 
 def sample_contacts(task, c, rng, n):
     """Exact contact configurations of the domain at measured c (θ_c = 0, no rotation error)."""
-    ob = task.obstacles[0]
     X, Y = F(3, 10), F(3, 10)
     out = []
     tries = 0
