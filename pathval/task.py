@@ -527,6 +527,21 @@ def _segments_meet(a, b, c, d) -> str | None:
     return None
 
 
+def _overlapping_box_pairs(boxes):
+    """Every pair (a, b), a < b, of boxes (x0, x1, y0, y1) that overlap (closed), found by a
+    sweep over the boxes sorted by their left end."""
+    order = sorted(range(len(boxes)), key=lambda j: boxes[j][0])
+    for oi, i in enumerate(order):
+        x0i, x1i, y0i, y1i = boxes[i]
+        for j in order[oi + 1:]:
+            x0j, x1j, y0j, y1j = boxes[j]
+            if x0j > x1i:
+                break
+            if y0j > y1i or y0i > y1j:
+                continue
+            yield min(i, j), max(i, j)
+
+
 def _first_non_simple_pair(pts) -> tuple[int, int, str] | None:
     """The lexicographically first pair of edges (i < j) that violates simplicity, with how
     they meet, or None when the polygon is simple. Exact (orient2d), O(n^2) worst case with
@@ -542,31 +557,22 @@ def _first_non_simple_pair(pts) -> tuple[int, int, str] | None:
     boxes = [
         (min(p[0], q[0]), max(p[0], q[0]), min(p[1], q[1]), max(p[1], q[1])) for p, q in edges
     ]
-    order = sorted(range(n), key=lambda j: boxes[j][0])
     found: list[tuple[int, int, str]] = []
-    for oi, i in enumerate(order):
-        x0i, x1i, y0i, y1i = boxes[i]
-        for j in order[oi + 1:]:
-            x0j, x1j, y0j, y1j = boxes[j]
-            if x0j > x1i:
-                break
-            if y0j > y1i or y0i > y1j:
-                continue
-            a, b = min(i, j), max(i, j)
-            if b == a + 1 or (a == 0 and b == n - 1):
-                # adjacent: shared vertex s, other ends u (of one edge) and w (of the other)
-                if b == a + 1:
-                    s, u, w = pts[b], pts[a], pts[(b + 1) % n]
-                else:  # edges n-1 and 0 share vertex 0
-                    s, u, w = pts[0], pts[n - 1], pts[1]
-                if _o(u, s, w) == 0:
-                    dot = (u[0] - s[0]) * (w[0] - s[0]) + (u[1] - s[1]) * (w[1] - s[1])
-                    if dot > 0:
-                        found.append((a, b, "overlaps"))
-                continue
-            how = _segments_meet(*edges[a], *edges[b])
-            if how is not None:
-                found.append((a, b, how))
+    for a, b in _overlapping_box_pairs(boxes):
+        if b == a + 1 or (a == 0 and b == n - 1):
+            # adjacent: shared vertex s, other ends u (of one edge) and w (of the other)
+            if b == a + 1:
+                s, u, w = pts[b], pts[a], pts[(b + 1) % n]
+            else:  # edges n-1 and 0 share vertex 0
+                s, u, w = pts[0], pts[n - 1], pts[1]
+            if _o(u, s, w) == 0:
+                dot = (u[0] - s[0]) * (w[0] - s[0]) + (u[1] - s[1]) * (w[1] - s[1])
+                if dot > 0:
+                    found.append((a, b, "overlaps"))
+            continue
+        how = _segments_meet(*edges[a], *edges[b])
+        if how is not None:
+            found.append((a, b, how))
     return min(found) if found else None
 
 
@@ -602,7 +608,6 @@ def _tolerance_breaks_simplicity(pts, tol) -> tuple[int, int, str] | None:
     found: list[tuple[int, int, str]] = []
     boxes = [(min(p[0], q[0]) - tol, max(p[0], q[0]) + tol, min(p[1], q[1]) - tol,
               max(p[1], q[1]) + tol) for p, q in edges]
-    order = sorted(range(n), key=lambda j: boxes[j][0])
 
     def clear(x, aa, bb):
         # x > 2 tol (|A| + |B|) + 4 tol^2 follows from x - 4 tol^2 > 0 and
@@ -621,22 +626,14 @@ def _tolerance_breaks_simplicity(pts, tol) -> tuple[int, int, str] | None:
             i, j = sorted(((s_i - 1) % n, s_i))
             found.append((i, j, "meet at a corner too sharp for it (they may fold onto each "
                                 "other)"))
-    for oi, i in enumerate(order):
-        x0i, x1i, y0i, y1i = boxes[i]
-        for j in order[oi + 1:]:
-            x0j, x1j, y0j, y1j = boxes[j]
-            if x0j > x1i:
-                break
-            if y0j > y1i or y0i > y1j:
-                continue
-            a, b = min(i, j), max(i, j)
-            if b == a + 1 or (a == 0 and b == n - 1):
-                continue
-            (p, q), (r, t) = edges[a], edges[b]
-            d2 = min(_seg_dist2(p, q, r), _seg_dist2(p, q, t), _seg_dist2(r, t, p),
-                     _seg_dist2(r, t, q))
-            if d2 <= lim:
-                found.append((a, b, "come within twice the tolerance of each other"))
+    for a, b in _overlapping_box_pairs(boxes):
+        if b == a + 1 or (a == 0 and b == n - 1):
+            continue
+        (p, q), (r, t) = edges[a], edges[b]
+        d2 = min(_seg_dist2(p, q, r), _seg_dist2(p, q, t), _seg_dist2(r, t, p),
+                 _seg_dist2(r, t, q))
+        if d2 <= lim:
+            found.append((a, b, "come within twice the tolerance of each other"))
     return min(found) if found else None
 
 

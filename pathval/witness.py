@@ -179,19 +179,22 @@ class _Problem:
         return replace(task, object=replace(obj, vertices=tuple(ov), tolerance=t_obj),
                        obstacles=tuple(o2 if o.name == obs.name else o for o in task.obstacles))
 
-    def geometry(self, lo, hi=None):
-        """Enclosures of the contact over the box lo <= z <= hi (a point when hi is None)."""
-        hi = lo if hi is None else hi
+    def _realized(self, lo, hi):
+        """(task with the displaced vertices, its contact obstacle, pose frame, shift box)
+        covering every z in [lo, hi]."""
         mid = [(a + b) / 2 for a, b in zip(lo, hi)]
         rad = [(b - a) / 2 for a, b in zip(lo, hi)]
-        r_v, r_e = max(rad[4], rad[5]), max(rad[6], rad[7])
-        task = self._moved(mid[4:6], mid[6:8], r_v, r_e)
+        task = self._moved(mid[4:6], mid[6:8], max(rad[4], rad[5]), max(rad[6], rad[7]))
+        ob = task.obstacle(self.contact.obstacle)
         iv = [Interval(lo[i], hi[i]) for i in range(4)]
-        obstacle = task.obstacle(self.contact.obstacle)
-        fr = _PoseFrame(task, self.c, obstacle, self.pt, dt_body=(iv[0], iv[1]),
-                        shift=(iv[2], iv[3]))
-        return contact_geometry(task, self.c, self.contact, self.pt, _frame=fr,
-                                tolerances=bool(r_v or r_e))
+        shift = (iv[2], iv[3])
+        fr = _PoseFrame(task, self.c, ob, self.pt, dt_body=(iv[0], iv[1]), shift=shift)
+        return task, ob, fr, shift
+
+    def geometry(self, lo, hi=None):
+        """Enclosures of the contact over the box lo <= z <= hi (a point when hi is None)."""
+        task, _, fr, _ = self._realized(lo, lo if hi is None else hi)
+        return contact_geometry(task, self.c, self.contact, self.pt, _frame=fr)
 
     def clear(self, lo, hi) -> bool:
         """Is the realized object certainly clear of every obstacle for every z in
@@ -203,18 +206,13 @@ class _Problem:
         excluded at the contact by its validity (near the contact the object is outside
         the obstacle) and elsewhere by the vertex test. Other obstacles are taken at their
         nominal placement and shape (a realization like any other)."""
-        mid = [(a + b) / 2 for a, b in zip(lo, hi)]
-        rad = [(b - a) / 2 for a, b in zip(lo, hi)]
-        task = self._moved(mid[4:6], mid[6:8], max(rad[4], rad[5]), max(rad[6], rad[7]))
-        ob = task.obstacle(self.contact.obstacle)
-        iv = [Interval(lo[i], hi[i]) for i in range(4)]
-        fr = _PoseFrame(task, self.c, ob, self.pt, dt_body=(iv[0], iv[1]), shift=(iv[2], iv[3]))
+        task, ob, fr, shift = self._realized(lo, hi)
         obj = task.object
         body = [_tol_box(v, obj.tolerance) for v in obj.vertices]
         world_obj = [g.add(fr.t_world, g.rotate(fr.rot_obj, b)) for b in body]
         o = g.box(ob.origin)
         world_ob = [g.add(g.add(o, g.rotate(fr.rot_obs, g.sub(_tol_box(v, ob.tolerance), o))),
-                          (iv[2], iv[3])) for v in ob.vertices]
+                          shift) for v in ob.vertices]
         ct = self.contact
         n, m = len(world_obj), len(world_ob)
         if ct.kind == VERTEX_EDGE:
