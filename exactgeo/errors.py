@@ -9,6 +9,7 @@ __all__ = [
     "InvalidNumberError",
     "InvalidShapeError",
     "DegenerateError",
+    "SingularEnclosureError",
     "UndeterminedError",
     "FilterRangeError",
 ]
@@ -29,6 +30,12 @@ class InvalidShapeError(ExactGeoError, ValueError):
 class DegenerateError(ExactGeoError, ValueError):
     """An exact construction has no answer for this input (coincident points, parallel
     lines where a finite point is required, a cone that is not pointed, ...)."""
+
+
+class SingularEnclosureError(DegenerateError):
+    """An operation on an enclosure met its singular point: the enclosure of a divisor
+    contains 0 (``1/x``). Not a property of the input: the enclosure is too wide to decide.
+    Callers that evaluate on parameter boxes split the box or answer undetermined."""
 
 
 class UndeterminedError(ExactGeoError):

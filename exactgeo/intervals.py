@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from flint import arb, ctx, fmpq
 
-from .errors import DegenerateError, InvalidNumberError
+from .errors import DegenerateError, InvalidNumberError, SingularEnclosureError
 from .numbers import Q
 from .signs import UNDETERMINED, Sign, Truth
 
@@ -186,10 +186,15 @@ class Interval:
     __rmul__ = __mul__
 
     def reciprocal(self) -> "Interval":
-        """1/x over the interval; raises DegenerateError when the interval contains 0."""
+        """1/x over the interval; raises :class:`~exactgeo.errors.SingularEnclosureError`
+        (a DegenerateError) when the interval contains 0. :meth:`excludes_zero` asks first."""
         if self.lo <= 0 <= self.hi:
-            raise DegenerateError(f"division by an interval containing zero: {self}")
+            raise SingularEnclosureError(f"division by an interval containing zero: {self}")
         return Interval(1 / self.hi, 1 / self.lo)
+
+    def excludes_zero(self) -> bool:
+        """Is 0 outside the interval (so that dividing by it is defined)? Exact."""
+        return self.lo > 0 or self.hi < 0
 
     def __truediv__(self, other):
         return self * as_interval(other).reciprocal()

@@ -5,10 +5,15 @@ summary or one JSON object; ``pathval explain TASK --at X,Y,THETA --velocity VX,
 shows, for one configuration and command, the compatible contacts, distinguishability,
 and per contact the motion region and error-corrective answer with the reasons.
 
-Exit codes: ``verify`` 0 when the path is feasible (free, compliant or guarded), 1 when
-not (ambiguous or colliding); ``explain`` 0; 2 for bad input or usage. Bad input never
-gives a traceback: one line ``pathval: error: <message>`` on stderr. Task files are only
-read; a plot is never written over the task file.
+Exit codes (the same for both commands): 0 when the path (``verify``) or the configuration
+(``explain``) is feasible -- free, compliant or guarded; 1 when it is not (ambiguous or
+colliding); 2 for bad input or usage, including input beyond a documented limit
+(:mod:`pathval.limits`); 3 for an internal failure, a defect of pathval
+(:mod:`pathval.failures`). Bad input never gives a traceback: one line
+``pathval: error: <message>`` on stderr. An internal failure gives one line
+``pathval: internal error ...`` naming the task and configuration and how to report it;
+the traceback follows only with ``--debug``. Task files are only read; a plot is never
+written over the task file.
 """
 
 from __future__ import annotations
@@ -23,22 +28,42 @@ from pathlib import Path
 
 from exactgeo import Q
 from exactgeo.errors import ExactGeoError
+from exactgeo.numbers import format_number
 
-from .errors import PathvalError, TaskError
+from . import limits
+from .errors import InputError
+from .failures import (EXIT_BAD_INPUT, EXIT_INTERNAL, classify_failure, format_traceback,
+                       internal_failure_line, locate_failure)
 from .task import load_task
 
-__all__ = ["main", "BUNDLED_EXAMPLE", "parse_triple", "UsageError"]
+__all__ = ["main", "BUNDLED_EXAMPLE", "parse_triple", "UsageError", "EXIT_INTERNAL"]
 
 #: The example run by ``pathval verify`` without a task file (package data).
 BUNDLED_EXAMPLE = "peg_in_hole.toml"
 
-EXIT_OK, EXIT_NOT_FEASIBLE, EXIT_USAGE = 0, 1, 2
+EXIT_OK, EXIT_NOT_FEASIBLE, EXIT_USAGE = 0, 1, EXIT_BAD_INPUT
 
 _PLOT_SUFFIXES = (".png", ".svg", ".pdf")
 
 
-class UsageError(PathvalError):
+class UsageError(InputError):
     """A command-line argument is malformed (exit code 2)."""
+
+
+def _preview(text: str, limit: int = 60) -> str:
+    r = ascii(text[: 2 * limit])
+    return r if len(r) <= limit else r[: limit - 4] + "...'"
+
+
+def _positive_int(option: str):
+    def parse(text: str) -> int:
+        t = text.strip()
+        if not (t.isascii() and t.isdigit()) or len(t) > 18 or int(t) < 1:
+            raise argparse.ArgumentTypeError(
+                f"expected a positive integer of at most 18 digits, got {_preview(text)}")
+        return int(t)
+    parse.__name__ = option
+    return parse
 
 
 def _version() -> str:
@@ -55,10 +80,13 @@ def _version() -> str:
 def parse_triple(text: str, option: str, names: str) -> tuple:
     """Parse ``"a,b,c"`` into three exact rationals with :func:`exactgeo.Q` (so ``0.1``
     means 1/10 and ``1/3`` works). Raises :class:`UsageError` naming the option."""
-    parts = [p.strip() for p in text.split(",")]
+    if len(text) > 3 * (limits.MAX_NUMBER_DIGITS + 20):
+        raise UsageError(f"{option}: the value has {len(text)} characters, more than three "
+                         f"numbers of at most {limits.MAX_NUMBER_DIGITS} digits need")
+    parts = [p.strip(" \t") for p in text.split(",")]
     if len(parts) != 3 or any(p == "" for p in parts):
         raise UsageError(f"{option}: expected {names} (three numbers separated by commas), "
-                         f"got {text!r}")
+                         f"got {_preview(text)}")
     out = []
     for name, p in zip(names.split(","), parts):
         try:
@@ -86,6 +114,9 @@ def _build_parser() -> argparse.ArgumentParser:
                     "uncertainty (Rosell, Suarez, Basanez).",
     )
     p.add_argument("--version", action="version", version=f"pathval {_version()}")
+    p.add_argument("--debug", action="store_true",
+                   help="on an internal failure (exit code 3), also print the traceback "
+                        "(accepted anywhere on the command line)")
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
 
     v = sub.add_parser(
@@ -94,7 +125,7 @@ def _build_parser() -> argparse.ArgumentParser:
         description="Evaluate the nominal path of TASK (a .toml or .json task file; "
                     f"without TASK the bundled example {BUNDLED_EXAMPLE} runs). Exit code 0 "
                     "when the path is feasible (free, compliant or guarded), 1 when not, 2 "
-                    "on bad input.",
+                    "on bad input, 3 on an internal failure (a defect of pathval).",
     )
     v.add_argument("task", nargs="?", metavar="TASK", help="task file (default: bundled example)")
     v.add_argument("--format", choices=("text", "json"), default="text",
@@ -108,6 +139,10 @@ def _build_parser() -> argparse.ArgumentParser:
     v.add_argument("--stop-at-first-ambiguous", action="store_true",
                    help="stop at the first ambiguous or colliding configuration, as the "
                         "paper's pseudo-code does (the path class is the same)")
+    v.add_argument("--max-samples", type=_positive_int("--max-samples"),
+                   default=limits.MAX_SAMPLES, metavar="N",
+                   help="refuse a path that needs more than N samples at its step, counted "
+                        f"exactly before sampling (default {limits.MAX_SAMPLES})")
 
     e = sub.add_parser(
         "explain",
@@ -116,7 +151,9 @@ def _build_parser() -> argparse.ArgumentParser:
                     "'0.1' is 1/10, '1/3' works; negative values may be written "
                     "--at=-2,-1.1,0 or --at -2,-1.1,0): the compatible contacts, "
                     "distinguishability, and per contact the motion region and the "
-                    "error-corrective answer with the reasons for any -1.",
+                    "error-corrective answer with the reasons for any -1. Exit code 0 when "
+                    "the configuration is feasible (free, compliant or guarded), 1 when not "
+                    "(ambiguous or colliding), 2 on bad input, 3 on an internal failure.",
     )
     e.add_argument("task", metavar="TASK", help="task file")
     e.add_argument("--at", required=True, metavar="X,Y,THETA", help="configuration")
@@ -193,8 +230,10 @@ class _Progress:
         self.enabled = enabled
         self.shown = False
         self.last = -1
+        self.done = 0
 
     def __call__(self, done: int, total: int) -> None:
+        self.done = done
         if not self.enabled:
             return
         pct = int(100 * done / total) if total else 100
@@ -221,7 +260,7 @@ def _isatty(stream) -> bool:
 # ------------------------------------------------------------------ commands
 
 
-def _cmd_verify(args, out, err) -> int:
+def _cmd_verify(args, out, err, ctx) -> int:
     from .report import evaluate_path
 
     bundled = args.task is None
@@ -234,17 +273,27 @@ def _cmd_verify(args, out, err) -> int:
         task = load_task(path)
         if bundled:
             task = task.replace(source=f"bundled example {BUNDLED_EXAMPLE}")
+        ctx["task"] = task.source
+        limits.check_sample_count(task, args.max_samples)  # before any sampling
         show = (args.progress or _isatty(err)) and not args.quiet
         progress = _Progress(err, show)
         try:
             report = evaluate_path(task, progress=progress,
-                                   stop_at_first_ambiguous=args.stop_at_first_ambiguous)
+                                   stop_at_first_ambiguous=args.stop_at_first_ambiguous,
+                                   max_samples=args.max_samples)
+        except Exception as e:
+            if classify_failure(e) == EXIT_INTERNAL:
+                # name the configuration: the first one from here that fails exactly
+                found = locate_failure(task, progress.done)
+                if found is not None:
+                    ctx["configuration"], ctx["velocity"] = found
+            raise
         finally:
             progress.close()
     if args.plot:
         from .plot import plot_path
 
-        plot_path(report, task, args.plot)
+        _write_plot(plot_path, args.plot, report, task, args.plot)
     code = EXIT_OK if report.feasible else EXIT_NOT_FEASIBLE
     if args.format == "json":
         d = report.as_dict()
@@ -310,14 +359,15 @@ def _explain_text(task, r, plot_note) -> str:
     return "\n".join(lines)
 
 
-def _cmd_explain(args, out, err) -> int:
+def _cmd_explain(args, out, err, ctx) -> int:
     from .evaluation import evaluate_configuration
-    from .report import configuration_as_dict
+    from .report import FEASIBLE_CONFIGURATION_CLASSES, configuration_as_dict
 
     c = parse_triple(args.at, "--at", "X,Y,THETA")
     v = parse_triple(args.velocity, "--velocity", "VX,VY,OMEGA")
     _check_plot_target(args.plot, args.task)
     task = load_task(args.task)
+    ctx.update(task=task.source, configuration=c, velocity=v)
     r = evaluate_configuration(task, c, v)
     plot_note = None
     if args.plot:
@@ -330,8 +380,8 @@ def _cmd_explain(args, out, err) -> int:
             contact = r.contacts[args.contact].contact
         else:
             contact = None
-        plot_explain(task, c, contact, v, args.plot,
-                     title=f"{task.name}: {r.cls} at {tuple(float(x) for x in c)}")
+        title = f"{task.name}: {r.cls} at ({', '.join(format_number(x) for x in c)})"
+        _write_plot(plot_explain, args.plot, task, c, contact, v, args.plot, title=title)
         plot_note = (f"plot of contact [{args.contact}] written to {args.plot}" if contact
                      else f"plot written to {args.plot} (no compatible contact)")
     if args.format == "json":
@@ -343,27 +393,63 @@ def _cmd_explain(args, out, err) -> int:
         out.write("\n")
     else:
         out.write(_explain_text(task, r, plot_note) + "\n")
-    return EXIT_OK
+    return EXIT_OK if r.cls in FEASIBLE_CONFIGURATION_CLASSES else EXIT_NOT_FEASIBLE
+
+
+def _write_plot(fn, target, *args, **kwargs):
+    """Run a plotting function; a file that cannot be written is the user's to fix."""
+    try:
+        fn(*args, **kwargs)
+    except OSError as e:
+        raise UsageError(f"--plot: cannot write {str(target)!r}: {e.strerror or e}") from None
+
+
+def _split_debug(argv: list[str]) -> tuple[list[str], bool]:
+    """Remove every ``--debug`` before a ``--`` (it is accepted anywhere)."""
+    out, debug, rest = [], False, False
+    for a in argv:
+        if a == "--" :
+            rest = True
+        if a == "--debug" and not rest:
+            debug = True
+            continue
+        out.append(a)
+    return out, debug
+
+
+def _write_line(stream, text: str) -> None:
+    """One line on ``stream`` whatever the characters (lone surrogates, an ASCII-only
+    stream): what cannot be encoded is written as a backslash escape."""
+    enc = getattr(stream, "encoding", None) or "utf-8"
+    try:
+        text = text.encode(enc, "backslashreplace").decode(enc, "replace")
+    except LookupError:
+        text = text.encode("ascii", "backslashreplace").decode("ascii")
+    stream.write(text + "\n")
 
 
 def main(argv: list[str] | None = None) -> int:
     """Run the command line with ``argv`` (default ``sys.argv[1:]``); return the exit
-    code (0 feasible / done, 1 path not feasible, 2 bad input or usage)."""
+    code: 0 feasible, 1 not feasible, 2 bad input or usage, 3 internal failure (a defect
+    of pathval; see :mod:`pathval.failures`)."""
     argv = list(sys.argv[1:] if argv is None else argv)
+    argv, debug = _split_debug(argv)
     parser = _build_parser()
     out, err = sys.stdout, sys.stderr
     try:
         args = parser.parse_args(_glue_value_options(argv))
     except SystemExit as e:  # argparse: --help/--version (0) or a usage error (2)
         return int(e.code) if isinstance(e.code, int) else EXIT_USAGE
+    debug = debug or args.debug
     if args.command is None:
         parser.print_usage(err)
         err.write("pathval: error: a command is required (verify or explain)\n")
         return EXIT_USAGE
+    ctx: dict = {"task": getattr(args, "task", None)}
     try:
         if args.command == "verify":
-            return _cmd_verify(args, out, err)
-        return _cmd_explain(args, out, err)
+            return _cmd_verify(args, out, err, ctx)
+        return _cmd_explain(args, out, err, ctx)
     except BrokenPipeError:
         # the reader of our output went away (e.g. `pathval verify --format json | head`)
         try:
@@ -372,13 +458,20 @@ def main(argv: list[str] | None = None) -> int:
         except (OSError, ValueError):
             pass
         return EXIT_USAGE
-    except (PathvalError, TaskError, ExactGeoError, OSError) as e:
-        msg = " ".join(str(e).split()) or type(e).__name__
-        err.write(f"pathval: error: {msg}\n")
-        return EXIT_USAGE
     except KeyboardInterrupt:
         err.write("pathval: interrupted\n")
         return 130
+    except Exception as e:  # noqa: BLE001 -- sorted into bad input / internal below
+        if classify_failure(e) == EXIT_BAD_INPUT:
+            msg = " ".join(str(e).split()) or type(e).__name__
+            _write_line(err, f"pathval: error: {msg}")
+            return EXIT_BAD_INPUT
+        _write_line(err, "pathval: " + internal_failure_line(
+            e, command=args.command, task=ctx.get("task"),
+            configuration=ctx.get("configuration"), velocity=ctx.get("velocity")))
+        if debug:
+            _write_line(err, format_traceback(e).rstrip("\n"))
+        return EXIT_INTERNAL
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -312,8 +312,8 @@ def contact_geometry(task, c, contact: BasicContact, params: ParameterBox | None
 
 def _edge_vector(p, q, tol) -> g.Box:
     a = g.sub(_tol_box(q, 2 * tol) if tol else g.box(q), g.box(p))
-    aa = g.dot(a, a)
-    if aa.lo <= 0:
+    aa = a[0].square() + a[1].square()  # > 0 unless both components may be 0
+    if aa.lo <= 0:  # excluded by the loader (every edge spans more than 2 tol in x or y)
         raise UnsupportedError(
             f"a tolerance of {tol} can shrink the edge from {p} to {q} to a point"
         )
@@ -398,9 +398,12 @@ def _edge_vertex(task, c, contact, params, fr, obj, obstacle, eo, eO) -> Contact
 
 def _clip_half(num: Interval, den: Interval) -> Interval:
     """An enclosure of num/den intersected with [-1/2, 1/2] (den > 0); the whole of
-    [-1/2, 1/2] if disjoint."""
-    q = num / den
+    [-1/2, 1/2] if disjoint or if the enclosure of den contains 0 (the true value is in
+    [-1/2, 1/2] either way)."""
     h = fmpq(1, 2)
+    if not den.excludes_zero():
+        return Interval(-h, h)
+    q = num / den
     lo, hi = max(q.lo, -h), min(q.hi, h)
     if lo > hi:
         return Interval(-h, h)

@@ -27,12 +27,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from exactgeo import Interval, Q, Truth
+from exactgeo.errors import SingularEnclosureError
 
 from . import geometry as g
 from .contacts import BasicContact, ParameterBox, contact_geometry, parameter_box
 from .mechanics import BREAK, SLIDE_NEG, SLIDE_POS, STICK, contact_forms, mode_validity, well_posed
 
-__all__ = ["CorrectiveResult", "error_corrective", "corrective_verdict", "DEFAULT_CORRECTIVE_BUDGET"]
+__all__ = ["CorrectiveResult", "error_corrective", "corrective_verdict", "stick_determinant",
+           "DEFAULT_CORRECTIVE_BUDGET"]
 
 DEFAULT_CORRECTIVE_BUDGET = 16
 
@@ -67,8 +69,22 @@ def _certain_mode(f, mu):
     return c[0] if len(c) == 1 else None
 
 
+def stick_determinant(f, b, b_theta):
+    """The Gram determinant ``a γ − β²`` of the stick solve, in the form
+    ``|ν|² (|ν|² + (N₃² + T₃²) b / b_θ)`` (the same polynomial: the ``N₃² T₃²`` terms
+    cancel), whose enclosure is > 0 whenever that of ``|ν|²`` is; ``a γ − β²`` evaluated
+    as written can contain 0 near the ill-posed border through the dependency of its
+    terms. Works on exact numbers and on interval enclosures."""
+    def sq(x):
+        return x.square() if isinstance(x, Interval) else x * x
+
+    nn = sq(f.N[0]) + sq(f.N[1])
+    return nn * (nn + (sq(f.N[2]) + sq(f.T[2])) * (b / b_theta))
+
+
 def _margin(task, geom, v, T) -> Interval | None:
-    """Enclosure of E on one parameter box, or None when the contact mode is not certain."""
+    """Enclosure of E on one parameter box, or None when the contact mode is not certain
+    or a divisor's enclosure contains 0 (the box is then split or left undetermined)."""
     cf = task.control
     b, bt = Interval(cf.b), Interval(cf.b_theta)
     mu = geom.params.mu
@@ -82,12 +98,16 @@ def _margin(task, geom, v, T) -> Interval | None:
     if mode == BREAK:
         return Interval(0)
     if mode == STICK:
-        det = f.a * f.gamma - f.beta * f.beta
+        det = stick_determinant(f, b, bt)
+        if not det.excludes_zero():  # |nu| may be 0 in the enclosure: cannot divide
+            return None
         fn = b * f.P / det
         ft = -(b * f.Q) / det
     else:
         sigma = 1 if mode == SLIDE_POS else -1
         den = f.a - mu * f.beta * sigma
+        if not den.excludes_zero():  # on the ill-posed border a = sigma mu beta
+            return None
         fn = -(b * f.n_c) / den
         ft = -(fn * mu) * sigma
     fn, ft = fn.rounded(80), ft.rounded(80)
@@ -122,7 +142,10 @@ def error_corrective(task, c, contact: BasicContact, v, *, T=1,
             evaluated += 1
             if geom.compatible is Truth.FALSE:
                 continue
-            m = _margin(task, geom, v, T)
+            try:
+                m = _margin(task, geom, v, T)
+            except SingularEnclosureError:  # a divisor's enclosure contains 0: split
+                m = None
             if m is not None and m.hi <= 0:
                 saw_true = True
             elif m is not None and m.lo > 0:

@@ -25,6 +25,7 @@ from exactgeo import Q, Truth
 from flint import fmpq
 
 from .contacts import BasicContact
+from .limits import MAX_SAMPLES, check_sample_count, segment_sample_count
 from .corrective import CorrectiveResult, error_corrective
 from .identification import COLLIDING as ST_COLLIDING
 from .identification import POSSIBLY_COLLIDING, identify_contacts
@@ -160,30 +161,19 @@ def classify_configuration(c, v, ident, results, *, index: int | None = None) ->
 def _segment_samples(a, b, step, L2) -> int:
     """Smallest n >= 1 with n * step >= |b - a| in the metric (x, y, Lθ). Exact."""
     dx, dy, dt = (b[0] - a[0]), (b[1] - a[1]), (b[2] - a[2])
-    length2 = dx * dx + dy * dy + L2 * dt * dt
-    n = 1
-    # grow geometrically, then bisect: exact comparisons of squares
-    while (n * step) ** 2 < length2:
-        n *= 2
-    lo = max(1, n // 2)
-    hi = n
-    while lo < hi:
-        mid = (lo + hi) // 2
-        if (mid * step) ** 2 >= length2:
-            hi = mid
-        else:
-            lo = mid + 1
-    return lo
+    return segment_sample_count(dx * dx + dy * dy + L2 * dt * dt, step)
 
 
-def discretize_path(task) -> list[tuple[tuple, tuple]]:
+def discretize_path(task, *, max_samples: int = MAX_SAMPLES) -> list[tuple[tuple, tuple]]:
     """Uniform samples of the nominal path at the task's step, with the commanded velocity
     at each (the displacement to the next sample). Exact rationals.
 
     Each segment between given configurations is cut into the fewest equal parts no longer
     than ``step`` in the damping metric; the final configuration is a sample too, with the
     velocity of the last part. A path of one configuration gives one sample with zero
-    velocity."""
+    velocity. A path that needs more than ``max_samples`` samples is refused
+    (:func:`pathval.limits.check_sample_count`, a TaskError) before any is made."""
+    check_sample_count(task, max_samples)
     cs = [tuple(p) for p in task.path.configurations]
     step = task.path.step
     L2 = task.control.b_theta / task.control.b

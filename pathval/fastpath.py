@@ -1429,8 +1429,10 @@ def _margin(td, G, v):
     ft = cls.point(np.zeros(K))
     st = np.flatnonzero(mode == _M_STICK)
     if st.size:
-        a, g_, be = f.a[st], f.gamma[st], f.beta[st]
-        det = a * g_ - be * be
+        # a γ − β² as |ν|² (|ν|² + (N₃² + T₃²) b/b_θ) (corrective.stick_determinant):
+        # tighter, > 0 whenever |ν|² is; a divisor containing 0 gives [-inf, inf] here
+        nn = f.N[0][st].square() + f.N[1][st].square()
+        det = nn * (nn + (f.N[2][st].square() + f.T[2][st].square()) * td.inv_L2)
         fn[st] = b * f.P[st] / det
         ft[st] = -(b * f.Q[st]) / det
     for code, sigma in ((_M_SP, 1), (_M_SM, -1)):

@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 from functools import cached_property
 
 from exactgeo import Interval, Q
+from exactgeo.errors import SingularEnclosureError
 
 from .contacts import BasicContact, ContactGeometry, ParameterBox, contact_geometry, parameter_box
 from .mechanics import REGION_NAMES, contact_forms, region_label, well_posed
@@ -124,7 +125,7 @@ def motion_region(task, c, contact: BasicContact, v, *, budget: int = DEFAULT_SP
     labels: dict[int, ParameterBox] = {}
     undecided: list[ParameterBox] = []
     evaluated = 0
-    ill_posed = False
+    ill_posed = singular = False
     cf = task.control
     # Level by level: a level is refined only when the whole next level fits the budget,
     # so the answer does not depend on the order of the boxes (mirror-invariant).
@@ -132,17 +133,20 @@ def motion_region(task, c, contact: BasicContact, v, *, budget: int = DEFAULT_SP
     while level and len(labels) <= 1:
         pending: list[ParameterBox] = []
         for box in level:
-            geom = contact_geometry(task, c, contact, box)
             evaluated += 1
-            if geom.compatible is Truth.FALSE:
-                continue  # the contact cannot occur in this sub-box: it imposes nothing
-            k = region_of_geometry(task, geom, v)
-            if k >= 0:
-                labels.setdefault(k, box)
-                continue
-            f = contact_forms(geom.d, geom.nu, v, Interval(cf.b), Interval(cf.b_theta))
-            if well_posed(f, box.mu) is not Truth.TRUE:
-                ill_posed = True
+            try:
+                geom = contact_geometry(task, c, contact, box)
+                if geom.compatible is Truth.FALSE:
+                    continue  # the contact cannot occur in this sub-box: it imposes nothing
+                k = region_of_geometry(task, geom, v)
+                if k >= 0:
+                    labels.setdefault(k, box)
+                    continue
+                f = contact_forms(geom.d, geom.nu, v, Interval(cf.b), Interval(cf.b_theta))
+                if well_posed(f, box.mu) is not Truth.TRUE:
+                    ill_posed = True
+            except SingularEnclosureError:  # an enclosure met a singular point: split
+                singular = True
             pending.append(box)
         halves = [box.split() for box in pending]
         if any(h is None for h in halves) or evaluated + 2 * len(pending) > budget:
@@ -162,7 +166,7 @@ def motion_region(task, c, contact: BasicContact, v, *, budget: int = DEFAULT_SP
     witness = _corner_witness(task, c, contact, v, [root] + undecided, labels)
     if witness is not None:
         return witnessed_region(task, c, contact, witness[0], witness[1], evaluated)
-    return MotionRegion(-1, undecided_reason(ill_posed, evaluated), None, evaluated)
+    return MotionRegion(-1, undecided_reason(ill_posed, evaluated, singular), None, evaluated)
 
 
 #: The reason of a 0 label for a contact that no sub-box admits.
@@ -175,8 +179,12 @@ def witness_reason(k1: int, k2: int) -> str:
             f"and {REGION_NAMES[k2]}")
 
 
-def undecided_reason(ill_posed: bool, evaluated: int) -> str:
+def undecided_reason(ill_posed: bool, evaluated: int, singular: bool = False) -> str:
     """The reason of a −1 without a witness (shared by every backend)."""
+    if singular:
+        return ("an enclosure of the contact quantities contains a singular point (a "
+                f"divisor that may be 0) in {evaluated} sub-boxes: the bound could not be "
+                "tightened")
     if ill_posed:
         return ("the contact may be ill-posed (mu |<N,T>| >= <N,N>): several contact modes "
                 "can hold at once, or the bound could not be tightened")
@@ -218,10 +226,13 @@ def _corner_witness(task, c, contact, v, undecided, labels):
     found = dict(labels)
     for box in undecided[:4]:
         for pt in box.corners():
-            geom = contact_geometry(task, c, contact, pt, tolerances=False)
-            if geom.compatible is Truth.FALSE:
+            try:
+                geom = contact_geometry(task, c, contact, pt, tolerances=False)
+                if geom.compatible is Truth.FALSE:
+                    continue
+                k = region_of_geometry(task, geom, v)
+            except SingularEnclosureError:  # no certain label at this corner
                 continue
-            k = region_of_geometry(task, geom, v)
             if k >= 0:
                 found.setdefault(k, pt)
                 if len(found) > 1:

@@ -20,7 +20,7 @@ import math
 
 from exactgeo.errors import ExactGeoError
 
-from .errors import PathvalError
+from .errors import InputError, PathvalError
 
 __all__ = [
     "PlotUnavailable",
@@ -33,7 +33,8 @@ __all__ = [
     "plot_explain",
 ]
 
-MATPLOTLIB_MESSAGE = "plotting needs matplotlib: pip install 'pathval[plot]'"
+MATPLOTLIB_MESSAGE = ("plotting needs matplotlib, which is not installed: pip install "
+                      "matplotlib (or pip install 'pathval[plot]')")
 
 #: Colour of each configuration class in the figures.
 CLASS_COLORS = {
@@ -48,7 +49,7 @@ _OBSTACLE_FACE = "#c8c8c8"
 _OBSTACLE_EDGE = "#505050"
 
 
-class PlotUnavailable(PathvalError):
+class PlotUnavailable(InputError):
     """matplotlib is not installed (the message says how to install it)."""
 
 

@@ -22,8 +22,11 @@ import time
 from dataclasses import dataclass
 from typing import Callable
 
+from exactgeo.numbers import format_number as _format_exact
+from exactgeo.numbers import to_float_or_none
 from flint import fmpq
 
+from . import limits
 from .evaluation import (
     AMBIGUOUS,
     COLLIDING,
@@ -44,16 +47,21 @@ __all__ = [
     "format_number",
     "format_tuple",
     "FEASIBLE_PATH_CLASSES",
+    "FEASIBLE_CONFIGURATION_CLASSES",
 ]
 
 #: Path classes that the paper calls feasible (§3.1).
 FEASIBLE_PATH_CLASSES = (FREE, COMPLIANT, GUARDED)
+#: Configuration classes for which ``pathval explain`` exits 0 (the same as a path's).
+FEASIBLE_CONFIGURATION_CLASSES = (FREE, COMPLIANT, GUARDED)
 
 _BLOCKING = (GUARDED, AMBIGUOUS, COLLIDING)
 
 
-def _num(q) -> float:
-    return float(q)
+def _num(q) -> float | None:
+    """The nearest float, or None (JSON null) for a value outside the float range; the
+    ``*_exact`` fields always hold the exact value."""
+    return to_float_or_none(q)
 
 
 def _exact(q) -> str:
@@ -63,10 +71,7 @@ def _exact(q) -> str:
 def format_number(q, digits: int = 6) -> str:
     """A short human rendering of an exact rational: the exact form when short, otherwise
     a decimal with ``digits`` significant digits prefixed by ``~``."""
-    s = str(q)
-    if len(s) <= 10:
-        return s
-    return f"~{float(q):.{digits}g}"
+    return _format_exact(q, digits=digits, exact_up_to=10)
 
 
 def format_tuple(t) -> str:
@@ -190,7 +195,7 @@ class PathReport:
             "samples": self.total_samples,
             "evaluated": len(self.configurations),
             "stopped_early": self.stopped_early,
-            "step": None if self.step is None else float(self.step),
+            "step": None if self.step is None else _num(self.step),
             "step_exact": None if self.step is None else str(self.step),
             "timing": {
                 "seconds": self.seconds,
@@ -294,7 +299,8 @@ _STOP_CHUNK = 64
 
 
 def evaluate_path(task, *, progress: Callable[[int, int], None] | None = None,
-                  stop_at_first_ambiguous: bool = False, mode: str = "certified") -> PathReport:
+                  stop_at_first_ambiguous: bool = False, mode: str = "certified",
+                  max_samples: int = limits.MAX_SAMPLES) -> PathReport:
     """Path-Evaluation of ``task``'s nominal path (paper §3.3), reporting every sample.
 
     Certified: the path class follows the §3.1 table from certified configuration
@@ -310,7 +316,7 @@ def evaluate_path(task, *, progress: Callable[[int, int], None] | None = None,
     uncertified float variant, for benchmarks only.
     """
     t0 = time.perf_counter()
-    samples = discretize_path(task)
+    samples = discretize_path(task, max_samples=max_samples)
     total = len(samples)
     results: list[ConfigurationResult] = []
     stopped = False

@@ -28,6 +28,8 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import math
+import os
 import tomllib
 from dataclasses import dataclass, field
 from os import PathLike
@@ -36,8 +38,10 @@ from typing import Any, Iterator
 
 from exactgeo import Interval, Q, orient2d
 from exactgeo.errors import InvalidNumberError
+from exactgeo.numbers import format_number
 from flint import fmpq
 
+from . import limits
 from .errors import TaskError, TaskFileNotFound, UnsupportedTaskError
 
 __all__ = [
@@ -327,28 +331,39 @@ class Task:
 
 
 def _kind(value: Any) -> str:
+    """What a value is, in the words of a task file (TOML/JSON), never a Python type."""
+    if value is None:
+        return "null"
     if isinstance(value, dict):
         return "a table"
     if isinstance(value, (list, tuple)):
-        return f"a list of {len(value)}"
+        return f"an array of {len(value)}"
     if isinstance(value, bool):
-        return f"a bool ({value!r})"
+        return "true" if value else "false"
     if isinstance(value, str):
         return f"a string {_short(value)}"
-    if isinstance(value, (int, float)):
-        return f"the number {value!r}"
-    return f"a {type(value).__name__} ({_short(value)})"
+    if isinstance(value, float):
+        return f"the number {value!r}" if value == value and abs(value) != float("inf") \
+            else f"the non-finite number {value!r}"
+    if isinstance(value, int):
+        return f"the number {format_number(value, exact_up_to=24)}"
+    name = type(value).__name__
+    if name in ("datetime", "date", "time"):
+        return f"a {'date-time' if name == 'datetime' else name} ({value})"
+    return f"a value that is not a number, string, array or table ({_short(value)})"
 
 
 def _short(value: Any, limit: int = 60) -> str:
+    if isinstance(value, str) and len(value) > 4 * limit:
+        value = value[: 2 * limit]  # repr of the head only: no copy of a huge string
     r = repr(value)
     return r if len(r) <= limit else r[: limit - 3] + "..."
 
 
 def _fmt(q: fmpq) -> str:
-    """A readable rendering of an exact number for messages."""
-    s = str(q)
-    return s if len(s) <= 24 else f"~{float(q):.17g}"
+    """A readable rendering of an exact number for messages (any size: exact when short,
+    else scientific text; never a float overflow)."""
+    return format_number(q, digits=17, exact_up_to=24)
 
 
 def _fmt_point(p: Point) -> str:
@@ -389,8 +404,16 @@ class _Checker:
         return list(value)
 
     def number(self, value, fld: str) -> fmpq:
-        if isinstance(value, (dict, list, tuple)):
+        """The exact value of a number field: an integer, a float (its binary value) or a
+        string in the grammar of :func:`exactgeo.Q` (the one parser of numbers for TOML,
+        JSON and the command line)."""
+        if value is None or isinstance(value, (bool, dict, list, tuple)) or \
+                type(value).__name__ in ("datetime", "date", "time"):
             self.fail(fld, f"expected a number, got {_kind(value)}")
+        if isinstance(value, float) and not math.isfinite(value):
+            self.fail(fld, f"expected a finite number, got {_kind(value)} (a literal beyond "
+                           "the float range becomes infinite: write it as a string such as "
+                           "\"1e400\")")
         try:
             return Q(value)
         except InvalidNumberError as e:
@@ -413,6 +436,14 @@ class _Checker:
             self.fail(fld, f"expected a string, got {_kind(value)}")
         if not value.strip():
             self.fail(fld, "expected a non-empty name")
+        try:
+            value.encode("utf-8")
+        except UnicodeEncodeError as e:
+            self.fail(fld, f"the name is not valid Unicode text: it holds a lone surrogate "
+                           f"{value[e.start]!a} at character {e.start}")
+        if len(value) > limits.MAX_NAME_CHARS:
+            self.fail(fld, f"the name has {len(value)} characters, more than the limit of "
+                           f"{limits.MAX_NAME_CHARS}")
         return value
 
     def point(self, value, fld: str) -> Point:
@@ -425,6 +456,9 @@ class _Checker:
         v = self.seq(value, fld, "a list of vertices [[x, y], ...]")
         if len(v) < 3:
             self.fail(fld, f"a polygon needs at least 3 vertices, got {len(v)}")
+        if len(v) > limits.MAX_POLYGON_VERTICES:
+            self.fail(fld, f"the polygon has {len(v)} vertices, more than the limit of "
+                           f"{limits.MAX_POLYGON_VERTICES}")
         pts = tuple(self.point(p, f"{fld}[{i}]") for i, p in enumerate(v))
         self.check_polygon(pts, fld)
         return pts
@@ -527,26 +561,92 @@ def _segments_meet(a, b, c, d) -> str | None:
     return None
 
 
-def _overlapping_box_pairs(boxes):
-    """Every pair (a, b), a < b, of boxes (x0, x1, y0, y1) that overlap (closed), found by a
-    sweep over the boxes sorted by their left end."""
-    order = sorted(range(len(boxes)), key=lambda j: boxes[j][0])
-    for oi, i in enumerate(order):
-        x0i, x1i, y0i, y1i = boxes[i]
-        for j in order[oi + 1:]:
-            x0j, x1j, y0j, y1j = boxes[j]
-            if x0j > x1i:
-                break
-            if y0j > y1i or y0i > y1j:
-                continue
-            yield min(i, j), max(i, j)
+def _float_down(q) -> float:
+    """A float <= q (exact rational), -inf when q is below the float range."""
+    try:
+        f = float(q)
+    except OverflowError:
+        return -math.inf if q < 0 else math.nextafter(math.inf, 0)
+    return f if Q(f) <= q else math.nextafter(f, -math.inf)
+
+
+def _float_up(q) -> float:
+    """A float >= q, +inf when q is above the float range."""
+    try:
+        f = float(q)
+    except OverflowError:
+        return math.inf if q > 0 else math.nextafter(-math.inf, 0)
+    return f if Q(f) >= q else math.nextafter(f, math.inf)
+
+
+class _BoxPartners:
+    """For closed boxes ``(x0, x1, y0, y1)`` (exact), the boxes that may overlap box a,
+    found on outward-rounded float copies (a superset of the exact overlaps: a box left out
+    certainly does not overlap). :meth:`after` gives those with index > a, ascending, so
+    that a caller walking a = 0, 1, ... meets the pairs in lexicographic order and can stop
+    at the first bad one.
+
+    Cost: a sort, then per box a window of the x-sorted boxes no wider than the widest
+    "short" box (numpy comparisons); boxes much wider than the median ("long" ones) are
+    compared with all boxes once. Near-linear for polygons whose edges have comparable
+    sizes; the worst case (many long edges) is quadratic in vectorised comparisons, bounded
+    by :data:`pathval.limits.MAX_POLYGON_VERTICES`.
+    """
+
+    def __init__(self, boxes):
+        import numpy as np
+
+        self.np = np
+        n = len(boxes)
+        self.x0 = np.array([_float_down(b[0]) for b in boxes])
+        self.x1 = np.array([_float_up(b[1]) for b in boxes])
+        self.y0 = np.array([_float_down(b[2]) for b in boxes])
+        self.y1 = np.array([_float_up(b[3]) for b in boxes])
+        with np.errstate(invalid="ignore", over="ignore"):
+            w = self.x1 - self.x0
+        med = float(np.median(w)) if n else 0.0
+        thr = 4.0 * med if math.isfinite(med) and med > 0 else math.inf
+        self.long = ~(w <= thr)  # NaN/inf widths count as long
+        self.order = np.argsort(self.x0, kind="stable")
+        self.sx0 = self.x0[self.order]
+        short_w = w[~self.long]
+        self.w_short = float(short_w.max()) if short_w.size else 0.0
+        self.long_partners: dict[int, object] = {}
+        self.long_of: dict[int, list[int]] = {}
+        for l in np.flatnonzero(self.long):
+            l = int(l)
+            m = self._overlaps(l, slice(None))
+            js = np.flatnonzero(m)
+            self.long_partners[l] = js
+            for j in js:
+                self.long_of.setdefault(int(j), []).append(l)
+
+    def _overlaps(self, a, idx):
+        return ((self.x0[idx] <= self.x1[a]) & (self.x1[idx] >= self.x0[a])
+                & (self.y0[idx] <= self.y1[a]) & (self.y1[idx] >= self.y0[a]))
+
+    def after(self, a: int) -> list[int]:
+        np = self.np
+        if self.long[a]:
+            js = self.long_partners[a]
+        else:
+            lo = int(np.searchsorted(self.sx0, self.x0[a] - self.w_short, side="left"))
+            hi = int(np.searchsorted(self.sx0, self.x1[a], side="right"))
+            cand = self.order[lo:hi]
+            cand = cand[~self.long[cand]]
+            js = cand[self._overlaps(a, cand)]
+            extra = self.long_of.get(a)
+            if extra:
+                js = np.concatenate([js, np.array(extra, dtype=js.dtype)])
+        js = np.unique(js[js > a])
+        return js.tolist()
 
 
 def _first_non_simple_pair(pts) -> tuple[int, int, str] | None:
     """The lexicographically first pair of edges (i < j) that violates simplicity, with how
-    they meet, or None when the polygon is simple. Exact (orient2d), O(n^2) worst case with
-    bounding-box pruning (edges sorted by their left end). Assumes >= 3 pairwise distinct
-    vertices.
+    they meet, or None when the polygon is simple. Exact (orient2d) on the candidate pairs
+    whose bounding boxes may overlap (:class:`_BoxPartners`), walked in lexicographic order
+    so that the first bad pair ends the search. Assumes >= 3 pairwise distinct vertices.
 
     Adjacent edges (sharing vertex s) may only meet at s: they violate simplicity exactly
     when collinear and pointing the same way from s ("overlaps"). Other edge pairs must be
@@ -557,23 +657,24 @@ def _first_non_simple_pair(pts) -> tuple[int, int, str] | None:
     boxes = [
         (min(p[0], q[0]), max(p[0], q[0]), min(p[1], q[1]), max(p[1], q[1])) for p, q in edges
     ]
-    found: list[tuple[int, int, str]] = []
-    for a, b in _overlapping_box_pairs(boxes):
-        if b == a + 1 or (a == 0 and b == n - 1):
-            # adjacent: shared vertex s, other ends u (of one edge) and w (of the other)
-            if b == a + 1:
-                s, u, w = pts[b], pts[a], pts[(b + 1) % n]
-            else:  # edges n-1 and 0 share vertex 0
-                s, u, w = pts[0], pts[n - 1], pts[1]
-            if _o(u, s, w) == 0:
-                dot = (u[0] - s[0]) * (w[0] - s[0]) + (u[1] - s[1]) * (w[1] - s[1])
-                if dot > 0:
-                    found.append((a, b, "overlaps"))
-            continue
-        how = _segments_meet(*edges[a], *edges[b])
-        if how is not None:
-            found.append((a, b, how))
-    return min(found) if found else None
+    partners = _BoxPartners(boxes)
+    for a in range(n):
+        for b in partners.after(a):
+            if b == a + 1 or (a == 0 and b == n - 1):
+                # adjacent: shared vertex s, other ends u (of one edge) and w (of the other)
+                if b == a + 1:
+                    s, u, w = pts[b], pts[a], pts[(b + 1) % n]
+                else:  # edges n-1 and 0 share vertex 0
+                    s, u, w = pts[0], pts[n - 1], pts[1]
+                if _o(u, s, w) == 0:
+                    dot = (u[0] - s[0]) * (w[0] - s[0]) + (u[1] - s[1]) * (w[1] - s[1])
+                    if dot > 0:
+                        return (a, b, "overlaps")
+                continue
+            how = _segments_meet(*edges[a], *edges[b])
+            if how is not None:
+                return (a, b, how)
+    return None
 
 
 def _seg_dist2(p, q, r) -> fmpq:
@@ -599,15 +700,22 @@ def _tolerance_breaks_simplicity(pts, tol) -> tuple[int, int, str] | None:
       2·tol·(|A| + |B|) + 4·tol² <= 2·tol·sqrt(2(|A|² + |B|²)) + 4·tol²; excluded when
       |cross(A, B)| or −dot(A, B) exceeds that bound (compared squared, exactly;
       ``proofs/tolerance_simplicity.py``).
+
+    Also refused (reported as the pair of the edge with its successor): an edge whose
+    extent in x and in y are both <= 2·tol, which the contact enclosures could not tell
+    from a point (``pathval.contacts._edge_vector``).
+
+    The pairs are walked in lexicographic order (:class:`_BoxPartners` on the boxes grown
+    by tol), so that the first bad pair ends the search.
     """
     if tol == 0:
         return None
     n = len(pts)
     edges = [(pts[j], pts[(j + 1) % n]) for j in range(n)]
     lim = 4 * tol * tol
-    found: list[tuple[int, int, str]] = []
     boxes = [(min(p[0], q[0]) - tol, max(p[0], q[0]) + tol, min(p[1], q[1]) - tol,
               max(p[1], q[1]) + tol) for p, q in edges]
+    two_tol = 2 * tol
 
     def clear(x, aa, bb):
         # x > 2 tol (|A| + |B|) + 4 tol^2 follows from x - 4 tol^2 > 0 and
@@ -615,26 +723,38 @@ def _tolerance_breaks_simplicity(pts, tol) -> tuple[int, int, str] | None:
         m = x - 4 * tol * tol
         return m > 0 and m * m > 8 * tol * tol * (aa + bb)
 
-    for s_i in range(n):  # adjacent pairs: edge s_i-1 (u -> s) and edge s_i (s -> w)
+    def corner_bad(s_i) -> bool:  # edge s_i-1 (u -> s) and edge s_i (s -> w)
         s, u, w = pts[s_i], pts[s_i - 1], pts[(s_i + 1) % n]
         A = (u[0] - s[0], u[1] - s[1])
         B = (w[0] - s[0], w[1] - s[1])
         cross = A[0] * B[1] - A[1] * B[0]
         dot = A[0] * B[0] + A[1] * B[1]
         aa, bb = A[0] * A[0] + A[1] * A[1], B[0] * B[0] + B[1] * B[1]
-        if not (clear(abs(cross), aa, bb) or clear(-dot, aa, bb)):
-            i, j = sorted(((s_i - 1) % n, s_i))
-            found.append((i, j, "meet at a corner too sharp for it (they may fold onto each "
-                                "other)"))
-    for a, b in _overlapping_box_pairs(boxes):
-        if b == a + 1 or (a == 0 and b == n - 1):
-            continue
-        (p, q), (r, t) = edges[a], edges[b]
-        d2 = min(_seg_dist2(p, q, r), _seg_dist2(p, q, t), _seg_dist2(r, t, p),
-                 _seg_dist2(r, t, q))
-        if d2 <= lim:
-            found.append((a, b, "come within twice the tolerance of each other"))
-    return min(found) if found else None
+        return not (clear(abs(cross), aa, bb) or clear(-dot, aa, bb))
+
+    def too_short(j) -> bool:
+        p, q = edges[j]
+        return abs(q[0] - p[0]) <= two_tol and abs(q[1] - p[1]) <= two_tol
+
+    corner_msg = "meet at a corner too sharp for it (they may fold onto each other)"
+    short_msg = "meet at an edge too short for it (edge {} may shrink to a point)"
+    partners = _BoxPartners(boxes)
+    for a in range(n):
+        for b in partners.after(a):
+            if b == a + 1 or (a == 0 and b == n - 1):
+                s_i = b if b == a + 1 else 0
+                if corner_bad(s_i):
+                    return (a, b, corner_msg)
+                short = a if too_short(a) else (b if too_short(b) else None)
+                if short is not None:
+                    return (a, b, short_msg.format(short))
+                continue
+            (p, q), (r, t) = edges[a], edges[b]
+            d2 = min(_seg_dist2(p, q, r), _seg_dist2(p, q, t), _seg_dist2(r, t, p),
+                     _seg_dist2(r, t, q))
+            if d2 <= lim:
+                return (a, b, "come within twice the tolerance of each other")
+    return None
 
 
 # --------------------------------------------------------------------------------------
@@ -747,6 +867,9 @@ def parse_task(data: dict, source: str = "<dict>", *, default_name: str = "task"
     raw_cfg = c.seq(pt["configurations"], "path.configurations", "a list of configurations [x, y, theta]")
     if not raw_cfg:
         c.fail("path.configurations", "at least one configuration is required, got none")
+    if len(raw_cfg) > limits.MAX_CONFIGURATIONS:
+        c.fail("path.configurations", f"the path has {len(raw_cfg)} configurations, more than "
+                                      f"the limit of {limits.MAX_CONFIGURATIONS}")
     cfgs = []
     for i, rc in enumerate(raw_cfg):
         f = f"path.configurations[{i}]"
@@ -780,24 +903,48 @@ def _no_duplicates(pairs):
     return out
 
 
-def _parse_toml(text: str) -> dict:
-    return tomllib.loads(text)
+class _ParseFailure(Exception):
+    """A parser refused the text (message ready for TaskError)."""
 
 
-def _parse_json(text: str):
-    return json.loads(text, object_pairs_hook=_no_duplicates)
+def _parse_toml(text: str, source: str) -> dict:
+    limits.scan_text(text, "toml", source)
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise _ParseFailure(f"malformed TOML: {e}") from None
+    except (RecursionError, MemoryError):  # scan_text should have refused it first
+        raise _ParseFailure("malformed TOML: nested too deeply to parse") from None
+    except ValueError as e:  # int() of a literal (scan_text bounds their length)
+        raise _ParseFailure(f"malformed TOML: {' '.join(str(e).split())}") from None
 
 
-def _toml_error(e: tomllib.TOMLDecodeError) -> str:
-    return f"malformed TOML: {e}"
+def _parse_json(text: str, source: str):
+    limits.scan_text(text, "json", source)
+    try:
+        return json.loads(text, object_pairs_hook=_no_duplicates)
+    except _DuplicateKey as e:
+        raise _ParseFailure(f"malformed JSON: duplicate key {_short(e.args[0])}") from None
+    except json.JSONDecodeError as e:
+        raise _ParseFailure(f"malformed JSON: {e.msg} (at line {e.lineno}, column {e.colno})") from None
+    except (RecursionError, MemoryError):
+        raise _ParseFailure("malformed JSON: nested too deeply to parse") from None
+    except ValueError as e:
+        raise _ParseFailure(f"malformed JSON: {' '.join(str(e).split())}") from None
 
 
-def _json_error(e: Exception) -> str:
-    if isinstance(e, _DuplicateKey):
-        return f"malformed JSON: duplicate key {e.args[0]!r}"
-    if isinstance(e, json.JSONDecodeError):
-        return f"malformed JSON: {e.msg} (at line {e.lineno}, column {e.colno})"
-    return f"malformed JSON: {e}"
+def _read_limited(p: Path, src: str) -> bytes:
+    """The file's bytes, refusing a file larger than :data:`pathval.limits.MAX_FILE_BYTES`
+    before reading it (and never reading more than the limit + 1 bytes)."""
+    with open(p, "rb") as fh:
+        try:
+            size = os.fstat(fh.fileno()).st_size
+        except OSError:
+            size = 0
+        limits.check_file_size(size, src)
+        raw = fh.read(limits.MAX_FILE_BYTES + 1)
+    limits.check_file_size(len(raw), src)  # a file that grew, or a pipe
+    return raw
 
 
 def load_task(path: str | PathLike) -> Task:
@@ -805,12 +952,13 @@ def load_task(path: str | PathLike) -> Task:
     TOML, ``.json`` as JSON; any other suffix is tried as TOML, then as JSON. The file is
     only read, never written. The task's ``name`` defaults to the file's stem. Raises
     :class:`TaskFileNotFound` for a missing file and :class:`TaskError` for every other
-    problem (one line: file, field, reason).
+    problem (one line: file, field, reason), including a file, a nesting depth or a token
+    beyond the limits of :mod:`pathval.limits` (checked before parsing).
     """
     src = str(path)
     p = Path(path)
     try:
-        raw = p.read_bytes()
+        raw = _read_limited(p, src)
     except FileNotFoundError:
         raise TaskFileNotFound(src, "(file)", "no such file") from None
     except IsADirectoryError:
@@ -823,37 +971,34 @@ def load_task(path: str | PathLike) -> Task:
         raise TaskError(src, "(file)", f"not UTF-8 text (invalid byte at offset {e.start})") from None
 
     suffix = p.suffix.lower()
-    if suffix == ".toml":
-        try:
-            data = _parse_toml(text)
-        except tomllib.TOMLDecodeError as e:
-            raise TaskError(src, "(file)", _toml_error(e)) from None
-    elif suffix == ".json":
-        try:
-            data = _parse_json(text)
-        except (json.JSONDecodeError, _DuplicateKey) as e:
-            raise TaskError(src, "(file)", _json_error(e)) from None
-    else:
-        try:
-            data = _parse_toml(text)
-        except tomllib.TOMLDecodeError as te:
+    try:
+        if suffix == ".toml":
+            data = _parse_toml(text, src)
+        elif suffix == ".json":
+            data = _parse_json(text, src)
+        else:
             try:
-                data = _parse_json(text)
-            except (json.JSONDecodeError, _DuplicateKey) as je:
-                raise TaskError(
-                    src,
-                    "(file)",
-                    f"neither valid TOML ({_toml_error(te)}) nor valid JSON ({_json_error(je)})",
-                ) from None
+                data = _parse_toml(text, src)
+            except (_ParseFailure, TaskError) as te:
+                try:
+                    data = _parse_json(text, src)
+                except (_ParseFailure, TaskError) as je:
+                    tmsg = te.reason if isinstance(te, TaskError) else str(te)
+                    jmsg = je.reason if isinstance(je, TaskError) else str(je)
+                    raise _ParseFailure(f"neither valid TOML ({tmsg}) nor valid JSON ({jmsg})") from None
+    except _ParseFailure as e:
+        raise TaskError(src, "(file)", str(e)) from None
     return parse_task(data, src, default_name=p.stem or "task")
 
 
 def task_from_toml_string(text: str, source: str = "<string>") -> Task:
     """Parse and validate a task given as TOML text (see :func:`parse_task`)."""
+    if len(text) > limits.MAX_FILE_BYTES:
+        limits.check_file_size(len(text.encode("utf-8", "surrogatepass")), source)
     try:
-        data = _parse_toml(text)
-    except tomllib.TOMLDecodeError as e:
-        raise TaskError(source, "(file)", _toml_error(e)) from None
+        data = _parse_toml(text, source)
+    except _ParseFailure as e:
+        raise TaskError(source, "(file)", str(e)) from None
     return parse_task(data, source)
 
 

@@ -153,8 +153,9 @@ def test_plot_without_matplotlib(monkeypatch, capsys, tmp_path):
     monkeypatch.setitem(sys.modules, "matplotlib.pyplot", None)
     code, out, err = run(capsys, "verify", GUARDED, "--plot", tmp_path / "p.png")
     assert code == 2
-    assert _one_error_line(err) == ("pathval: error: plotting needs matplotlib: "
-                                    "pip install 'pathval[plot]'")
+    assert _one_error_line(err) == ("pathval: error: plotting needs matplotlib, which is "
+                                    "not installed: pip install matplotlib (or pip install "
+                                    "'pathval[plot]')")
 
 
 # ------------------------------------------------------------------ bad input
@@ -356,7 +357,8 @@ def test_explain_unproven_witness(capsys):
     near the peg's corner is not proven (docs/model.md explains why), and says so."""
     code, out, err = run(capsys, "explain", EXAMPLES / "peg_in_hole_ambiguous.toml", "--at",
                          "0,-14/5,0", "--velocity", "0,-1/20,0", "--format", "json")
-    assert code == 0, err  # explain reports; only verify's exit code carries the verdict
-    ws = [c for c in json.loads(out)["contacts"] if "witness" in c]
+    d = json.loads(out)
+    assert d["class"] == "ambiguous" and code == 1, err  # exit codes as verify's
+    ws = [c for c in d["contacts"] if "witness" in c]
     assert ws and all(c["witness_proven"] is False for c in ws)
     assert all(w["contact_occurs"] is None for c in ws for w in c["witness"])

@@ -85,7 +85,7 @@ def scripted(monkeypatch):
     def run(classes, **kw):
         calls = []
         samples = [((Q(i), Q(0), Q(0)), (Q(1), Q(0), Q(0))) for i in range(len(classes))]
-        monkeypatch.setattr(report_mod, "discretize_path", lambda t: samples)
+        monkeypatch.setattr(report_mod, "discretize_path", lambda t, **kw: samples)
 
         def fake_eval(t, c, v, *, index=None):
             calls.append(index)
@@ -105,7 +105,7 @@ def test_report_counts_and_class(classes):
     try:
         task = load_task(EXAMPLES / "guarded_wedge_on_floor.toml")
         samples = [((Q(i), Q(0), Q(0)), (Q(1), Q(0), Q(0))) for i in range(len(classes))]
-        mp.setattr(report_mod, "discretize_path", lambda t: samples)
+        mp.setattr(report_mod, "discretize_path", lambda t, **kw: samples)
         mp.setattr(report_mod, "evaluate_configuration",
                    lambda t, c, v, *, index=None: _fake_result(c, v, classes[index], index))
         rep = evaluate_path(task, mode="exact")
