@@ -100,11 +100,12 @@ def parse_triple(text: str, option: str, names: str) -> tuple:
 
 
 class _Parser(argparse.ArgumentParser):
-    """argparse with exit code 2 on usage errors (its default) and a one-line message."""
+    """argparse with exit code 2 on usage errors (its default) and a one-line message (the
+    usage is one ``--help`` away: bad input gives exactly one line on stderr)."""
 
     def error(self, message):
-        self.print_usage(sys.stderr)
-        self.exit(EXIT_USAGE, f"pathval: error: {message}\n")
+        msg = " ".join(message.split())
+        self.exit(EXIT_USAGE, f"pathval: error: {msg} (see '{self.prog} --help')\n")
 
 
 def _build_parser() -> argparse.ArgumentParser:
@@ -442,8 +443,8 @@ def main(argv: list[str] | None = None) -> int:
         return int(e.code) if isinstance(e.code, int) else EXIT_USAGE
     debug = debug or args.debug
     if args.command is None:
-        parser.print_usage(err)
-        err.write("pathval: error: a command is required (verify or explain)\n")
+        err.write("pathval: error: a command is required (verify or explain; see "
+                  "'pathval --help')\n")
         return EXIT_USAGE
     ctx: dict = {"task": getattr(args, "task", None)}
     try:

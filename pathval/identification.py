@@ -114,13 +114,20 @@ class _Scene:
 
 
 def _down(q) -> float:
-    """A float <= q (outward rounding of an exact rational)."""
-    f = float(q)
+    """A float <= q (outward rounding of an exact rational; -inf below the float range)."""
+    try:
+        f = float(q)
+    except OverflowError:
+        return -math.inf if q < 0 else math.nextafter(math.inf, 0)
     return f if Q(f) <= q else math.nextafter(f, -math.inf)
 
 
 def _up(q) -> float:
-    f = float(q)
+    """A float >= q (+inf above the float range)."""
+    try:
+        f = float(q)
+    except OverflowError:
+        return math.inf if q > 0 else math.nextafter(-math.inf, 0)
     return f if Q(f) >= q else math.nextafter(f, math.inf)
 
 

@@ -449,11 +449,11 @@ class _Checker:
     def point(self, value, fld: str) -> Point:
         v = self.seq(value, fld, "a point [x, y]")
         if len(v) != 2:
-            self.fail(fld, f"expected a point [x, y] of 2 numbers, got a list of {len(v)}")
+            self.fail(fld, f"expected a point [x, y] of 2 numbers, got an array of {len(v)}")
         return (self.number(v[0], f"{fld}[0]"), self.number(v[1], f"{fld}[1]"))
 
     def polygon(self, value, fld: str) -> tuple[Point, ...]:
-        v = self.seq(value, fld, "a list of vertices [[x, y], ...]")
+        v = self.seq(value, fld, "an array of vertices [[x, y], ...]")
         if len(v) < 3:
             self.fail(fld, f"a polygon needs at least 3 vertices, got {len(v)}")
         if len(v) > limits.MAX_POLYGON_VERTICES:
@@ -789,8 +789,8 @@ def parse_task(data: dict, source: str = "<dict>", *, default_name: str = "task"
     if "obstacle" in top:
         raw_obs = top["obstacle"]
         if isinstance(raw_obs, dict):
-            c.fail("obstacle", "expected a list of tables ([[obstacle]] in TOML), got a single table")
-        raw_obs = c.seq(raw_obs, "obstacle", "a list of tables ([[obstacle]] in TOML)")
+            c.fail("obstacle", "expected an array of tables ([[obstacle]] in TOML), got a single table")
+        raw_obs = c.seq(raw_obs, "obstacle", "an array of tables ([[obstacle]] in TOML)")
         for i, rob in enumerate(raw_obs):
             f = f"obstacle[{i}]"
             t = c.table(rob, f, ("name", "vertices", "tolerance", "placement"), ("name", "vertices"))
@@ -853,7 +853,7 @@ def parse_task(data: dict, source: str = "<dict>", *, default_name: str = "task"
     fr = ct["friction"]
     if isinstance(fr, (list, tuple)):
         if len(fr) != 2:
-            c.fail("control.friction", f"expected a number or an interval [lo, hi], got a list of {len(fr)}")
+            c.fail("control.friction", f"expected a number or an interval [lo, hi], got an array of {len(fr)}")
         mu_lo = c.nonneg(fr[0], "control.friction[0]", "friction coefficient")
         mu_hi = c.nonneg(fr[1], "control.friction[1]", "friction coefficient")
         if mu_lo > mu_hi:
@@ -864,7 +864,7 @@ def parse_task(data: dict, source: str = "<dict>", *, default_name: str = "task"
 
     # path -----------------------------------------------------------------------------
     pt = c.table(top["path"], "path", ("configurations", "step"), ("configurations", "step"))
-    raw_cfg = c.seq(pt["configurations"], "path.configurations", "a list of configurations [x, y, theta]")
+    raw_cfg = c.seq(pt["configurations"], "path.configurations", "an array of configurations [x, y, theta]")
     if not raw_cfg:
         c.fail("path.configurations", "at least one configuration is required, got none")
     if len(raw_cfg) > limits.MAX_CONFIGURATIONS:
@@ -875,7 +875,7 @@ def parse_task(data: dict, source: str = "<dict>", *, default_name: str = "task"
         f = f"path.configurations[{i}]"
         v = c.seq(rc, f, "a configuration [x, y, theta]")
         if len(v) != 3:
-            c.fail(f, f"expected a configuration [x, y, theta] of 3 numbers, got a list of {len(v)}")
+            c.fail(f, f"expected a configuration [x, y, theta] of 3 numbers, got an array of {len(v)}")
         cfgs.append(Pose(*(c.number(v[k], f"{f}[{k}]") for k in range(3))))
     step = c.positive(pt["step"], "path.step", "step")
 

@@ -251,7 +251,7 @@ BAD = [
     ("wrong-type-bool", [('step = "0.5"', "step = true")], "path.step", "got true"),
     ("wrong-type-date", [('step = "0.5"', "step = 1979-05-27")], "path.step", "got a date"),
     ("wrong-type-table", [(DAMP, "damping = 3")], "control.damping", "expected a table"),
-    ("single-obstacle-table", [("[[obstacle]]", "[obstacle]")], "obstacle", "list of tables"),
+    ("single-obstacle-table", [("[[obstacle]]", "[obstacle]")], "obstacle", "array of tables"),
     ("wrong-type-name", [('name = "peg-in-hole"', "name = 7")], "name", "expected a string"),
     ("point-arity", [(OBJ_V, 'vertices = [[-5, 0, 1], [5, 0], [5, 40], [-5, 40]]')],
      "object.vertices[0]", "2 numbers"),
