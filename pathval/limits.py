@@ -129,8 +129,8 @@ def scan_text(text: str, syntax: str, source: str, *, max_depth: int = MAX_NESTI
 
 
 def _too_deep(source, text, pos, depth, max_depth):
-    _refuse(source, text, pos, f"nesting of depth more than {depth - 1} exceeds the limit of "
-                               f"{max_depth} levels (arrays, tables and dotted keys)")
+    _refuse(source, text, pos, f"nesting deeper than the limit of {max_depth} levels "
+                               "(arrays, tables, inline tables and dotted keys)")
 
 
 def _too_long(source, text, m, max_token):

@@ -1,9 +1,10 @@
-"""Figures of a task, its evaluated path and one contact (matplotlib, optional).
+"""Figures of a task, its evaluated path and one contact (matplotlib, a runtime dependency).
 
 Drawing only: every number is converted to float for display and nothing here takes part
 in a certified answer. matplotlib is imported lazily with the non-interactive Agg backend;
 when it is missing, :func:`require_matplotlib` raises :class:`PlotUnavailable` with the
-one-line message ``plotting needs matplotlib: pip install 'pathval[plot]'``.
+one-line message :data:`MATPLOTLIB_MESSAGE` saying what to install (a bad-input error:
+exit code 2).
 
 * :func:`plot_path` -- the scene, the sampled path coloured by configuration class, the
   object outline at the blocking configurations, legend, equal axes, the path class in the
