@@ -60,6 +60,14 @@ def _describe(exc: BaseException) -> str:
     return f"{kind}: {msg}" if msg else kind
 
 
+def _triple(values) -> str:
+    """Exact ``x,y,z`` (as ``--at`` takes it) unless a number is very long (then ``~`` and
+    scientific text)."""
+    from exactgeo.numbers import format_number
+
+    return ",".join(str(x) if len(str(x)) <= 60 else format_number(x) for x in values)
+
+
 def internal_failure_line(exc: BaseException, *, command: str, task: str | None,
                           configuration=None, velocity=None) -> str:
     """The one line printed for an internal failure (without the ``pathval:`` prefix):
@@ -69,9 +77,9 @@ def internal_failure_line(exc: BaseException, *, command: str, task: str | None,
     cfg = configuration if configuration is not None else getattr(exc, "configuration", None)
     vel = velocity if velocity is not None else getattr(exc, "velocity", None)
     if cfg is not None:
-        where += f", configuration {','.join(str(x) for x in cfg)}"
+        where += f", configuration {_triple(cfg)}"
     if vel is not None:
-        where += f", velocity {','.join(str(x) for x in vel)}"
+        where += f", velocity {_triple(vel)}"
     return (f"internal error (a defect of pathval, not of your input) in `pathval {command}` "
             f"on {where}: {_describe(exc)}; {REPORT_HINT}")
 

@@ -67,6 +67,38 @@ def require_matplotlib():
     return plt
 
 
+class NotDrawable(InputError):
+    """A value of the task or the command is too large (or too small and non-zero) to
+    draw in floating point (exit code 2 from the command line: run without --plot)."""
+
+
+#: Largest magnitude drawn (matplotlib computes in float64 and must not overflow).
+DRAWABLE_MAGNITUDE = 10**100
+
+
+def check_drawable(task, *extra) -> None:
+    """Raise :class:`NotDrawable` naming the first value that a figure cannot hold: a
+    magnitude above :data:`DRAWABLE_MAGNITUDE` (10^100), in the task's polygons, origins,
+    path and step or in ``extra`` (a configuration, a command). Exact comparisons."""
+    from exactgeo.numbers import format_number
+
+    def values():
+        yield "object.vertices", [x for p in task.object.vertices for x in p]
+        for i, ob in enumerate(task.obstacles):
+            yield f"obstacle[{i}].vertices", [x for p in ob.vertices for x in p]
+            yield f"obstacle[{i}].placement.origin", list(ob.origin)
+        yield "path.configurations", [x for c in task.path.configurations for x in c]
+        yield "path.step", [task.path.step]
+        for name, vals in extra:
+            yield name, list(vals)
+
+    for name, vals in values():
+        for x in vals:
+            if abs(x) > DRAWABLE_MAGNITUDE:
+                raise NotDrawable(f"--plot: cannot draw {name} = {format_number(x)}: its "
+                                  f"magnitude exceeds 1e100 (run without --plot)")
+
+
 # ------------------------------------------------------------------ float geometry (display)
 
 
@@ -261,6 +293,7 @@ def plot_path(report, task, filename, *, max_outlines: int = 8, max_ghosts: int 
     class. When the path and its contacts occupy a small part of the scene a second panel
     zooms on them. Returns ``filename``."""
     plt = require_matplotlib()
+    check_drawable(task)
     results = report.configurations
     view_pts = []
     for r in results:
@@ -400,6 +433,7 @@ def plot_explain(task, c, contact, v, filename, *, title=None) -> str:
     (or a placeholder when :mod:`pathval.dualplane` is unavailable or has no answer);
     only the world view when ``contact`` is None. Returns ``filename``."""
     plt = require_matplotlib()
+    check_drawable(task, ("--at", c), ("--velocity", v))
     if contact is None:
         fig, a1 = plt.subplots(figsize=(7, 6), dpi=110)
         a2 = None

@@ -128,6 +128,16 @@ def _command(rng, dx):
     return kind, (vx, vy, w)
 
 
+def _step(rng, k, v, L2):
+    """A step giving at most 1, 3 or 8 samples per segment: the path's length in the
+    damping metric is at most (k + 1)(|vx| + |vy| + L |omega|), L <= ceil(sqrt(L2))."""
+    import math
+
+    L_up = math.isqrt(int(L2.numerator) // int(L2.denominator)) + 1
+    bound = (k + 1) * (abs(v[0]) + abs(v[1]) + L_up * abs(v[2]))
+    return max(bound, F(1, 1000)) / _pick(rng, [1, 3, 8])
+
+
 def generate(seed: int, index: int):
     """Case ``index`` of the stream ``seed``: ``(task dict, at, velocity, meta)``, exact
     strings throughout. Deterministic."""
@@ -193,7 +203,7 @@ def generate(seed: int, index: int):
         "control": {"damping": {"b": _s(b), "b_theta": _s(b * L2)}, "friction": friction},
         "path": {"configurations": [[_s(r[0] - k * v[0]), _s(r[1] - k * v[1]), _s(theta - k * v[2])],
                                     [_s(r[0] + v[0]), _s(r[1] + v[1]), _s(theta + v[2])]],
-                 "step": _s(_pick(rng, [F(1, 2), F(1), F(2)]) * max(abs(v[0]), abs(v[1]), F(1, 100)))},
+                 "step": _s(_step(rng, k, v, L2))},
     }
     if "placement" in obs:
         task["obstacle"][0]["placement"] = obs["placement"]
@@ -267,6 +277,7 @@ def _call(argv):
 def run_case(seed: int, index: int, directory: Path) -> dict:
     """Run verify and explain on case ``index``; the outcome as a dict (``ok`` False on
     any exit code other than 0/1, on a crash or on an oracle disagreement)."""
+    t0 = time.perf_counter()
     task, at, v, meta = generate(seed, index)
     path = directory / f"case-{seed}-{index}.json"
     path.write_text(json.dumps(task))
@@ -297,15 +308,16 @@ def run_case(seed: int, index: int, directory: Path) -> dict:
                         f"realization (mu = {mu}) gives {k} for {c['kind']} "
                         f"{c['object_feature']}/{c['obstacle_feature']}")
     res["ok"] = not res["problems"]
+    res["seconds"] = time.perf_counter() - t0
     return res
 
 
-def run_many(count: int, seed: int, directory: Path, progress=None) -> list[dict]:
+def run_many(count: int, seed: int, directory: Path, progress=None, first: int = 0) -> list[dict]:
     out = []
-    for i in range(count):
+    for i in range(first, first + count):
         out.append(run_case(seed, i, directory))
         if progress:
-            progress(i + 1, count)
+            progress(len(out), count)
     return out
 
 
@@ -313,6 +325,7 @@ def _main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--count", type=int, default=2000)
     ap.add_argument("--seed", type=int, default=17)
+    ap.add_argument("--first", type=int, default=0, help="index of the first case (shards)")
     ap.add_argument("--keep", type=Path, default=None,
                     help="directory for the generated task files (default: a temporary one)")
     a = ap.parse_args(argv)
@@ -325,7 +338,7 @@ def _main(argv=None) -> int:
             if k % 100 == 0:
                 print(f"  {k}/{n} ({time.perf_counter() - t0:.0f} s)", file=sys.stderr)
 
-        results = run_many(a.count, a.seed, d, prog)
+        results = run_many(a.count, a.seed, d, prog, first=a.first)
         bad = [r for r in results if not r["ok"]]
         codes = Counter((r["verify"], r["explain"]) for r in results)
         kinds = Counter()
@@ -335,8 +348,8 @@ def _main(argv=None) -> int:
             kinds[f"L2={r['meta']['L2']}"] += 1
         labels = sum(r.get("certain_labels", 0) for r in results)
         checks = sum(r.get("oracle_checks", 0) for r in results)
-        print(f"{len(results)} valid tasks near singular boundaries, seed {a.seed}, "
-              f"{time.perf_counter() - t0:.0f} s")
+        print(f"{len(results)} valid tasks near singular boundaries, seed {a.seed}, cases "
+              f"{a.first}..{a.first + a.count - 1}, {time.perf_counter() - t0:.0f} s")
         print("exit codes (verify, explain):", dict(sorted(codes.items(), key=str)))
         print("cases by kind:", ", ".join(f"{k} {v}" for k, v in sorted(kinds.items())))
         print(f"certain region labels at orientation 0: {labels}; checked against the exact "
@@ -346,6 +359,8 @@ def _main(argv=None) -> int:
             print("  case", r["index"], r["meta"], r["problems"])
             if a.keep is None:
                 print("   ", json.dumps(generate(a.seed, r["index"])[0]))
+        t_slow = sorted(results, key=lambda r: -r.get("seconds", 0))[:3]
+        print("slowest cases:", [(r["index"], round(r.get("seconds", 0), 1)) for r in t_slow])
     return 0 if not bad else 1
 
 

@@ -92,7 +92,7 @@ def test_issue_task_has_a_verdict(tmp_path, capsys):
         assert (code == 0) == (json.loads(out)["class"] in ("free", "compliant", "guarded"))
 
 
-# cases 95, 129 and 143 exited 2 before the fix (seed 17); the rest cover each template
+# cases 95 and 129 exited 2 before the fix (seed 17); the rest cover each template
 SLICE = [95, 129, 143, 0, 1, 2, 3, 4, 5, 6, 7, 8, 10, 13, 23, 106]
 
 
