@@ -55,12 +55,16 @@ def _preview(text: str, limit: int = 60) -> str:
     return r if len(r) <= limit else r[: limit - 4] + "...'"
 
 
-def _positive_int(option: str):
+def _int_option(option: str, minimum: int = 1):
+    """An argparse type: ASCII digits only (int() would take any Unicode digit), at most
+    18 of them, at least ``minimum``."""
+    what = "a positive integer" if minimum == 1 else f"an integer >= {minimum}"
+
     def parse(text: str) -> int:
-        t = text.strip()
-        if not (t.isascii() and t.isdigit()) or len(t) > 18 or int(t) < 1:
+        t = text.strip(" \t")
+        if not (t.isascii() and t.isdigit()) or len(t) > 18 or int(t) < minimum:
             raise argparse.ArgumentTypeError(
-                f"expected a positive integer of at most 18 digits, got {_preview(text)}")
+                f"expected {what} of at most 18 digits, got {_preview(text)}")
         return int(t)
     parse.__name__ = option
     return parse
@@ -140,7 +144,7 @@ def _build_parser() -> argparse.ArgumentParser:
     v.add_argument("--stop-at-first-ambiguous", action="store_true",
                    help="stop at the first ambiguous or colliding configuration, as the "
                         "paper's pseudo-code does (the path class is the same)")
-    v.add_argument("--max-samples", type=_positive_int("--max-samples"),
+    v.add_argument("--max-samples", type=_int_option("--max-samples"),
                    default=limits.MAX_SAMPLES, metavar="N",
                    help="refuse a path that needs more than N samples at its step, counted "
                         f"exactly before sampling (default {limits.MAX_SAMPLES})")
@@ -163,7 +167,7 @@ def _build_parser() -> argparse.ArgumentParser:
     e.add_argument("--format", choices=("text", "json"), default="text")
     e.add_argument("--plot", metavar="FILE.png",
                    help="draw the chosen contact (world view and dual plane) to this file")
-    e.add_argument("--contact", type=int, default=0, metavar="N",
+    e.add_argument("--contact", type=_int_option("--contact", 0), default=0, metavar="N",
                    help="index of the contact to draw with --plot (default 0)")
     return p
 

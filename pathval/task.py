@@ -610,7 +610,8 @@ class _BoxPartners:
         self.order = np.argsort(self.x0, kind="stable")
         self.sx0 = self.x0[self.order]
         short_w = w[~self.long]
-        self.w_short = float(short_w.max()) if short_w.size else 0.0
+        # padded: w is a rounded float difference; the window must not lose a box to it
+        self.w_short = float(short_w.max()) * (1 + 2.0**-40) + 1e-300 if short_w.size else 0.0
         self.long_partners: dict[int, object] = {}
         self.long_of: dict[int, list[int]] = {}
         for l in np.flatnonzero(self.long):
@@ -630,7 +631,9 @@ class _BoxPartners:
         if self.long[a]:
             js = self.long_partners[a]
         else:
-            lo = int(np.searchsorted(self.sx0, self.x0[a] - self.w_short, side="left"))
+            key = float(self.x0[a]) - self.w_short
+            key -= abs(key) * 2.0**-40 + 1e-300  # rounded down, with room to spare
+            lo = int(np.searchsorted(self.sx0, key, side="left"))
             hi = int(np.searchsorted(self.sx0, self.x1[a], side="right"))
             cand = self.order[lo:hi]
             cand = cand[~self.long[cand]]

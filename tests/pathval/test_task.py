@@ -734,3 +734,58 @@ def test_tolerance_on_a_sharp_spike_is_refused():
     with pytest.raises(TaskError) as ei:
         parse_task(d, source="spike")
     assert ei.value.field == "object.tolerance" and "too sharp" in ei.value.reason
+
+
+def _brute_tolerance_first_pair(pts, tol):
+    """Every pair of edges, in order, with the documented per-pair conditions: the
+    oracle of the candidate enumeration (pathval.task._BoxPartners)."""
+    from pathval.task import _seg_dist2
+
+    n = len(pts)
+    e = [(pts[j], pts[(j + 1) % n]) for j in range(n)]
+    for a in range(n):
+        for b in range(a + 1, n):
+            if b == a + 1 or (a == 0 and b == n - 1):
+                s_i = b if b == a + 1 else 0
+                s, u, w = pts[s_i], pts[s_i - 1], pts[(s_i + 1) % n]
+                A = (u[0] - s[0], u[1] - s[1])
+                B = (w[0] - s[0], w[1] - s[1])
+                cross, dot = A[0] * B[1] - A[1] * B[0], A[0] * B[0] + A[1] * B[1]
+                aa, bb = A[0] ** 2 + A[1] ** 2, B[0] ** 2 + B[1] ** 2
+
+                def clear(x):
+                    m = x - 4 * tol * tol
+                    return m > 0 and m * m > 8 * tol * tol * (aa + bb)
+
+                if not (clear(abs(cross)) or clear(-dot)):
+                    return (a, b)
+                for j in (a, b):
+                    p, q = e[j]
+                    if abs(q[0] - p[0]) <= 2 * tol and abs(q[1] - p[1]) <= 2 * tol:
+                        return (a, b)
+                continue
+            (p, q), (r, t) = e[a], e[b]
+            d2 = min(_seg_dist2(p, q, r), _seg_dist2(p, q, t), _seg_dist2(r, t, p),
+                     _seg_dist2(r, t, q))
+            if d2 <= 4 * tol * tol:
+                return (a, b)
+    return None
+
+
+@settings(max_examples=150)
+@given(st.lists(st.integers(2, 9), min_size=3, max_size=14),
+       st.sampled_from(["1/1000", "1/50", "1/10", "1/3", "1", "3"]))
+def test_tolerance_check_reports_the_first_pair(radii, tol):
+    """The candidate pairs (float bounding-box prefilter, walked in order with early exit)
+    give exactly the first pair that the brute-force scan of every pair finds. Fails if
+    the prefilter loses a pair or the walk is out of order."""
+    import math
+
+    from pathval.task import _tolerance_breaks_simplicity
+
+    n = len(radii)
+    pts = [(Q(round(radii[k] * math.cos(2 * math.pi * k / n), 3)),
+            Q(round(radii[k] * math.sin(2 * math.pi * k / n), 3))) for k in range(n)]
+    got = _tolerance_breaks_simplicity(tuple(pts), Q(tol))
+    want = _brute_tolerance_first_pair(pts, Q(tol))
+    assert (got[:2] if got else None) == want
