@@ -7,8 +7,9 @@ python-flint ``fmpq`` equal to the value given, exactly:
 * ``fractions.Fraction`` and ``fmpq``: the fraction;
 * ``float``: its exact binary value (``Q(0.1) != Q("0.1")``);
 * ``str``: a decimal (``"0.1"``, ``"-2.5e-3"``) or a fraction (``"1/3"``), parsed exactly
-  by the one grammar below (ASCII digits only; at most :data:`MAX_DIGITS` digits per
-  integer part and a decimal exponent of magnitude at most :data:`MAX_EXPONENT`)::
+  by the one grammar below (ASCII digits only; at most :data:`MAX_DIGITS` significant
+  digits per integer part and an order of magnitude at most :data:`MAX_EXPONENT` in
+  absolute value)::
 
       number   := ws sign? mantissa exponent? ws  |  ws sign? digits ws "/" ws sign? digits ws
       mantissa := digits ("." digits?)?  |  "." digits
@@ -33,11 +34,13 @@ from .errors import InvalidNumberError
 __all__ = ["Q", "is_exact_number", "to_fraction", "fmpq", "MAX_DIGITS", "MAX_EXPONENT", "GRAMMAR",
            "format_number", "to_float_or_none"]
 
-#: Most digits in one integer of a number string: the mantissa of a decimal (all its
-#: digits), or the numerator or the denominator of a fraction, or an exponent.
+#: Most significant digits (leading zeros do not count) in one integer of a number
+#: string: the mantissa of a decimal (all its digits), the numerator or the denominator
+#: of a fraction.
 MAX_DIGITS = 1000
-#: Largest magnitude of a decimal's effective exponent (``"1e400"``: 400;
-#: ``"2.5e-3"``: -4): 10**(10**6) would exhaust memory, and no geometric input needs it.
+#: Largest order of magnitude m of a decimal (``10**m <= |value| < 10**(m+1)``;
+#: ``"1e400"``: 400, ``"2.5e-3"``: -3), in absolute value: 10**(10**6) would exhaust
+#: memory, and no geometric input needs it.
 MAX_EXPONENT = 4000
 
 # The grammar of a number string (``docs/model.md``, "Numbers"), ASCII only: \d and \s
@@ -56,6 +59,7 @@ GRAMMAR = (
 def _digits(text: str, part: str, s: str) -> int:
     """int(text) for a run of ASCII digits, refusing more than MAX_DIGITS of them (before
     any conversion: Python's int() of a long run is quadratic and refuses > 4300)."""
+    text = text.lstrip("0") or "0"  # leading zeros are not digits of the value
     if len(text) > MAX_DIGITS:
         raise InvalidNumberError(
             f"{part} has {len(text)} digits, more than the limit of {MAX_DIGITS} digits "
@@ -88,19 +92,18 @@ def _from_str(s: str) -> fmpq:
     if exp is not None:
         exp = exp.lstrip("0") or "0"
         if len(exp) > 9:  # more than 10**9: certainly out of range, do not convert
-            raise InvalidNumberError(f"the exponent of {_preview(s)} exceeds the limit of "
-                                     f"{MAX_EXPONENT} in magnitude")
+            raise InvalidNumberError(f"the order of magnitude of {_preview(s)} exceeds the "
+                                     f"limit of 10^±{MAX_EXPONENT}")
         e_given = int(exp) * (-1 if esign == "-" else 1)
     else:
         e_given = 0
     e = e_given - len(frac)
-    # the magnitude of the value is about 10**(e + len(mant)): bound that, not e alone
-    # (trailing zeros such as "1000e-4" are harmless)
     if digits == 0:
         return fmpq(0)
-    if abs(e + len(mant)) > MAX_EXPONENT and abs(e) > MAX_EXPONENT:
-        raise InvalidNumberError(f"the exponent of {_preview(s)} exceeds the limit of "
-                                 f"{MAX_EXPONENT} in magnitude")
+    # the order of magnitude: 10**m <= |value| < 10**(m + 1)
+    if abs(e + len(mant) - 1) > MAX_EXPONENT:
+        raise InvalidNumberError(f"the order of magnitude of {_preview(s)} (10^{e + len(mant) - 1}) "
+                                 f"exceeds the limit of 10^±{MAX_EXPONENT}")
     value = fmpq(digits * 10**e) if e >= 0 else fmpq(digits, 10 ** (-e))
     return -value if sign == "-" else value
 

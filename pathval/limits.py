@@ -15,7 +15,7 @@ unquoted token length              :func:`scan_text` (before parsing)      :data
 nesting depth (arrays, tables,     :func:`scan_text` (before parsing)      :data:`MAX_NESTING_DEPTH`
 dotted keys)
 digits per number                  :func:`exactgeo.numbers.Q` (strings)    :data:`MAX_NUMBER_DIGITS`
-decimal exponent                   :func:`exactgeo.numbers.Q` (strings)    :data:`MAX_EXPONENT`
+order of magnitude of a decimal    :func:`exactgeo.numbers.Q` (strings)    :data:`MAX_EXPONENT`
 vertices per polygon               the loader (:mod:`pathval.task`)        :data:`MAX_POLYGON_VERTICES`
 configurations per path            the loader                              :data:`MAX_CONFIGURATIONS`
 characters per name                the loader                              :data:`MAX_NAME_CHARS`
