@@ -19,6 +19,7 @@ order of magnitude of a decimal    :func:`exactgeo.numbers.Q` (strings)    :data
 vertices per polygon               the loader (:mod:`pathval.task`)        :data:`MAX_POLYGON_VERTICES`
 configurations per path            the loader                              :data:`MAX_CONFIGURATIONS`
 characters per name                the loader                              :data:`MAX_NAME_CHARS`
+rotation error bounds (theta)      the loader                              :data:`MAX_ROTATION_BOUND`
 samples per path                   :func:`check_sample_count` (exact       :data:`MAX_SAMPLES`
                                    count from the lengths and the step,   (``--max-samples``)
                                    before sampling)
@@ -48,6 +49,7 @@ __all__ = [
     "MAX_POLYGON_VERTICES",
     "MAX_CONFIGURATIONS",
     "MAX_NAME_CHARS",
+    "MAX_ROTATION_BOUND",
     "MAX_SAMPLES",
     "check_file_size",
     "scan_text",
@@ -66,6 +68,9 @@ MAX_TOKEN_CHARS = MAX_NUMBER_DIGITS
 MAX_NESTING_DEPTH = 32
 #: Most vertices of one polygon (object or obstacle).
 MAX_POLYGON_VERTICES = 50_000
+#: Largest rotation error bound (gripper, object in gripper, placement): pi rounded up.
+#: A larger bound allows every orientation, and its evaluation would only be slower.
+MAX_ROTATION_BOUND = fmpq(31416, 10000)
 #: Longest name (task or obstacle), characters.
 MAX_NAME_CHARS = 10_000
 #: Most configurations given in ``path.configurations``.

@@ -48,6 +48,7 @@ __all__ = [
     "format_tuple",
     "FEASIBLE_PATH_CLASSES",
     "FEASIBLE_CONFIGURATION_CLASSES",
+    "fits_float_path",
 ]
 
 #: Path classes that the paper calls feasible (§3.1).
@@ -56,6 +57,35 @@ FEASIBLE_PATH_CLASSES = (FREE, COMPLIANT, GUARDED)
 FEASIBLE_CONFIGURATION_CLASSES = (FREE, COMPLIANT, GUARDED)
 
 _BLOCKING = (GUARDED, AMBIGUOUS, COLLIDING)
+
+
+#: Largest magnitude of a task number for which the float fast path is used (products of
+#: two such numbers stay finite in float64); beyond it the evaluation is exact throughout.
+FLOAT_PATH_MAGNITUDE = 10**150
+
+
+def _task_numbers(task):
+    yield from (x for p in task.object.vertices for x in p)
+    yield task.object.tolerance
+    for ob in task.obstacles:
+        yield from (x for p in ob.vertices for x in p)
+        yield from ob.origin
+        yield ob.tolerance
+        yield from (ob.placement.x, ob.placement.y, ob.placement.theta)
+    u = task.uncertainty
+    for pb in (u.gripper, u.object_in_gripper):
+        yield from (pb.x, pb.y, pb.theta)
+    yield from (u.force_sensor.force, u.force_sensor.torque)
+    c = task.control
+    yield from (c.b, c.b_theta, c.mu_lo, c.mu_hi, 1 / c.b, 1 / c.b_theta)
+    yield from (x for p in task.path.configurations for x in p)
+    yield task.path.step
+
+
+def fits_float_path(task) -> bool:
+    """Are all of ``task``'s numbers within :data:`FLOAT_PATH_MAGNITUDE` in magnitude
+    (then :func:`evaluate_path` may use the float fast path; else it evaluates exactly)?"""
+    return all(abs(x) <= FLOAT_PATH_MAGNITUDE for x in _task_numbers(task))
 
 
 def _num(q) -> float | None:
@@ -311,11 +341,14 @@ def evaluate_path(task, *, progress: Callable[[int, int], None] | None = None,
 
     ``mode="certified"`` (default) evaluates all samples at once with the vectorised
     float-interval fast path (:mod:`pathval.fastpath`), which hands every decision its
-    enclosures cannot settle to the exact rational path; ``mode="exact"`` uses only exact
+    enclosures cannot settle to the exact rational path (a task with a number beyond
+    :data:`FLOAT_PATH_MAGNITUDE`, outside what floats can hold, is evaluated exactly); ``mode="exact"`` uses only exact
     rational interval arithmetic (slower, same guarantees). ``mode="float"`` is the
     uncertified float variant, for benchmarks only.
     """
     t0 = time.perf_counter()
+    if mode == "certified" and not fits_float_path(task):
+        mode = "exact"  # the float fast path cannot hold these numbers: exact throughout
     samples = discretize_path(task, max_samples=max_samples)
     total = len(samples)
     results: list[ConfigurationResult] = []

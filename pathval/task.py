@@ -507,6 +507,10 @@ class _Checker:
             self.nonneg(t["y"], f"{fld}.y"),
             self.nonneg(t["theta"], f"{fld}.theta"),
         )
+        if pb.theta > limits.MAX_ROTATION_BOUND:
+            self.fail(f"{fld}.theta", f"a rotation error bound of {_fmt(pb.theta)} rad is more "
+                                      f"than the limit of {limits.MAX_ROTATION_BOUND} rad (pi, "
+                                      "rounded up): every orientation is possible")
         return pb, t
 
 

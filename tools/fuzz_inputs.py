@@ -459,10 +459,14 @@ def _main(argv=None) -> int:
     ap.add_argument("--count", type=int, default=1000)
     ap.add_argument("--seed", type=int, default=13)
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--kinds", default=None,
+                    help="comma-separated kinds: run only those cases of the same stream")
     ap.add_argument("--in-process", action="store_true",
                     help="run through pathval.cli.main in this process (no memory limit)")
     a = ap.parse_args(argv)
     cases = make_cases(a.seed, a.count)
+    if a.kinds:
+        cases = [c for c in cases if c.kind in a.kinds.split(",")]
     t0 = time.perf_counter()
     with tempfile.TemporaryDirectory() as tmp:
         def one(k):
