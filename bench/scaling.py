@@ -1,7 +1,7 @@
 """Scaling of ``pathval verify`` with the input's size: time and peak memory (issue 13).
 
-Each row is one fresh process ``python -m pathval.cli verify TASK --format json`` (so the
-peak resident set size is that run's alone, read with ``os.wait4``), on generated tasks:
+Each row is one fresh process ``python -m pathval.cli verify TASK --format json`` (its
+peak resident set size from ``/usr/bin/time -f %M``), on generated tasks:
 
 * a path of 10³ .. 10⁵ samples (the free cluttered example's path, with the step set so
   that it has that many samples);
@@ -29,23 +29,24 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def _measure(task_path: Path):
-    """(exit code, wall s, peak RSS MB, reported evaluation seconds, samples)."""
+    """(exit code, wall s, peak RSS MB, the JSON report or None, stderr). The peak RSS is
+    the process's own, from ``/usr/bin/time -f %M`` (a fresh exec, so none of this
+    script's memory is counted)."""
     t0 = time.perf_counter()
-    p = subprocess.Popen([sys.executable, "-m", "pathval.cli", "verify", str(task_path),
-                          "--format", "json", "--max-samples", "10000000"],
-                         cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                         env={**os.environ, "PYTHONPATH": str(ROOT)})
-    # read the pipes while waiting, then reap with wait4 for the child's own rusage
-    out = p.stdout.read()
-    err = p.stderr.read()
-    _, status, ru = os.wait4(p.pid, 0)
+    p = subprocess.run(["/usr/bin/time", "-f", "PEAK_KB %M", sys.executable, "-m",
+                        "pathval.cli", "verify", str(task_path), "--format", "json",
+                        "--max-samples", "10000000"],
+                       cwd=ROOT, capture_output=True, env={**os.environ, "PYTHONPATH": str(ROOT)})
     wall = time.perf_counter() - t0
-    code = os.waitstatus_to_exitcode(status)
-    p.returncode = code
+    err = p.stderr.decode()
+    m = re.search(r"PEAK_KB (\d+)", err)
+    kb = int(m.group(1)) if m else -1
+    err = "\n".join(ln for ln in err.splitlines() if not ln.startswith("PEAK_KB"))
     rep = None
-    if code in (0, 1):
-        rep = json.loads(out)
-    return code, wall, ru.ru_maxrss / 1024.0, rep, err.decode()
+    if p.returncode in (0, 1):
+        d = json.loads(p.stdout)
+        rep = {"samples": d["samples"], "timing": d["timing"], "path_class": d["path_class"]}
+    return p.returncode, wall, kb / 1024.0, rep, err
 
 
 def _path_task(samples: int, d: Path) -> Path:
