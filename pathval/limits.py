@@ -20,6 +20,7 @@ vertices per polygon               the loader (:mod:`pathval.task`)        :data
 configurations per path            the loader                              :data:`MAX_CONFIGURATIONS`
 characters per name                the loader                              :data:`MAX_NAME_CHARS`
 rotation error bounds (theta)      the loader                              :data:`MAX_ROTATION_BOUND`
+magnitude (but configurations)     the loader                              :data:`MAX_MAGNITUDE`
 samples per path                   :func:`check_sample_count` (exact       :data:`MAX_SAMPLES`
                                    count from the lengths and the step,   (``--max-samples``)
                                    before sampling)
@@ -50,6 +51,7 @@ __all__ = [
     "MAX_CONFIGURATIONS",
     "MAX_NAME_CHARS",
     "MAX_ROTATION_BOUND",
+    "MAX_MAGNITUDE",
     "MAX_SAMPLES",
     "check_file_size",
     "scan_text",
@@ -68,6 +70,11 @@ MAX_TOKEN_CHARS = MAX_NUMBER_DIGITS
 MAX_NESTING_DEPTH = 32
 #: Most vertices of one polygon (object or obstacle).
 MAX_POLYGON_VERTICES = 50_000
+#: Largest magnitude of a task number other than the path's configurations (geometry,
+#: bounds, damping, friction, step): 10^100. Configurations may go beyond (they are
+#: evaluated exactly); every other number that large only makes the evaluation slow.
+MAX_MAGNITUDE_EXPONENT = 100
+MAX_MAGNITUDE = 10**MAX_MAGNITUDE_EXPONENT
 #: Largest rotation error bound (gripper, object in gripper, placement): pi rounded up.
 #: A larger bound allows every orientation, and its evaluation would only be slower.
 MAX_ROTATION_BOUND = fmpq(31416, 10000)

@@ -415,9 +415,13 @@ class _Checker:
                            "the float range becomes infinite: write it as a string such as "
                            "\"1e400\")")
         try:
-            return Q(value)
+            q = Q(value)
         except InvalidNumberError as e:
             self.fail(fld, f"invalid number: {e}")
+        if abs(q) > limits.MAX_MAGNITUDE and not fld.startswith("path.configurations"):
+            self.fail(fld, f"the number {_fmt(q)} is larger in magnitude than the limit of "
+                           f"10^{limits.MAX_MAGNITUDE_EXPONENT}")
+        return q
 
     def nonneg(self, value, fld: str, what: str = "bound") -> fmpq:
         q = self.number(value, fld)
