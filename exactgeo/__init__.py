@@ -7,26 +7,32 @@ convention. The public API is the union of the submodules' ``__all__``.
 """
 
 from . import (
+    arithmetics,
     bands,
     constructions,
     duality,
     errors,
+    exactarrays,
     floatintervals,
     hulls,
     intervals,
     numbers,
+    polygons,
     predicates,
     primitives,
     signs,
 )
+from .arithmetics import CertifiedFloats, ExactIntervals, NearestFloats
 from .bands import *  # noqa: F401,F403
 from .constructions import *  # noqa: F401,F403
 from .duality import *  # noqa: F401,F403
 from .errors import *  # noqa: F401,F403
+from .exactarrays import ExactIntervalArray
 from .floatintervals import *  # noqa: F401,F403
 from .hulls import *  # noqa: F401,F403
 from .intervals import *  # noqa: F401,F403
 from .numbers import *  # noqa: F401,F403
+from .polygons import point_strictly_inside, points_strictly_inside, segments_cross_properly
 from .predicates import *  # noqa: F401,F403
 from .primitives import *  # noqa: F401,F403
 from .signs import *  # noqa: F401,F403
@@ -46,5 +52,8 @@ __all__ = sorted(
         + hulls.__all__
         + bands.__all__
         + floatintervals.__all__
+        + exactarrays.__all__
+        + ["CertifiedFloats", "ExactIntervals", "NearestFloats"]
+        + polygons.__all__
     )
 )

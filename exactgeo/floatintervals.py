@@ -341,6 +341,30 @@ class FloatIntervalArray:
             f"expected a FloatIntervalArray, float, int, fmpq, Fraction or Interval, got "
             f"{type(x).__name__}")
 
+    @classmethod
+    def from_bounds(cls, lo, hi) -> FloatIntervalArray:
+        """Entries ``[lo_k, hi_k]`` from two sequences of floats taken as exact (already
+        outward, e.g. from :meth:`bounds_of`)."""
+        return cls._make(np.array(lo, dtype=np.float64), np.array(hi, dtype=np.float64))
+
+    @staticmethod
+    def bounds_of(iv: Interval) -> tuple[float, float]:
+        """The float bounds this arithmetic stores for an exact interval (outward)."""
+        return fmpq_to_float_down(iv.lo), fmpq_to_float_up(iv.hi)
+
+    @classmethod
+    def symmetric(cls, q) -> FloatIntervalArray:
+        """``[-q, q]`` for exact q >= 0 (a number or a sequence), outward."""
+        h = cls.from_fmpq(q)
+        return cls._make(-h.hi, h.hi.copy())
+
+    @classmethod
+    def zeros(cls, shape) -> FloatIntervalArray:
+        return cls._make(np.zeros(shape), np.zeros(shape))
+
+    #: the bounds are floats (not exact rationals)
+    exact = False
+
     # ------------------------------------------------------------------ rounding hooks
     @staticmethod
     def _dn(x):
@@ -418,6 +442,22 @@ class FloatIntervalArray:
         if not (math.isfinite(lo) and math.isfinite(hi)):
             raise InvalidNumberError(f"cannot convert a non-finite bound to an Interval: [{lo}, {hi}]")
         return Interval(Q(lo), Q(hi))
+
+    def interval_at(self, k) -> Interval | None:
+        """Entry ``k`` as an exact :class:`Interval` (None for a non-finite bound)."""
+        lo, hi = float(self.lo[k]), float(self.hi[k])
+        if not (math.isfinite(lo) and math.isfinite(hi)):
+            return None
+        return Interval(Q(lo), Q(hi))
+
+    def rounded(self, bits: int = 80) -> FloatIntervalArray:
+        """The shared algorithms round exact bounds to short dyadics after compound
+        expressions; float bounds are short already: unchanged."""
+        return self
+
+    def trig(self):
+        """``(sin, cos)`` enclosures of each entry (:func:`sin_cos`, Taylor)."""
+        return self._sin_cos("taylor")
 
     def to_intervals(self) -> list[Interval]:
         """Every entry (C order) as an exact :class:`Interval` (see :meth:`to_interval`)."""

@@ -20,6 +20,8 @@ from .evaluation import (
     ContactResult,
     discretize_path,
     evaluate_configuration,
+    evaluate_samples,
+    identify_samples,
     path_class_of,
 )
 from .identification import ContactIdentification, identify_contacts
@@ -27,7 +29,6 @@ from .motion import MotionRegion, motion_region
 from .witness import ContactRealization, prove_occurrence
 from .task import *  # noqa: F401,F403
 from .forces import force_compatible, force_domain
-from .fastpath import evaluate_samples, identify_samples
 from .report import FEASIBLE_PATH_CLASSES, PathReport, configuration_as_dict, evaluate_path
 
 __version__ = "0.1.0"

@@ -20,21 +20,36 @@ The paper claims the answer does not depend on the choice of ``c_A``. We check i
 only when ``E <= 0`` holds on the whole domain, FALSE only when ``E > 0`` on the whole
 domain, UNDETERMINED otherwise (the claim fails there or the bound is not tight enough);
 a caller must treat anything but TRUE as "not error-corrective".
+
+The margin E (:func:`margins`) and the bisection (:func:`corrective_batch`) are written
+once, over batches of (sample, contact) items in any arithmetic of
+:mod:`exactgeo.arithmetics`; :func:`error_corrective` is the scalar form in exact rational
+intervals, and :func:`corrective_verdict` turns what the sub-boxes showed into the answer.
+
+May use: :mod:`exactgeo`, :mod:`pathval.contacts`, :mod:`pathval.mechanics`,
+:mod:`pathval.scene`, :mod:`pathval.planar`.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-from exactgeo import Interval, Q, Truth
+import numpy as np
 
-from . import geometry as g
-from .contacts import BasicContact, ParameterBox, contact_geometry, parameter_box
-from .mechanics import BREAK, SLIDE_NEG, SLIDE_POS, STICK, contact_forms, mode_validity, well_posed
+from exactgeo import ExactIntervals, Interval, Q, Truth
+from exactgeo.floatintervals import TRUTH_FALSE
 
-__all__ = ["CorrectiveResult", "error_corrective", "corrective_verdict", "DEFAULT_CORRECTIVE_BUDGET"]
+from .contacts import BasicContact, ParameterBox, enclosures_at, parameter_box
+from .mechanics import MODES, STICK, SLIDE_POS, SLIDE_NEG, contact_forms, modes_and_labels
+from .planar import inverse, rotate
+from .scene import BisectionTree, Item, Samples, next_level, scene_data
+
+__all__ = ["CorrectiveResult", "error_corrective", "corrective_verdict", "corrective_batch",
+           "margins", "margins_at", "DEFAULT_CORRECTIVE_BUDGET"]
 
 DEFAULT_CORRECTIVE_BUDGET = 16
+
+_STICK, _SP, _SM = MODES.index(STICK), MODES.index(SLIDE_POS), MODES.index(SLIDE_NEG)
 
 
 @dataclass(frozen=True)
@@ -50,98 +65,134 @@ class CorrectiveResult:
         return None if self.value is Truth.UNDETERMINED else bool(self.value)
 
 
-def _certain_mode(f, mu):
-    """The single contact mode certain over the enclosure, or None."""
-    valid = mode_validity(f, mu)
-    wp = well_posed(f, mu)
-    if wp is Truth.TRUE:
-        if valid[BREAK] is Truth.TRUE:
-            return BREAK
-        if valid[BREAK] is not Truth.FALSE:
-            return None
-        c = [m for m in (STICK, SLIDE_POS, SLIDE_NEG) if valid[m] is not Truth.FALSE]
-        return c[0] if len(c) == 1 and valid[c[0]] is Truth.TRUE else None
-    if any(v is Truth.UNDETERMINED for v in valid.values()):
-        return None
-    c = [m for m, v in valid.items() if v is Truth.TRUE]
-    return c[0] if len(c) == 1 else None
-
-
-def _margin(task, geom, v, T) -> Interval | None:
-    """Enclosure of E on one parameter box, or None when the contact mode is not certain."""
-    cf = task.control
-    b, bt = Interval(cf.b), Interval(cf.b_theta)
-    mu = geom.params.mu
+def margins(td, G, v, T=1):
+    """Enclosures of E for a batch of items (one parameter box each): ``(margin, has,
+    data)``; ``has`` is False where the contact mode is not certain (then the margin
+    means nothing); ``data`` = (forms, decisions, (active indices, term scale),
+    velocities) for the escalation test. Break gives E = 0. Certified."""
+    cls = td.cls
+    vx, vy, w = v
     # velocities in the obstacle's actual frame (rotation-invariant quantities)
-    v_rel_xy = g.rotate(g.rotation(-geom.params.obs_rot), (Interval(v[0]), Interval(v[1])))
-    v_rel = (v_rel_xy[0], v_rel_xy[1], Interval(v[2]))
-    f = contact_forms(geom.d_rel, geom.nu_rel, v_rel, b, bt)
-    mode = _certain_mode(f, mu)
-    if mode is None:
-        return None
-    if mode == BREAK:
-        return Interval(0)
-    if mode == STICK:
-        det = f.a * f.gamma - f.beta * f.beta
-        fn = b * f.P / det
-        ft = -(b * f.Q) / det
-    else:
-        sigma = 1 if mode == SLIDE_POS else -1
-        den = f.a - mu * f.beta * sigma
-        fn = -(b * f.n_c) / den
-        ft = -(fn * mu) * sigma
-    fn, ft = fn.rounded(80), ft.rounded(80)
-    w = [(fn * f.N[i] + ft * f.T[i]).rounded(80) for i in range(3)]
-    n_delta = -geom.gap_at_c + Interval(-geom.curvature.hi, geom.curvature.hi)
-    t_delta = f.T[0] * geom.delta_t[0] + f.T[1] * geom.delta_t[1] + f.T[2] * geom.delta_theta
-    pairing = fn * n_delta + ft * t_delta
-    quad = (w[0].square() + w[1].square()) / b + w[2].square() / bt
-    return (pairing * 2 + quad * Q(T)).rounded(80)
+    vrx, vry = rotate(inverse(G.rot_obs), vx, vy)
+    f = contact_forms((G.drx, G.dry), (G.nrx, G.nry), (vrx, vry, w), td.b, td.bt, td.inv_L2)
+    mu, b, bt = G.mu, td.b, td.bt
+    _, mode, _, _, q = modes_and_labels(f, mu)
+    K = mode.shape[0]
+    margin, fn, ft = cls.zeros(K), cls.zeros(K), cls.zeros(K)
+    st = np.flatnonzero(mode == _STICK)
+    if st.size:
+        det = f.a[st] * f.gamma[st] - f.beta[st] * f.beta[st]
+        fn[st] = b * f.P[st] / det
+        ft[st] = -(b * f.Q[st]) / det
+    for code, sigma in ((_SP, 1), (_SM, -1)):
+        sl = np.flatnonzero(mode == code)
+        if sl.size:
+            den = f.a[sl] - (mu[sl] * f.beta[sl])._scale(sigma)
+            fni = -(b * f.n_c[sl]) / den
+            fn[sl] = fni
+            ft[sl] = (-(fni * mu[sl]))._scale(sigma)
+    act = np.flatnonzero(mode > 0)
+    scale = None
+    if act.size:
+        fa, fta = fn[act].rounded(80), ft[act].rounded(80)
+        Nn = [x[act] for x in f.N]
+        Tt = [x[act] for x in f.T]
+        wv = [(fa * Nn[i] + fta * Tt[i]).rounded(80) for i in range(3)]
+        cu = G.curv[act]
+        n_delta = -G.gap_c[act] + (-cu).hull(cu)  # curv >= 0: [-K, K]
+        t_delta = Tt[0] * G.dtx[act] + Tt[1] * G.dty[act] + Tt[2] * G.dth[act]
+        pairing = fa * n_delta + fta * t_delta
+        quad = (wv[0].square() + wv[1].square()) / b + wv[2].square() / bt
+        margin[act] = (pairing * 2 + (quad if T == 1 else quad * Q(T))).rounded(80)
+        if not cls.exact:
+            scale = 2.0 * (fa.mag() * n_delta.mag() + fta.mag() * t_delta.mag()) + quad.mag()
+    return margin, mode >= 0, (f, q, (act, scale), (vrx, vry, w))
+
+
+def margins_at(td, ch, items, bounds, T=1):
+    """Compatibility and :func:`margins` of each item at the parameter box of the given
+    bounds, with the enclosures."""
+    G, smp = enclosures_at(td, ch, items, bounds, need="corrective")
+    margin, has, data = margins(td, G, ch.velocities(smp), T)
+    return G.compatible(), margin, has, data, G
+
+
+def _hull_total(it, iv):
+    if iv is not None:
+        it.total = iv if it.total is None else it.total.hull(iv)
+
+
+def _levels(td, ch, items, budget, T):
+    """The level-by-level bisection (as in :mod:`pathval.motion`), one batched
+    evaluation per level: a box is decided when E <= 0 or E > 0 is certain there."""
+    active = list(items)
+    while active:
+        flat, nodes = [], []
+        for it in active:
+            flat.extend([it] * len(it.level))
+            nodes.extend(it.level)
+        bounds = [it.tree_in(td).bounds(nd) for it, nd in zip(flat, nodes)]
+        comp, margin, has, _, _ = margins_at(td, ch, flat, bounds, T)
+        t_ok = has & (margin.is_positive() == TRUTH_FALSE)  # E <= 0
+        f_ok = has & (margin.is_positive() == 1)  # E > 0
+        k = 0
+        nxt = []
+        for it in active:
+            pending = []
+            for nd in it.level:
+                it.evaluated += 1
+                if comp[k] != TRUTH_FALSE:
+                    if t_ok[k] or f_ok[k]:
+                        it.saw_t = it.saw_t or bool(t_ok[k])
+                        it.saw_f = it.saw_f or bool(f_ok[k])
+                        _hull_total(it, margin.interval_at(k))
+                    else:
+                        pending.append((nd, k))
+                k += 1
+            if it.saw_t and it.saw_f:
+                it.level = []
+                continue
+            lv = next_level(td, it, [nd for nd, _ in pending], budget)
+            if pending and lv is None:
+                it.und = True
+                it.undecided = [nd for nd, _ in pending]
+                for _, kk in pending:
+                    if has[kk]:
+                        _hull_total(it, margin.interval_at(kk))
+                it.level = []
+                continue
+            it.level = lv or []
+            if it.level:
+                nxt.append(it)
+        active = nxt
+
+
+def corrective_batch(td, ch, items, budget=DEFAULT_CORRECTIVE_BUDGET, T=1) -> None:
+    """The certified error-corrective answer of every item (``it.result``, a
+    :class:`CorrectiveResult`) in ``td``'s arithmetic. An item with ``it.und`` set ended
+    with undecided boxes; a filter may re-run it in a finer arithmetic."""
+    _levels(td, ch, items, budget, T)
+    for it in items:
+        it.result = corrective_verdict(it.saw_t, it.saw_f, it.und, it.total)
 
 
 def error_corrective(task, c, contact: BasicContact, v, *, T=1,
                      budget: int = DEFAULT_CORRECTIVE_BUDGET,
                      params: ParameterBox | None = None) -> CorrectiveResult:
     """Certified Error-Corrective answer for command ``v`` (displacement per unit time,
-    world frame) at measured configuration ``c`` and basic contact ``contact``.
+    world frame) at measured configuration ``c`` and basic contact ``contact``
+    (:func:`corrective_batch` for one item, exact rational intervals).
 
     TRUE only when every contact configuration of the domain is error-corrective.
     """
     v = tuple(Q(x) for x in v)
-    obstacle = task.obstacle(contact.obstacle)
-    total = None
-    evaluated = 0
-    undecided = False
-    saw_true = saw_false = False
-    # level by level, as in pathval.motion (order-independent answers)
-    level = [params or parameter_box(task, obstacle)]
-    while level:
-        pending = []
-        for box in level:
-            geom = contact_geometry(task, c, contact, box)
-            evaluated += 1
-            if geom.compatible is Truth.FALSE:
-                continue
-            m = _margin(task, geom, v, T)
-            if m is not None and m.hi <= 0:
-                saw_true = True
-            elif m is not None and m.lo > 0:
-                saw_false = True
-            else:
-                pending.append((box, m))
-                continue
-            total = m if total is None else total.hull(m)
-        if saw_true and saw_false:
-            break
-        halves = [box.split() for box, _ in pending]
-        if pending and (any(h is None for h in halves) or evaluated + 2 * len(pending) > budget):
-            undecided = True
-            for _, m in pending:
-                if m is not None:
-                    total = m if total is None else total.hull(m)
-            break
-        level = [half for pair in halves for half in pair]
-    return corrective_verdict(saw_true, saw_false, undecided, total)
+    td = scene_data(task, ExactIntervals)
+    ch = Samples(ExactIntervals, [(c, v)])
+    kind, f_obj, o, g = td.item_of(contact)
+    it = Item(0, kind, f_obj, o, g, BisectionTree(params, ExactIntervals) if params else None)
+    td.check_edges(np.array([kind]), np.array([f_obj]), np.array([g]))
+    corrective_batch(td, ch, [it], budget, T)
+    return it.result
 
 
 def corrective_verdict(saw_true: bool, saw_false: bool, undecided: bool, total) -> CorrectiveResult:

@@ -15,20 +15,43 @@ the order of S:
 4. Otherwise GUARDED when d is TRUE, AMBIGUOUS when not.
 A configuration whose collision status is "colliding" is COLLIDING whatever else holds;
 one whose status is "possible" cannot be certified and is AMBIGUOUS.
+
+:func:`classify_configuration` holds that rule. :func:`evaluate_samples` runs the whole
+method on a block of samples at once, in one arithmetic (:mod:`exactgeo.arithmetics`):
+
+* ``"certified"`` (default): :class:`~exactgeo.CertifiedFloats`; the items the floats
+  leave undecided and thin (:mod:`pathval.escalation`) are re-run, through the same code,
+  in :class:`~exactgeo.ExactIntervals`. Every float enclosure contains the exact one, so
+  a certain float decision is the exact one; the class is the exact class or, where only
+  exact arithmetic decides a tie and the thin test misses it, AMBIGUOUS.
+* ``"exact"``: the same code in :class:`~exactgeo.ExactIntervals` only.
+* ``"float"``: the same code in :class:`~exactgeo.NearestFloats`. **Uncertified**, for
+  benchmarks only.
+
+:func:`evaluate_configuration` is the scalar form (one sample, exact).
+
+May use: :mod:`exactgeo` and every stage module below it (identification, motion,
+corrective, escalation, scene).
 """
 
 from __future__ import annotations
 
+import enum
+from collections.abc import Callable
 from dataclasses import dataclass
 
-from exactgeo import Q, Truth
+from exactgeo import CertifiedFloats, ExactIntervals, NearestFloats, Q, Truth
 from flint import fmpq
 
+from .collision import COLLIDING as ST_COLLIDING
+from .collision import POSSIBLY_COLLIDING
 from .contacts import BasicContact
-from .corrective import CorrectiveResult, error_corrective
-from .identification import COLLIDING as ST_COLLIDING
-from .identification import POSSIBLY_COLLIDING, identify_contacts
-from .motion import MotionRegion, motion_region
+from .corrective import DEFAULT_CORRECTIVE_BUDGET, CorrectiveResult, corrective_batch
+from .errors import PathvalError
+from .escalation import robust_test, thin_corrective, thin_motion
+from .identification import ContactIdentification, identify_block
+from .motion import DEFAULT_SPLIT_BUDGET, MotionRegion, motion_batch
+from .scene import Item, Samples, scene_data
 
 __all__ = [
     "FREE",
@@ -37,6 +60,11 @@ __all__ = [
     "AMBIGUOUS",
     "COLLIDING",
     "CONFIGURATION_CLASSES",
+    "ConfigurationClass",
+    "MODES",
+    "EvaluationStats",
+    "evaluate_samples",
+    "identify_samples",
     "ContactResult",
     "ConfigurationResult",
     "evaluate_configuration",
@@ -45,9 +73,18 @@ __all__ = [
     "path_class_of",
 ]
 
-FREE, COMPLIANT, GUARDED, AMBIGUOUS, COLLIDING = (
-    "free", "compliant", "guarded", "ambiguous", "colliding")
-CONFIGURATION_CLASSES = (FREE, COMPLIANT, GUARDED, AMBIGUOUS, COLLIDING)
+class ConfigurationClass(enum.StrEnum):
+    """The class of a configuration (equal to its string value)."""
+
+    FREE = "free"
+    COMPLIANT = "compliant"
+    GUARDED = "guarded"
+    AMBIGUOUS = "ambiguous"
+    COLLIDING = "colliding"
+
+
+FREE, COMPLIANT, GUARDED, AMBIGUOUS, COLLIDING = ConfigurationClass
+CONFIGURATION_CLASSES = tuple(ConfigurationClass)
 
 
 @dataclass(frozen=True)
@@ -109,26 +146,6 @@ def _feasible_reason(results: list[ContactResult]) -> tuple[bool, str | None]:
             why = r.corrective.reason if r.corrective else "not evaluated"
             return False, f"contact motion not error-corrective at {r.contact.describe()}: {why}"
     return True, None
-
-
-def evaluate_configuration(task, c, v, *, index: int | None = None) -> ConfigurationResult:
-    """Classify configuration ``c = (x, y, θ)`` for command ``v = (v_x, v_y, ω)``
-    (displacement to the next sample; see ``docs/model.md``).
-
-    Certified: FREE and COMPLIANT hold for every realization of the uncertainty; GUARDED
-    also requires d TRUE, which is proven. AMBIGUOUS is returned whenever one of the
-    certified tools cannot decide.
-    """
-    c = tuple(Q(x) for x in c)
-    v = tuple(Q(x) for x in v)
-    ident = identify_contacts(task, c)
-    results = []
-    if ident.collision != ST_COLLIDING:
-        for s in ident.contacts:
-            m = motion_region(task, c, s, v)
-            e = error_corrective(task, c, s, v) if m.label > 0 else None
-            results.append(ContactResult(s, m, e))
-    return classify_configuration(c, v, ident, results, index=index)
 
 
 def classify_configuration(c, v, ident, results, *, index: int | None = None) -> ConfigurationResult:
@@ -210,3 +227,168 @@ def path_class_of(classes) -> str:
     if COMPLIANT in s:
         return COMPLIANT
     return FREE
+
+
+# =========================================================================== the driver
+#: The arithmetics of :func:`evaluate_samples`.
+MODES = ("certified", "float", "exact")
+_ARITHMETIC = {"certified": CertifiedFloats, "float": NearestFloats, "exact": ExactIntervals}
+
+#: Samples per block.
+_BLOCK = 512
+
+
+class EvaluationStats:
+    """Counters of one :func:`evaluate_samples` call (for benchmarks and tests): pairs
+    examined, items, and the items or configurations re-run in exact arithmetic."""
+
+    def __init__(self):
+        self.samples = 0
+        self.pairs = 0
+        self.motion_items = 0
+        self.corrective_items = 0
+        self.exact_motion = 0
+        self.exact_corrective = 0
+        self.exact_overlap = 0
+        self.exact_identify = 0
+
+    def as_dict(self) -> dict:
+        return dict(vars(self))
+
+
+def _arithmetic(mode):
+    if mode not in _ARITHMETIC:
+        raise PathvalError(f"mode must be one of {', '.join(MODES)}, got {mode!r}")
+    return _ARITHMETIC[mode]
+
+
+def evaluate_configuration(task, c, v, *, index: int | None = None) -> ConfigurationResult:
+    """Classify configuration ``c = (x, y, θ)`` for command ``v = (v_x, v_y, ω)``
+    (displacement to the next sample; see ``docs/model.md``), in exact rational intervals.
+
+    Certified: FREE and COMPLIANT hold for every realization of the uncertainty; GUARDED
+    also requires d TRUE, which is proven. AMBIGUOUS is returned whenever one of the
+    certified tools cannot decide.
+    """
+    (r,) = evaluate_samples(task, [(c, v)], mode="exact")
+    return ConfigurationResult(r.configuration, r.velocity, r.cls, r.distinguishable,
+                               r.collision, r.contacts, r.reasons, index)
+
+
+def evaluate_samples(task, samples, *, mode: str = "certified",
+                     progress: Callable[[int, int], None] | None = None,
+                     stats: EvaluationStats | None = None,
+                     motion_budget: int = DEFAULT_SPLIT_BUDGET,
+                     corrective_budget: int = DEFAULT_CORRECTIVE_BUDGET,
+                     chunk: int = _BLOCK,
+                     stop_when: Callable[[ConfigurationResult], bool] | None = None,
+                     ) -> list[ConfigurationResult]:
+    """Classify every sample ``(c, v)`` of ``samples`` (the output of
+    :func:`discretize_path`; exact numbers) and return one :class:`ConfigurationResult`
+    per sample, in order, with ``index`` = its position.
+
+    ``mode``: "certified" (default), "exact" or "float" (uncertified; module docstring).
+    ``progress(done, total)`` is called after each sample's result is built. ``stats``
+    (optional :class:`EvaluationStats`) receives counters. Budgets as in
+    :func:`pathval.motion.motion_region` and :func:`pathval.corrective.error_corrective`.
+    Samples are evaluated ``chunk`` at a time; with ``stop_when`` the results end at the
+    first one for which ``stop_when(result)`` is true (the rest is not evaluated).
+    """
+    cls = _arithmetic(mode)
+    samples = list(samples)
+    total = len(samples)
+    stats = stats if stats is not None else EvaluationStats()
+    td = scene_data(task, cls)
+    out: list[ConfigurationResult] = []
+    step = max(1, int(chunk))
+    for start in range(0, total, step):
+        part = samples[start:start + step]
+        ch = Samples(cls, part, start)
+        done = len(out)
+        out.extend(_evaluate_block(td, ch, mode == "certified", stats, motion_budget,
+                                   corrective_budget, progress, total))
+        stats.samples += len(part)
+        if stop_when is not None:
+            k = next((i for i in range(done, len(out)) if stop_when(out[i])), None)
+            if k is not None:
+                return out[:k + 1]
+    return out
+
+
+def identify_samples(task, samples, *, mode: str = "certified",
+                     stats: EvaluationStats | None = None) -> list[ContactIdentification]:
+    """The Contact Identification of every sample ``(c, v)`` (or bare configuration
+    ``c``) in one pass: a :class:`~pathval.identification.ContactIdentification` per
+    sample (with an empty ``geometry`` dict). ``mode="certified"``: S contains every
+    contact that :func:`pathval.identification.identify_contacts` finds compatible."""
+    cls = _arithmetic(mode)
+    td = scene_data(task, cls)
+    certified = mode == "certified"
+    robust = robust_test(td) if certified else None
+    samples = [s if len(s) == 2 and len(s[0]) == 3 else (s, (0, 0, 0)) for s in samples]
+    out = []
+    for start in range(0, len(samples), _BLOCK):
+        ch = Samples(cls, samples[start:start + _BLOCK], start)
+        out.extend(r.ident for r in identify_block(td, ch, certified=certified, robust=robust,
+                                                   stats=stats))
+    return out
+
+
+def _exact_samples(ch, cache):
+    if "x" not in cache:
+        cache["x"] = Samples(ExactIntervals, list(zip(ch.c_exact, ch.v_exact)), ch.start)
+    return cache["x"]
+
+
+def _escalate(td, ch, items, thin_test, run, cache) -> int:
+    """Re-run in exact arithmetic, through the same code (``run``), the items whose float
+    answer is undecided and thin; their results replace the float ones."""
+    th = thin_test(td, ch, items)
+    redo = [it for it in items if th.get(id(it), False)]
+    if redo:
+        fresh = [it.fresh() for it in redo]
+        run(td.exact(), _exact_samples(ch, cache), fresh)
+        for it, f in zip(redo, fresh):
+            it.result = f.result
+    return len(redo)
+
+
+def _evaluate_block(td, ch, certified, stats, motion_budget, corrective_budget, progress,
+                    total):
+    filtered = certified and not td.cls.exact
+    cache: dict = {}
+    idents = identify_block(td, ch, certified=certified,
+                            robust=robust_test(td) if filtered else None, stats=stats)
+    items = [Item(s, *item) for s, idf in enumerate(idents)
+             if idf.ident.collision != ST_COLLIDING for _, item in idf.pairs]
+    stats.motion_items += len(items)
+    motion_batch(td, ch, items, motion_budget)
+    if filtered:
+        cand = [it for it in items
+                if it.result.label == -1 and it.result.witness is None and it.undecided]
+        stats.exact_motion += _escalate(td, ch, cand, thin_motion,
+                                        lambda t, c, its: motion_batch(t, c, its, motion_budget),
+                                        cache)
+    citems = []
+    for it in items:
+        if it.result.label > 0:
+            it.corr = it.fresh()
+            citems.append(it.corr)
+    stats.corrective_items += len(citems)
+    corrective_batch(td, ch, citems, corrective_budget)
+    if filtered:
+        cand = [it for it in citems if it.und and not (it.saw_t and it.saw_f)]
+        stats.exact_corrective += _escalate(
+            td, ch, cand, thin_corrective,
+            lambda t, c, its: corrective_batch(t, c, its, corrective_budget), cache)
+    per = [[] for _ in range(ch.S)]
+    for it in items:
+        corr = it.corr.result if it.corr is not None else None
+        per[it.smp].append(ContactResult(td.contact_of(it), it.result, corr))
+    out = []
+    for s, idf in enumerate(idents):
+        out.append(classify_configuration(ch.c_exact[s], ch.v_exact[s], idf.ident, per[s],
+                                          index=ch.start + s))
+        if progress is not None:
+            progress(ch.start + s + 1, total)
+    return out

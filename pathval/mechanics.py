@@ -16,31 +16,48 @@ Then (``proofs/contact_modes.py``):
 Every formula is homogeneous in ν, so ν need not be a unit vector (no square roots).
 R± is the sign of ``g_A·t_r = b(v_x d_y − v_y d_x) + b_θ ω`` (zero counts as R+).
 
-The same functions run on exact rationals (``fmpq``; exact answers) and on
-:class:`exactgeo.Interval` enclosures (certified: an undetermined sign propagates to an
-undetermined mode, never to a wrong one).
+:func:`contact_forms` runs on exact rationals, :class:`exactgeo.Interval` enclosures and
+interval arrays of any arithmetic (:mod:`exactgeo.arithmetics`). The mode and label rule is
+written once, over interval arrays: :func:`modes_and_labels` (certified: an undetermined
+sign propagates to an undetermined mode, never to a wrong one). :func:`mode_validity`,
+:func:`well_posed` and :func:`region_label` are its scalar forms (exact numbers or
+Intervals, evaluated in exact rational intervals).
+
+May use: :mod:`exactgeo`.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-from exactgeo import Interval, Truth
+import numpy as np
+
+from exactgeo import ExactIntervals, Interval, Truth
+from exactgeo.floatintervals import (TRUTH_FALSE, TRUTH_TRUE, TRUTH_UNDETERMINED, as_truth,
+                                     truth_and, truth_or)
 
 __all__ = [
     "BREAK",
     "STICK",
     "SLIDE_POS",
     "SLIDE_NEG",
+    "MODE_NONE",
+    "MODES",
     "REGION_NAMES",
     "ContactForms",
     "contact_forms",
+    "decisions",
+    "modes_and_labels",
     "mode_validity",
+    "well_posed",
     "region_label",
     "label_of_mode",
 ]
 
 BREAK, STICK, SLIDE_POS, SLIDE_NEG = "break", "stick", "slide+", "slide-"
+#: The mode codes of :func:`modes_and_labels` (index into MODES); MODE_NONE: not certain.
+MODES = (BREAK, STICK, SLIDE_POS, SLIDE_NEG)
+MODE_NONE = -1
 
 #: The paper's region numbers.
 REGION_NAMES = {
@@ -55,18 +72,10 @@ REGION_NAMES = {
 }
 
 
-def _truth(x, strict: bool) -> Truth:
-    """Is x > 0 (strict) or x >= 0 -- for an exact number or an Interval."""
-    if isinstance(x, Interval):
-        if strict:
-            return x.is_positive()
-        return x.is_nonnegative()
-    return Truth.of(x > 0 if strict else x >= 0)
-
-
 @dataclass(frozen=True)
 class ContactForms:
-    """The polynomial quantities of one contact and command (exact numbers or Intervals)."""
+    """The polynomial quantities of one contact and command (exact numbers, Intervals or
+    interval arrays)."""
 
     a: object
     beta: object
@@ -80,17 +89,18 @@ class ContactForms:
     T: tuple
 
 
-def contact_forms(d, nu, v, b, b_theta) -> ContactForms:
+def contact_forms(d, nu, v, b, b_theta, inv_L2=None) -> ContactForms:
     """Compute the quantities of the module docstring from ``d = p − r``, the (possibly
     unnormalized) contact normal ``nu`` on the object, the commanded velocity
-    ``v = (v_x, v_y, ω)`` and the damping ``b``, ``b_θ``. Exact for exact input, an
-    enclosure for Interval input."""
+    ``v = (v_x, v_y, ω)`` and the damping ``b``, ``b_θ`` (``inv_L2`` = b / b_θ, computed
+    when not given). Exact for exact input, an enclosure for interval input."""
     dx, dy = d
     nx, ny = nu
     tx, ty = ny, -nx
     N3 = dx * ny - dy * nx
     T3 = dx * ty - dy * tx
-    inv_L2 = b / b_theta  # 1 / L², L² = b_θ / b
+    if inv_L2 is None:
+        inv_L2 = b / b_theta  # 1 / L², L² = b_θ / b
     nn = nx * nx + ny * ny
     a = nn + N3 * N3 * inv_L2
     beta = N3 * T3 * inv_L2  # ν·t̂ = 0
@@ -107,31 +117,66 @@ def contact_forms(d, nu, v, b, b_theta) -> ContactForms:
 
 
 def _rounded(x):
-    """Outward rounding for Interval values (sound); exact numbers pass unchanged."""
-    return x.rounded(80) if isinstance(x, Interval) else x
+    """Outward rounding of interval values (sound); exact numbers pass unchanged."""
+    return x.rounded(80) if hasattr(x, "rounded") else x
 
 
-def mode_validity(f: ContactForms, mu) -> dict[str, Truth]:
-    """Which contact modes are valid (TRUE), invalid (FALSE) or undetermined."""
-    brk = _truth(f.n_c, strict=False)
-    stick = _truth(f.P, False) & _truth(mu * f.P - f.Q, False) & _truth(mu * f.P + f.Q, False)
-    out = {BREAK: brk, STICK: stick}
-    for name, sigma in ((SLIDE_POS, 1), (SLIDE_NEG, -1)):
-        den = f.a - sigma * mu * f.beta
-        den_pos = _truth(den, True)
-        den_neg = _truth(-den, True)
-        num_fn = -f.n_c  # f_n = -n_c / den
-        num_dir = sigma * f.Q - mu * f.P
-        # valid iff (den > 0 and -n_c >= 0 and num_dir > 0) or (den < 0 and -n_c <= 0 and num_dir < 0)
-        pos_case = den_pos & _truth(num_fn, False) & _truth(num_dir, True)
-        neg_case = den_neg & _truth(-num_fn, False) & _truth(-num_dir, True)
-        out[name] = pos_case | neg_case
+def decisions(f: ContactForms, mu) -> dict:
+    """The quantities whose signs decide the contact mode and the label."""
+    muP = mu * f.P
+    out = {"n_c": f.n_c, "P": f.P, "stick_lo": muP - f.Q, "stick_hi": muP + f.Q, "r": f.r}
+    for sigma, nm in ((1, "p"), (-1, "m")):
+        out["den_" + nm] = f.a - mu._scale(sigma) * f.beta
+        out["dir_" + nm] = f.Q._scale(sigma) - muP
+    out["wp_lo"] = f.a - mu * f.beta
+    out["wp_hi"] = f.a + mu * f.beta
     return out
 
 
-def well_posed(f: ContactForms, mu) -> Truth:
-    """μ|β| < a for every realization (TRUE), for none (FALSE), or undetermined."""
-    return _truth(f.a - mu * f.beta, True) & _truth(f.a + mu * f.beta, True)
+def modes_and_labels(f: ContactForms, mu):
+    """The mode and label rule, over interval arrays (Kleene int8 codes).
+
+    Validity (module docstring): break iff n_c >= 0; stick iff P >= 0 and |Q| <= μP;
+    slide σ iff −n_c/(a − σμβ) >= 0 and (σQ − μP)/(a − σμβ) > 0. Certain mode: for a
+    well-posed contact (μ|β| < a certain) break when n_c >= 0 is certain, else the one
+    of stick, slide+, slide− not excluded when n_c < 0 is certain and that one is TRUE;
+    otherwise every validity must be certain with exactly one TRUE. The label is 0 for
+    break and, for the other modes, needs the sign of r (R+ when r >= 0).
+
+    Returns ``(label, mode, well_posed, valid, q)``: label int8 (−1..6; −1 undetermined),
+    mode code (index into :data:`MODES`, :data:`MODE_NONE` when not certain), well-posed
+    Kleene codes, the validity codes (4, K) in MODES order, and :func:`decisions`."""
+    q = decisions(f, mu)
+    wp = truth_and(q["wp_lo"].is_positive(), q["wp_hi"].is_positive())
+    brk = q["n_c"].is_nonnegative()
+    stick = truth_and(q["P"].is_nonnegative(), q["stick_lo"].is_nonnegative(),
+                      q["stick_hi"].is_nonnegative())
+    num_fn = -q["n_c"]
+    slides = []
+    for nm in ("p", "m"):
+        den, nd = q["den_" + nm], q["dir_" + nm]
+        pos_case = truth_and(den.is_positive(), num_fn.is_nonnegative(), nd.is_positive())
+        neg_case = truth_and((-den).is_positive(), (-num_fn).is_nonnegative(), (-nd).is_positive())
+        slides.append(truth_or(pos_case, neg_case))
+    V = np.stack([brk, stick, slides[0], slides[1]])  # (4, K)
+    K = brk.shape[0]
+    nf = V[1:] != TRUTH_FALSE  # stick, slide+, slide- not excluded
+    which = np.argmax(nf, axis=0) + 1
+    chosen_true = V[which, np.arange(K)] == TRUTH_TRUE
+    m_wp = np.where(brk == TRUTH_TRUE, 0,
+                    np.where((brk == TRUTH_FALSE) & (nf.sum(axis=0) == 1) & chosen_true,
+                             which, MODE_NONE))
+    tr = V == TRUTH_TRUE
+    m_nwp = np.where((V != TRUTH_UNDETERMINED).all(axis=0) & (tr.sum(axis=0) == 1),
+                     np.argmax(tr, axis=0), MODE_NONE)
+    mode = np.where(wp == TRUTH_TRUE, m_wp, m_nwp).astype(np.int8)
+    rt = q["r"].is_nonnegative()
+    lab_tab = np.array([[0, 0], [5, 6], [1, 2], [4, 3]], dtype=np.int8)  # [mode][r >= 0]
+    label = np.where(mode == 0, 0,
+                     np.where((mode > 0) & (rt != TRUTH_UNDETERMINED),
+                              lab_tab[np.maximum(mode, 0), (rt == TRUTH_TRUE).astype(np.int64)],
+                              -1)).astype(np.int8)
+    return label, mode, wp, V, q
 
 
 def label_of_mode(mode: str, r_nonneg: bool) -> int:
@@ -145,32 +190,37 @@ def label_of_mode(mode: str, r_nonneg: bool) -> int:
     return 3 if r_nonneg else 4
 
 
+# --------------------------------------------------------------------------- scalar forms
+def _arr(x):
+    if isinstance(x, Interval):
+        return ExactIntervals.from_interval([x])
+    return ExactIntervals.from_fmpq([x])
+
+
+def _scalar_rule(f: ContactForms, mu):
+    fa = ContactForms(*(_arr(getattr(f, k)) for k in ("a", "beta", "gamma", "n_c", "t_c",
+                                                       "P", "Q", "r")), (), ())
+    return modes_and_labels(fa, _arr(mu))
+
+
+def mode_validity(f: ContactForms, mu) -> dict[str, Truth]:
+    """Which contact modes are valid (TRUE), invalid (FALSE) or undetermined (scalar
+    form of :func:`modes_and_labels`)."""
+    V = _scalar_rule(f, mu)[3]
+    return {name: as_truth(V[k, 0]) for k, name in enumerate(MODES)}
+
+
+def well_posed(f: ContactForms, mu) -> Truth:
+    """μ|β| < a for every realization (TRUE), for none (FALSE), or undetermined."""
+    return as_truth(_scalar_rule(f, mu)[2][0])
+
+
 def region_label(f: ContactForms, mu) -> int:
-    """The region label, or −1 when it is not determined by the enclosure.
+    """The region label, or −1 when it is not determined (scalar form of
+    :func:`modes_and_labels`).
 
     For exact input: 0..6 when exactly one contact mode holds (or the command breaks a
     well-posed contact), −1 when several modes hold (ill-posed contact). For Interval
     input: k only when every point of the enclosure gives k.
     """
-    wp = well_posed(f, mu)
-    brk = _truth(f.n_c, strict=False)
-    if wp is Truth.TRUE and brk is Truth.TRUE:
-        return 0
-    valid = mode_validity(f, mu)
-    if wp is Truth.TRUE:
-        if brk is not Truth.FALSE:
-            return -1
-        cands = [m for m in (STICK, SLIDE_POS, SLIDE_NEG) if valid[m] is not Truth.FALSE]
-    else:
-        if any(v is Truth.UNDETERMINED for v in valid.values()):
-            return -1
-        cands = [m for m, v in valid.items() if v is Truth.TRUE]
-    if len(cands) != 1 or valid[cands[0]] is not Truth.TRUE:
-        return -1
-    mode = cands[0]
-    if mode == BREAK:
-        return 0
-    rt = _truth(f.r, strict=False)
-    if rt is Truth.UNDETERMINED:
-        return -1
-    return label_of_mode(mode, rt is Truth.TRUE)
+    return int(_scalar_rule(f, mu)[0][0])

@@ -16,6 +16,14 @@ it. :attr:`MotionRegion.occurs` (computed on first access, by
 at which the contact really occurs; when both are found the ambiguity is proven real: two
 realizations of the stated uncertainty, each with the contact, give different motions.
 Otherwise the witness only shows that the contact is not excluded in the two boxes.
+
+The bisection is written once, over batches of (sample, contact) items in any arithmetic
+of :mod:`exactgeo.arithmetics` (:func:`motion_batch`); :func:`motion_region` is its scalar
+form in exact rational intervals. The rule of the labels is
+:func:`pathval.mechanics.modes_and_labels`.
+
+May use: :mod:`exactgeo`, :mod:`pathval.features`, :mod:`pathval.contacts`,
+:mod:`pathval.mechanics`, :mod:`pathval.scene`, :mod:`pathval.witness`.
 """
 
 from __future__ import annotations
@@ -23,14 +31,18 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from functools import cached_property
 
-from exactgeo import Interval, Q
+import numpy as np
 
-from .contacts import BasicContact, ContactGeometry, ParameterBox, contact_geometry, parameter_box
-from .mechanics import REGION_NAMES, contact_forms, region_label, well_posed
+from exactgeo import ExactIntervals, Interval, Q, Truth
+from exactgeo.floatintervals import TRUTH_FALSE, TRUTH_TRUE
+
+from .contacts import BasicContact, ContactGeometry, ParameterBox, enclosures_at, parameter_box
+from .mechanics import REGION_NAMES, contact_forms, modes_and_labels, region_label
+from .scene import BisectionTree, Item, Samples, next_level, scene_data
 from .witness import prove_occurrence
-from exactgeo import Truth
 
 __all__ = ["MotionRegion", "motion_region", "region_of_geometry", "witnessed_region",
+           "witness_reason", "undecided_reason", "motion_batch", "labels_at", "NOT_OCCURRING",
            "DEFAULT_SPLIT_BUDGET"]
 
 #: How many sub-boxes :func:`motion_region` may evaluate before it gives up on a −1.
@@ -111,58 +123,132 @@ def region_of_geometry(task, geom: ContactGeometry, v) -> int:
     return region_label(f, geom.params.mu)
 
 
+def labels_at(td, ch, items, bounds, tolerances=True):
+    """Compatibility, label and well-posedness (Kleene int8) of each item at the parameter
+    box of the given bounds, with the data of the escalation test (enclosures, forms,
+    decisions, velocities)."""
+    G, smp = enclosures_at(td, ch, items, bounds, tolerances=tolerances, need="motion")
+    v = ch.velocities(smp)
+    f = contact_forms((G.dx, G.dy), (G.nux, G.nuy), v, td.b, td.bt, td.inv_L2)
+    label, _mode, wp, _valid, q = modes_and_labels(f, G.mu)
+    return G.compatible(), label, wp, (G, f, q, v)
+
+
+def _levels(td, ch, items, budget):
+    """The level-by-level bisection, one batched evaluation per level for all items: a
+    level is refined only while at most one certain label has been seen and the whole
+    next level fits the budget (answers do not depend on box order)."""
+    active = list(items)
+    while active:
+        flat, nodes = [], []
+        for it in active:
+            flat.extend([it] * len(it.level))
+            nodes.extend(it.level)
+        bounds = [it.tree_in(td).bounds(nd) for it, nd in zip(flat, nodes)]
+        comp, label, wp, _ = labels_at(td, ch, flat, bounds)
+        k = 0
+        nxt = []
+        for it in active:
+            pending = []
+            for nd in it.level:
+                it.evaluated += 1
+                if comp[k] != TRUTH_FALSE:  # else the contact cannot occur in this box
+                    lab = int(label[k])
+                    if lab >= 0:
+                        it.labels.setdefault(lab, nd)
+                    else:
+                        it.ill = it.ill or wp[k] != TRUTH_TRUE
+                        pending.append(nd)
+                k += 1
+            lv = next_level(td, it, pending, budget)
+            if lv is None:
+                it.undecided.extend(pending)
+                it.level = []
+                continue
+            it.level = lv
+            if lv and len(it.labels) <= 1:
+                nxt.append(it)
+        active = nxt
+
+
+def _corner_witnesses(td, ch, items):
+    """Parameter corners (point rotations and friction, zero manufacturing error) of the
+    root and the first undecided boxes; two different certain labels make a witness.
+    The translations stay boxes, so each corner label holds for all of them."""
+    flat, corners, owner = [], [], []
+    for idx, it in enumerate(items):
+        tree = it.tree_in(td)
+        for node in ([1] + it.undecided)[:4]:
+            for pt in tree.corners(node):
+                flat.append(it)
+                corners.append(pt)
+                owner.append(idx)
+    if not flat:
+        return
+    comp, label, _, _ = labels_at(td, ch, flat, [b for _, b in corners], tolerances=False)
+    found = [None] * len(items)
+    for k, idx in enumerate(owner):
+        it = items[idx]
+        if it.result is not None:
+            continue
+        if found[idx] is None:
+            tree = it.tree_in(td)
+            found[idx] = {lab: tree.box(nd) for lab, nd in it.labels.items()}
+        lab = int(label[k])
+        if comp[k] == TRUTH_FALSE or lab < 0:
+            continue
+        found[idx].setdefault(lab, corners[k][0])
+        if len(found[idx]) > 1:
+            (k1, b1), (k2, b2) = list(found[idx].items())[:2]
+            it.result = witnessed_region(td.task, ch.c_exact[it.smp], td.contact_of(it),
+                                         (b1, k1), (b2, k2), it.evaluated)
+
+
+def motion_batch(td, ch, items, budget=DEFAULT_SPLIT_BUDGET) -> None:
+    """The certified motion region of every item (``it.result``, a
+    :class:`MotionRegion`), in ``td``'s arithmetic. An item left with ``it.undecided``
+    boxes and no witness gets the −1 of :func:`undecided_reason`; a filter may re-run it
+    in a finer arithmetic (a fresh item, same code)."""
+    _levels(td, ch, items, budget)
+    need = [it for it in items if len(it.labels) <= 1 and it.undecided]
+    if need:
+        _corner_witnesses(td, ch, need)
+    for it in items:
+        if it.result is not None:
+            continue
+        tree = it.tree_in(td)
+        if len(it.labels) > 1:
+            (k1, n1), (k2, n2) = list(it.labels.items())[:2]
+            it.result = witnessed_region(td.task, ch.c_exact[it.smp], td.contact_of(it),
+                                         (tree.box(n1), k1), (tree.box(n2), k2), it.evaluated)
+        elif it.undecided:
+            it.result = MotionRegion(-1, undecided_reason(it.ill, it.evaluated), None,
+                                     it.evaluated)
+        elif not it.labels:
+            # no sub-box admits the contact: the caller asked about an incompatible contact
+            it.result = MotionRegion(0, NOT_OCCURRING, None, it.evaluated)
+        else:
+            (k,) = it.labels
+            it.result = MotionRegion(k, None, None, it.evaluated)
+
+
 def motion_region(task, c, contact: BasicContact, v, *, budget: int = DEFAULT_SPLIT_BUDGET,
                   params: ParameterBox | None = None) -> MotionRegion:
     """Certified motion region of command ``v = (v_x, v_y, ω)`` (world frame, at the
-    object's reference point) at measured configuration ``c = (x, y, θ)`` for ``contact``.
+    object's reference point) at measured configuration ``c = (x, y, θ)`` for ``contact``
+    (:func:`motion_batch` for one item, exact rational intervals).
 
     Returns a :class:`MotionRegion`; see the module docstring for the guarantee.
     """
     v = _velocity(v)
-    obstacle = task.obstacle(contact.obstacle)
-    root = params or parameter_box(task, obstacle)
-    labels: dict[int, ParameterBox] = {}
-    undecided: list[ParameterBox] = []
-    evaluated = 0
-    ill_posed = False
-    cf = task.control
-    # Level by level: a level is refined only when the whole next level fits the budget,
-    # so the answer does not depend on the order of the boxes (mirror-invariant).
-    level = [root]
-    while level and len(labels) <= 1:
-        pending: list[ParameterBox] = []
-        for box in level:
-            geom = contact_geometry(task, c, contact, box)
-            evaluated += 1
-            if geom.compatible is Truth.FALSE:
-                continue  # the contact cannot occur in this sub-box: it imposes nothing
-            k = region_of_geometry(task, geom, v)
-            if k >= 0:
-                labels.setdefault(k, box)
-                continue
-            f = contact_forms(geom.d, geom.nu, v, Interval(cf.b), Interval(cf.b_theta))
-            if well_posed(f, box.mu) is not Truth.TRUE:
-                ill_posed = True
-            pending.append(box)
-        halves = [box.split() for box in pending]
-        if any(h is None for h in halves) or evaluated + 2 * len(pending) > budget:
-            undecided.extend(pending)
-            break
-        level = [half for pair in halves for half in pair]
-    if len(labels) > 1:
-        (k1, b1), (k2, b2) = list(labels.items())[:2]
-        return witnessed_region(task, c, contact, (b1, k1), (b2, k2), evaluated)
-    if not undecided:
-        if not labels:
-            # no sub-box admits the contact: the caller asked about an incompatible contact
-            return MotionRegion(0, NOT_OCCURRING, None, evaluated)
-        (k,) = labels
-        return MotionRegion(k, None, None, evaluated)
-    # try to find a real witness among parameter corners of the undecided boxes
-    witness = _corner_witness(task, c, contact, v, [root] + undecided, labels)
-    if witness is not None:
-        return witnessed_region(task, c, contact, witness[0], witness[1], evaluated)
-    return MotionRegion(-1, undecided_reason(ill_posed, evaluated), None, evaluated)
+    td = scene_data(task, ExactIntervals)
+    ch = Samples(ExactIntervals, [(c, v)])
+    kind, f_obj, o, g = td.item_of(contact)
+    root = params or parameter_box(task, task.obstacle(contact.obstacle))
+    it = Item(0, kind, f_obj, o, g, BisectionTree(root, ExactIntervals) if params else None)
+    td.check_edges(np.array([kind]), np.array([f_obj]), np.array([g]))
+    motion_batch(td, ch, [it], budget)
+    return it.result
 
 
 #: The reason of a 0 label for a contact that no sub-box admits.
@@ -211,20 +297,3 @@ def witnessed_region(task, c, contact, w1, w2, evaluated: int) -> MotionRegion:
                         _OccurrenceProof(task, c, contact, (b1, b2)))
 
 
-def _corner_witness(task, c, contact, v, undecided, labels):
-    """Evaluate parameter corners (point rotations and friction, zero manufacturing error);
-    two different certain labels make a witness. The translations are kept as boxes, so
-    each corner label is certified for all of them."""
-    found = dict(labels)
-    for box in undecided[:4]:
-        for pt in box.corners():
-            geom = contact_geometry(task, c, contact, pt, tolerances=False)
-            if geom.compatible is Truth.FALSE:
-                continue
-            k = region_of_geometry(task, geom, v)
-            if k >= 0:
-                found.setdefault(k, pt)
-                if len(found) > 1:
-                    items = list(found.items())[:2]
-                    return ((items[0][1], items[0][0]), (items[1][1], items[1][0]))
-    return None

@@ -34,6 +34,7 @@ from .evaluation import (
     ConfigurationResult,
     discretize_path,
     evaluate_configuration,
+    evaluate_samples,
     path_class_of,
 )
 
@@ -289,7 +290,7 @@ def _contact_text(cr) -> str:
     return s
 
 
-#: Samples per block of the fast path when stopping at the first ambiguous sample.
+#: Samples per block when stopping at the first ambiguous sample.
 _STOP_CHUNK = 64
 
 
@@ -303,18 +304,19 @@ def evaluate_path(task, *, progress: Callable[[int, int], None] | None = None,
     With ``stop_at_first_ambiguous`` the report stops at the first ambiguous or colliding
     sample, as the paper's pseudo-code does (the class is the same).
 
-    ``mode="certified"`` (default) evaluates all samples at once with the vectorised
-    float-interval fast path (:mod:`pathval.fastpath`), which hands every decision its
-    enclosures cannot settle to the exact rational path; ``mode="exact"`` uses only exact
-    rational interval arithmetic (slower, same guarantees). ``mode="float"`` is the
-    uncertified float variant, for benchmarks only.
+    ``mode="certified"`` (default) evaluates blocks of samples at once in float interval
+    arithmetic and re-runs, through the same code, in exact rational intervals what the
+    floats cannot settle (:func:`pathval.evaluation.evaluate_samples`); ``mode="exact"``
+    runs the same code in exact rational interval arithmetic only (slower, same
+    guarantees). ``mode="float"`` is the uncertified float arithmetic, for benchmarks
+    only.
     """
     t0 = time.perf_counter()
     samples = discretize_path(task)
     total = len(samples)
     results: list[ConfigurationResult] = []
     stopped = False
-    if mode == "exact":
+    if mode == "exact":  # one sample at a time, so that a stop skips the rest
         for i, (c, v) in enumerate(samples):
             r = evaluate_configuration(task, c, v, index=i)
             results.append(r)
@@ -323,17 +325,14 @@ def evaluate_path(task, *, progress: Callable[[int, int], None] | None = None,
             if stop_at_first_ambiguous and r.cls in (AMBIGUOUS, COLLIDING) and i + 1 < total:
                 stopped = True
                 break
+    elif stop_at_first_ambiguous:
+        # blocks of 64 samples: the evaluation ends with the block of the first stop
+        results = list(evaluate_samples(
+            task, samples, mode=mode, progress=progress, chunk=_STOP_CHUNK,
+            stop_when=lambda r: r.cls in (AMBIGUOUS, COLLIDING)))
+        stopped = len(results) < total
     else:
-        from .fastpath import evaluate_samples
-
-        if stop_at_first_ambiguous:
-            # blocks of 64 samples: the evaluation ends with the block of the first stop
-            results = list(evaluate_samples(
-                task, samples, mode=mode, progress=progress, chunk=_STOP_CHUNK,
-                stop_when=lambda r: r.cls in (AMBIGUOUS, COLLIDING)))
-            stopped = len(results) < total
-        else:
-            results = list(evaluate_samples(task, samples, mode=mode, progress=progress))
+        results = list(evaluate_samples(task, samples, mode=mode, progress=progress))
     seconds = time.perf_counter() - t0
     return PathReport(
         task_name=task.name,

@@ -39,17 +39,11 @@ from flint import fmpq
 
 from exactgeo import Interval, Truth
 
+from exactgeo import Q, point_strictly_inside
+
 from . import geometry as g
-from .identification import _point_strictly_inside
-from .contacts import (
-    VERTEX_EDGE,
-    BasicContact,
-    ParameterBox,
-    _PoseFrame,
-    _tol_box,
-    _truth_in_edge,
-    contact_geometry,
-)
+from .contacts import VERTEX_EDGE, BasicContact, ParameterBox, contact_geometry
+from .features import in_edge
 
 __all__ = ["PoseError", "Realization", "ContactRealization", "prove_occurrence"]
 
@@ -188,13 +182,14 @@ class _Problem:
         ob = task.obstacle(self.contact.obstacle)
         iv = [Interval(lo[i], hi[i]) for i in range(4)]
         shift = (iv[2], iv[3])
-        fr = _PoseFrame(task, self.c, ob, self.pt, dt_body=(iv[0], iv[1]), shift=shift)
+        fr = _WorldPose(self.c, self.pt, (iv[0], iv[1]))
         return task, ob, fr, shift
 
     def geometry(self, lo, hi=None):
         """Enclosures of the contact over the box lo <= z <= hi (a point when hi is None)."""
-        task, _, fr, _ = self._realized(lo, lo if hi is None else hi)
-        return contact_geometry(task, self.c, self.contact, self.pt, _frame=fr)
+        task, _, fr, shift = self._realized(lo, lo if hi is None else hi)
+        return contact_geometry(task, self.c, self.contact, self.pt, dt_body=fr.dt_body,
+                                shift=shift)
 
     def clear(self, lo, hi) -> bool:
         """Is the realized object certainly clear of every obstacle for every z in
@@ -231,8 +226,8 @@ class _Problem:
             # boundaries apart: the interiors are disjoint unless one polygon holds the
             # other (impossible at the contact, whose neighbourhood is outside)
             if other.name != ob.name and not (
-                    _point_strictly_inside(pts[0], world_obj) is Truth.FALSE
-                    and _point_strictly_inside(world_obj[0], pts) is Truth.FALSE):
+                    point_strictly_inside(pts[0], world_obj) is Truth.FALSE
+                    and point_strictly_inside(world_obj[0], pts) is Truth.FALSE):
                 return False
         return True
 
@@ -262,6 +257,25 @@ class _Problem:
         if any(abs(x) > h for x, h in zip(z, self.half)):
             return False
         return (z[4] ** 2 + z[5] ** 2 <= self.t_v ** 2 and z[6] ** 2 + z[7] ** 2 <= self.t_e ** 2)
+
+
+class _WorldPose:
+    """The object's world pose for one parameter point and a box ``dt_body`` of the
+    composed body-frame translation error: reference point ``t_world`` and rotation
+    ``rot_obj``; ``rot_obs``: the obstacle's rotation."""
+
+    __slots__ = ("dt_body", "t_world", "rot_obj", "rot_obs")
+
+    def __init__(self, c, params: ParameterBox, dt_body):
+        self.dt_body = dt_body
+        thc = Q(c[2])
+        self.t_world = g.add(g.box((c[0], c[1])), g.rotate(g.rotation(thc), dt_body))
+        self.rot_obj = g.rotation(params.obj_rot + thc)
+        self.rot_obs = g.rotation(params.obs_rot)
+
+
+def _tol_box(p, tol) -> g.Box:
+    return g.box_around(p, tol) if tol else g.box(p)
 
 
 def _orient(a, b, c) -> Interval:
@@ -373,7 +387,7 @@ def _attempt(pr: _Problem):
             lo = [min(x, y) for x, y in zip(zm, zp)]
             hi = [max(x, y) for x, y in zip(zm, zp)]
             gb = pr.geometry(lo, hi)
-            if (_truth_in_edge(gb.along, gb.along_max) is Truth.TRUE
+            if (in_edge(gb.along, gb.along_max) is Truth.TRUE
                     and gb.applicable is Truth.TRUE and pr.clear(lo, hi)):
                 return ContactRealization(pr.contact, pr.realization(zm), pr.realization(zp),
                                           pr.pt.mu.lo)

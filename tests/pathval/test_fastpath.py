@@ -1,7 +1,9 @@
-"""The vectorised float-interval path evaluation (pathval.fastpath) against the exact path.
+"""The certified mode (float intervals, undecided items re-run exactly through the same
+code: pathval.evaluation.evaluate_samples) against the exact mode.
 
-The oracle is the exact rational implementation (pathval.identification, pathval.motion,
-pathval.corrective, pathval.evaluation) and, for the enclosures, exact sampled
+The oracle is the same method in exact rational interval arithmetic (the scalar forms
+pathval.identification.identify_contacts, pathval.evaluation.evaluate_configuration,
+pathval.contacts.contact_geometry) and, for the enclosures, exact sampled
 realizations of the uncertainty (the helpers of test_contacts_soundness.py). Tasks: a peg
 between two walls above a floor of the hole, with and without uncertainty, a block on a
 floor (with and without), a chamfered hole, and the non-convex L-shape of
@@ -23,18 +25,18 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from exactgeo import Q, Truth
-from exactgeo.floatintervals import FloatIntervalArray
-from pathval import fastpath as fp
-from pathval.contacts import candidate_contacts, contact_geometry
+from exactgeo import CertifiedFloats, Q, Truth
+from pathval.contacts import candidate_contacts, contact_enclosures, contact_geometry
 from pathval.errors import PathvalError
 from pathval.evaluation import (
     AMBIGUOUS,
     discretize_path,
     evaluate_configuration,
 )
-from pathval.fastpath import FastpathStats, evaluate_samples, identify_samples
+from pathval.evaluation import EvaluationStats as FastpathStats
+from pathval.evaluation import evaluate_samples, identify_samples
 from pathval.identification import identify_contacts
+from pathval.scene import Samples, params_of, scene_data
 from pathval.task import load_task, parse_task
 
 DATA = Path(__file__).parent / "data"
@@ -243,18 +245,14 @@ FIELDS = [("gap", "gap"), ("along", "along"), ("along_max", "along_max"),
           ("dry", ("d_rel", 1)), ("nrx", ("nu_rel", 0)), ("nry", ("nu_rel", 1))]
 
 
-def _fast_geometry(task, c, contacts, cls=FloatIntervalArray, params=None):
-    td = fp._task_data(task, cls)
-    ch = fp._Chunk(td, [(c, (0, 0, 0))], 0)
-    o_of = {ob.name: k for k, ob in enumerate(task.obstacles)}
-    kind = np.array([0 if k.kind == "vertex-edge" else 1 for k in contacts])
-    fo = np.array([k.object_feature for k in contacts])
-    obs = np.array([o_of[k.obstacle] for k in contacts])
-    g = np.array([int(td.off[o_of[k.obstacle]]) + k.obstacle_feature for k in contacts])
+def _fast_geometry(task, c, contacts, cls=CertifiedFloats, params=None):
+    td = scene_data(task, cls)
+    ch = Samples(cls, [(c, (0, 0, 0))], 0)
+    kind, fo, obs, g = (np.array(col) for col in zip(*[td.item_of(k) for k in contacts]))
     smp = np.zeros(len(contacts), dtype=np.int64)
     if params is None:
-        params = fp._root_params(td, obs)
-    return fp._geometry(td, ch.sample_arrays(smp), (kind, fo, obs, g), params)
+        params = params_of(cls, [td.tree_of[o].bounds(1) for o in obs])
+    return contact_enclosures(td, ch.poses(smp), (kind, fo, obs, g), params)
 
 
 def _exact_field(gm, spec):

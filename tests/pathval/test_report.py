@@ -232,19 +232,19 @@ def test_stop_at_first_ambiguous_skips_the_rest_on_the_fast_path(monkeypatch):
     sample as the full evaluation, with the same classes up to it, and the samples after
     the 64-sample block that holds it are never evaluated (fails if the option only
     truncated a full evaluation)."""
-    from pathval import fastpath
+    from pathval import evaluation
 
     task = load_task(EXAMPLES / "peg_in_hole_ambiguous.toml")
     full = evaluate_path(task)
     first = next(r.index for r in full.configurations if r.cls in ("ambiguous", "colliding"))
     seen = []
-    real = fastpath._evaluate_chunk
+    real = evaluation._evaluate_block
 
     def counting(td, ch, *a):
         seen.append(len(ch.c_exact))
         return real(td, ch, *a)
 
-    monkeypatch.setattr(fastpath, "_evaluate_chunk", counting)
+    monkeypatch.setattr(evaluation, "_evaluate_block", counting)
     rep = evaluate_path(task, stop_at_first_ambiguous=True)
     assert rep.stopped_early and rep.path_class == full.path_class == "ambiguous"
     assert [r.cls for r in rep.configurations] == [r.cls for r in full.configurations[:first + 1]]

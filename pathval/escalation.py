@@ -1,0 +1,191 @@
+"""The escalation policy of the certified mode: which float-undecided items the exact
+arithmetic might decide.
+
+The certified mode runs the method in :class:`exactgeo.CertifiedFloats` and re-runs, in
+:class:`exactgeo.ExactIntervals` through the same code, the items whose float answer stays
+undecided *and* is thin: some deciding quantity reaches past 0 by at most
+:data:`THIN_RELATIVE` of the magnitude of its terms (or is not finite). Only there can the
+float enclosures, which contain the exact ones and exceed them by rounding and the
+trigonometric padding only, hide an answer the exact arithmetic would give. The
+magnitudes come from running the same formulas in :class:`Magnitudes` arithmetic (|terms|
+add up), another arithmetic of the same code.
+
+This is a performance policy, not a soundness condition: an item that is not escalated
+keeps its (certified) float answer, which is then at most more conservative than the
+exact one. The collision status escalates on its own test (:func:`touch_robust`): where
+it hangs on a pair that touches only within rounding of its float enclosure.
+
+May use: :mod:`pathval.motion`, :mod:`pathval.corrective`, :mod:`pathval.mechanics`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .corrective import margins_at
+from .features import body_pose_error_bound
+from .mechanics import contact_forms, decisions
+from .motion import labels_at
+
+__all__ = ["THIN_RELATIVE", "Magnitudes", "thin", "thin_motion", "thin_corrective",
+           "robust_test"]
+
+#: A float-undecided decision whose interval reaches past 0 by at most this fraction of
+#: the magnitude of its terms is "thin": the exact rationals might decide it.
+THIN_RELATIVE = 1e-10
+
+#: ... or by at most this much: exact zeros (a zero coordinate rotated by an exact
+#: rotation) become subnormal-width intervals whose own magnitudes are no scale.
+_THIN_ABSOLUTE = 1e-280
+
+
+class Magnitudes:
+    """Magnitude arithmetic (|terms| add up) for the scales of the thin test."""
+
+    __slots__ = ("m",)
+
+    def __init__(self, m):
+        self.m = m
+
+    def __add__(self, o):
+        return Magnitudes(self.m + _mv(o))
+
+    __radd__ = __add__
+    __sub__ = __add__
+    __rsub__ = __add__
+
+    def __mul__(self, o):
+        return Magnitudes(self.m * _mv(o))
+
+    __rmul__ = __mul__
+
+    def __neg__(self):
+        return self
+
+    def _scale(self, f):
+        return Magnitudes(self.m * abs(f))
+
+
+def _mv(o):
+    if isinstance(o, Magnitudes):
+        return o.m
+    if hasattr(o, "mag"):
+        return o.mag()
+    return abs(float(o))
+
+
+def thin(x, scale) -> np.ndarray:
+    """Undetermined, and within THIN_RELATIVE·scale of a certain answer (or non-finite)."""
+    with np.errstate(invalid="ignore"):
+        near = np.minimum(np.abs(x.lo), np.abs(x.hi)) <= THIN_RELATIVE * scale + _THIN_ABSOLUTE
+        straddle = (x.lo <= 0) & (x.hi >= 0)
+    return (straddle & near) | ~x.finite
+
+
+_SCALES: dict = {}
+
+
+def _length_scale(td) -> float:
+    """Twice the largest coordinate of the scene (at least 1)."""
+    hit = _SCALES.get(id(td))
+    if hit is not None and hit[0] is td:
+        return hit[1]
+    task = td.task
+    coords = [abs(float(x)) for v in task.object.vertices for x in v]
+    coords += [abs(float(x)) for ob in task.obstacles for v in ob.vertices for x in v]
+    coords += [abs(float(x)) for ob in task.obstacles for x in ob.origin]
+    L = 2.0 * max(coords + [1.0])
+    if len(_SCALES) > 32:
+        _SCALES.clear()
+    _SCALES[id(td)] = (td, L)
+    return L
+
+
+def _thin_forms(f, fm, mu, q):
+    qm = decisions(fm, Magnitudes(mu.mag()))
+    out = np.zeros(q["n_c"].shape, dtype=bool)
+    for k, x in q.items():
+        out |= thin(x, qm[k].m)
+    return out
+
+
+def _geom_thin(td, G):
+    """Thin decisions of the compatibility test (gap, position along the edge)."""
+    L = _length_scale(td)
+    ax, ay = np.maximum(G.a_x.mag(), L), np.maximum(G.a_y.mag(), L)
+    rx, ry = np.maximum(G.rel_x.mag(), L), np.maximum(G.rel_y.mag(), L)
+    s_gap = ax * ry + ay * rx
+    s_al = ax * rx + ay * ry
+    s_am = ax * ax + ay * ay
+    half = G.along_max * 0.5
+    return (thin(G.gap, s_gap) | thin(G.along - half, s_al + s_am)
+            | thin(G.along + half, s_al + s_am))
+
+
+def _mag_forms(td, dx, dy, nx, ny, v):
+    """The contact forms in magnitude arithmetic, with d and ν measured by at least the
+    scene's length scale (a coordinate that cancels to a tiny float, such as 5.2 − 5.2,
+    still carries rounding errors of the size of 5.2)."""
+    L = _length_scale(td)
+
+    def m(x):
+        return Magnitudes(np.maximum(x.mag(), L))
+
+    return contact_forms((m(dx), m(dy)), (m(nx), m(ny)), tuple(Magnitudes(x.mag()) for x in v),
+                         Magnitudes(td.b.mag()), Magnitudes(td.bt.mag()),
+                         Magnitudes(td.inv_L2.mag()))
+
+
+def _leaves(td, items):
+    flat, bounds = [], []
+    for it in items:
+        for nd in it.undecided:
+            flat.append(it)
+            bounds.append(it.tree_in(td).bounds(nd))
+    return flat, bounds
+
+
+def _per_item(flat, th):
+    out: dict = {}
+    for k, it in enumerate(flat):
+        out[id(it)] = out.get(id(it), False) or bool(th[k])
+    return out
+
+
+def thin_motion(td, ch, items) -> dict:
+    """Does any undecided leaf box of an item (motion) have a thin decision? {id: bool}"""
+    flat, bounds = _leaves(td, items)
+    if not flat:
+        return {}
+    _c, _l, _w, (G, f, q, v) = labels_at(td, ch, flat, bounds)
+    fm = _mag_forms(td, G.dx, G.dy, G.nux, G.nuy, v)
+    return _per_item(flat, _thin_forms(f, fm, G.mu, q) | _geom_thin(td, G))
+
+
+def thin_corrective(td, ch, items) -> dict:
+    """Does any undecided leaf box of an item (error-corrective) have a thin decision?"""
+    flat, bounds = _leaves(td, items)
+    if not flat:
+        return {}
+    _c, margin, _h, (f, q, (act, scale), v), G = margins_at(td, ch, flat, bounds)
+    fm = _mag_forms(td, G.drx, G.dry, G.nrx, G.nry, v)
+    th = _thin_forms(f, fm, G.mu, q) | _geom_thin(td, G)
+    if act.size:
+        th[act] |= thin(margin[act], scale)
+    return _per_item(flat, th)
+
+
+def robust_test(td):
+    """``(margin, touch_robust)`` for :func:`pathval.identification.identify_block`: box
+    overlaps and touching pairs with a margin that exceeds any float-vs-exact discrepancy
+    (rounding, the sine/cosine widening), so that the exact arithmetic finds them too."""
+    reach = _length_scale(td) + float(sum(body_pose_error_bound(td.task)[:2])) + 1.0
+    d_box, d2 = 1e-7 * reach, 1e-7 * reach * reach
+
+    def touch_robust(td_, G):
+        gap_ok = (G.gap.lo < -d2) & (G.gap.hi > d2)
+        half = G.along_max * 0.5
+        edge_ok = (G.along.lo + d2 < half.hi - d2) & (G.along.hi - d2 > -half.hi + d2)
+        return gap_ok & edge_ok
+
+    return d_box, touch_robust

@@ -1,0 +1,50 @@
+"""Planar vector helpers over interval arrays (any arithmetic of :mod:`exactgeo.arithmetics`).
+
+A vector is a pair ``(x, y)`` of interval arrays; a rotation is the pair ``(cos, sin)``.
+Compound results (rotations, cross and dot products) are passed through ``rounded()``,
+which rounds exact rational bounds outward to short dyadics and leaves float bounds as
+they are. Every function is certified: its result contains every exact result for
+inputs within the enclosures.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["rotate", "inverse", "cross", "dot", "with_tolerance", "rotation"]
+
+_BITS = 80
+
+
+def rotation(angles):
+    """``(cos, sin)`` over an interval array of angles."""
+    s, c = angles.trig()
+    return c, s
+
+
+def rotate(cs, ax, ay):
+    """``R (a_x, a_y)`` for every rotation whose (cos, sin) lie in ``cs``."""
+    c, s = cs
+    return (c * ax - s * ay).rounded(_BITS), (s * ax + c * ay).rounded(_BITS)
+
+
+def inverse(cs):
+    """The inverse rotation ``(cos, −sin)``."""
+    return cs[0], -cs[1]
+
+
+def cross(ax, ay, bx, by):
+    """``a × b = a_x b_y − a_y b_x``."""
+    return (ax * by - ay * bx).rounded(_BITS)
+
+
+def dot(ax, ay, bx, by):
+    return (ax * bx + ay * by).rounded(_BITS)
+
+
+def with_tolerance(cls, p, box, zero):
+    """``p + box`` (a vertex coordinate within its tolerance), or ``p`` itself where the
+    tolerance is 0 (``zero``: a bool or a bool array)."""
+    if np.ndim(zero) == 0:
+        return p if bool(zero) else p + box
+    return cls.where(zero, p, p + box)

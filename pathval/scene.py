@@ -1,0 +1,380 @@
+"""Per-task data in one arithmetic, the samples of a path block, and bisection state.
+
+:func:`scene_data` converts a task once per arithmetic (:mod:`exactgeo.arithmetics`) into
+interval arrays: the object's and every obstacle's vertices (obstacles flattened into one
+list of features), tolerance and pose-error boxes, certified world boxes of every obstacle
+vertex and edge over its tolerance and placement error, the convexity of every vertex,
+and the bisection trees of the parameter boxes. :class:`Samples` holds a block of path
+samples as arrays; :class:`Item` is one (sample, basic contact) of a bisection. Everything
+here is certified in the arithmetic it is built in (outward float or exact rational).
+
+May use: :mod:`exactgeo`, :mod:`pathval.features`, :mod:`pathval.planar`,
+:mod:`pathval.errors`.
+"""
+
+from __future__ import annotations
+
+from functools import cached_property
+
+import numpy as np
+
+from exactgeo import ExactIntervals, Q
+from exactgeo.floatintervals import TRUTH_TRUE, TRUTH_UNDETERMINED
+
+from .errors import UnsupportedError
+from .features import (EDGE_VERTEX, VERTEX_EDGE, BasicContact, ParameterBox,
+                       body_pose_error_bound, parameter_box)
+from .planar import cross, rotate, rotation, with_tolerance
+
+__all__ = ["SceneData", "scene_data", "clear_cache", "BisectionTree", "Samples", "Item",
+           "item_arrays", "next_level", "convexity_code", "box_bounds", "params_of"]
+
+
+class BisectionTree:
+    """The bisection tree of one root ParameterBox: node 1 is the root, the halves of
+    node k are 2k and 2k+1 (:meth:`ParameterBox.split` order). Node bounds are kept in
+    the scalars of one arithmetic."""
+
+    def __init__(self, root: ParameterBox, cls):
+        self.cls = cls
+        self.boxes = {1: root}
+        self._bounds: dict = {}
+        self._kids: dict = {}
+        self._corners: dict = {}
+
+    def box(self, node) -> ParameterBox:
+        return self.boxes[node]
+
+    def bounds(self, node):
+        b = self._bounds.get(node)
+        if b is None:
+            b = self._bounds[node] = box_bounds(self.cls, self.boxes[node])
+        return b
+
+    def corners(self, node):
+        """``ParameterBox.corners()`` of the node, each with its bounds (cached)."""
+        c = self._corners.get(node)
+        if c is None:
+            c = self._corners[node] = [(p, box_bounds(self.cls, p))
+                                       for p in self.boxes[node].corners()]
+        return c
+
+    def children(self, node):
+        if node in self._kids:
+            return self._kids[node]
+        halves = self.boxes[node].split()
+        if halves is None:
+            self._kids[node] = None
+            return None
+        a, b = 2 * node, 2 * node + 1
+        self.boxes[a], self.boxes[b] = halves
+        self._kids[node] = (a, b)
+        return (a, b)
+
+
+def box_bounds(cls, b: ParameterBox) -> tuple:
+    """The six bounds (obj_rot, obs_rot, mu) of a parameter box in ``cls``'s scalars."""
+    return tuple(x for iv in (b.obj_rot, b.obs_rot, b.mu) for x in cls.bounds_of(iv))
+
+
+def params_of(cls, bounds) -> tuple:
+    """Interval arrays (obj_rot, obs_rot, mu) from a list of six-bound tuples."""
+    cols = list(zip(*bounds)) if bounds else [()] * 6
+    return tuple(cls.from_bounds(cols[2 * k], cols[2 * k + 1]) for k in range(3))
+
+
+def _mid(p, q):
+    return ((Q(p[0]) + Q(q[0])) / 2, (Q(p[1]) + Q(q[1])) / 2)
+
+
+def convexity_code(cls, vx, vy, prev, cur, nxt, box2, zero) -> np.ndarray:
+    """Can vertex ``cur`` of a CCW polygon be convex (interior angle <= 180°) when every
+    vertex moves within its tolerance box (``box2`` = twice the tolerance)? Kleene int8:
+    TRUE certainly convex, FALSE certainly reflex."""
+    ax = with_tolerance(cls, vx[cur], box2, zero) - vx[prev]
+    ay = with_tolerance(cls, vy[cur], box2, zero) - vy[prev]
+    bx = with_tolerance(cls, vx[nxt], box2, zero) - vx[cur]
+    by = with_tolerance(cls, vy[nxt], box2, zero) - vy[cur]
+    return cross(ax, ay, bx, by).is_nonnegative()
+
+
+class SceneData:
+    """One task in one arithmetic ``cls`` (module docstring). Lazy where costly."""
+
+    def __init__(self, task, cls):
+        self.task = task
+        self.cls = cls
+        obj = task.object
+        self.n = n = len(obj.vertices)
+        self.ovx = cls.from_fmpq([v[0] for v in obj.vertices])
+        self.ovy = cls.from_fmpq([v[1] for v in obj.vertices])
+        self.eo = obj.tolerance
+        self.eo_box = cls.symmetric(obj.tolerance)
+        self.eo2_box = cls.symmetric(2 * obj.tolerance)
+        X, Y, TH = body_pose_error_bound(task)
+        self.XB, self.YB, self.THB = cls.symmetric(X), cls.symmetric(Y), cls.symmetric(TH)
+        ctl = task.control
+        self.b = cls.from_fmpq(ctl.b)
+        self.bt = cls.from_fmpq(ctl.b_theta)
+        self.inv_L2 = cls.from_fmpq(ctl.b / ctl.b_theta)
+        obs = task.obstacles
+        self.obstacles = obs
+        self.names = [ob.name for ob in obs]
+        self.index = {name: k for k, name in enumerate(self.names)}
+        self.m = np.array([len(ob.vertices) for ob in obs], dtype=np.int64)
+        self.off = np.concatenate([[0], np.cumsum(self.m)[:-1]]).astype(np.int64)
+        self.M = M = int(self.m.sum())
+        self.g_obs = np.repeat(np.arange(len(obs)), self.m)
+        local = np.arange(M) - self.off[self.g_obs]
+        self.g_local = local
+        self.g_next = self.off[self.g_obs] + (local + 1) % self.m[self.g_obs]
+        self.g_prev = self.off[self.g_obs] + (local - 1) % self.m[self.g_obs]
+        allv = [v for ob in obs for v in ob.vertices]
+        self.gvx = cls.from_fmpq([v[0] for v in allv])
+        self.gvy = cls.from_fmpq([v[1] for v in allv])
+        allm = [_mid(ob.vertices[j], ob.vertices[(j + 1) % len(ob.vertices)])
+                for ob in obs for j in range(len(ob.vertices))]
+        self.gmx = cls.from_fmpq([p[0] for p in allm])
+        self.gmy = cls.from_fmpq([p[1] for p in allm])
+        om = [_mid(obj.vertices[k], obj.vertices[(k + 1) % n]) for k in range(n)]
+        self.omx = cls.from_fmpq([p[0] for p in om])
+        self.omy = cls.from_fmpq([p[1] for p in om])
+        self.eO_zero = np.array([ob.tolerance == 0 for ob in obs], dtype=bool)
+        self.eO_box = cls.symmetric([ob.tolerance for ob in obs])
+        self.eO2_box = cls.symmetric([2 * ob.tolerance for ob in obs])
+        self.pxB = cls.symmetric([ob.placement.x for ob in obs])
+        self.pyB = cls.symmetric([ob.placement.y for ob in obs])
+        self.pthB = cls.symmetric([ob.placement.theta for ob in obs])
+        self.orx = cls.from_fmpq([ob.origin[0] for ob in obs])
+        self.ory = cls.from_fmpq([ob.origin[1] for ob in obs])
+        # obstacles with the same placement angle share one bisection tree
+        trees: dict = {}
+        self.tree_of = []
+        for ob in obs:
+            key = (int(ob.placement.theta.p), int(ob.placement.theta.q))
+            if key not in trees:
+                trees[key] = BisectionTree(parameter_box(task, ob), cls)
+            self.tree_of.append(trees[key])
+        self._contacts: dict = {}
+
+    def contact(self, kind, f_obj, o, j) -> BasicContact:
+        """The BasicContact of (kind code 0/1, object feature, obstacle index, local j)."""
+        key = (kind, f_obj, o, j)
+        c = self._contacts.get(key)
+        if c is None:
+            c = self._contacts[key] = BasicContact(
+                VERTEX_EDGE if kind == 0 else EDGE_VERTEX, int(f_obj), self.names[o], int(j))
+        return c
+
+    def contact_of(self, it) -> BasicContact:
+        """The BasicContact of a bisection :class:`Item`."""
+        return self.contact(it.kind, it.f_obj, it.obs, int(self.g_local[it.g]))
+
+    def item_of(self, contact: BasicContact):
+        """(kind code, object feature, obstacle index, global feature) of a contact."""
+        o = self.index[contact.obstacle]
+        return (0 if contact.kind == VERTEX_EDGE else 1, contact.object_feature, o,
+                int(self.off[o]) + contact.obstacle_feature)
+
+    # ---------------------------------------------------------------- scene boxes
+    @cached_property
+    def vertex_boxes(self):
+        """World boxes (x, y) of every obstacle vertex over its tolerance and placement."""
+        cls, go = self.cls, self.g_obs
+        if self.M == 0:
+            e = cls.zeros(0)
+            return e, e
+        vx = with_tolerance(cls, self.gvx, self.eO_box[go], self.eO_zero[go])
+        vy = with_tolerance(cls, self.gvy, self.eO_box[go], self.eO_zero[go])
+        rot = rotation(self.pthB[go])
+        ox, oy = self.orx[go], self.ory[go]
+        rx, ry = rotate(rot, vx - ox, vy - oy)
+        return (rx + ox) + self.pxB[go], (ry + oy) + self.pyB[go]
+
+    @cached_property
+    def edge_boxes(self):
+        vbx, vby = self.vertex_boxes
+        nx = self.g_next
+        return vbx.hull(vbx[nx]), vby.hull(vby[nx])
+
+    @cached_property
+    def obstacle_boxes(self):
+        """(x lo, x hi, y lo, y hi) per obstacle: the hull of its vertex boxes."""
+        vbx, vby = self.vertex_boxes
+        if self.M == 0:
+            return tuple(np.zeros(0) for _ in range(4))
+        out = []
+        for a, low in ((vbx.lo, True), (vbx.hi, False), (vby.lo, True), (vby.hi, False)):
+            parts = np.split(a, self.off[1:])
+            out.append(np.array([p.min() if low else p.max() for p in parts], dtype=a.dtype))
+        return tuple(out)
+
+    # ---------------------------------------------------------------- convexity, edges
+    @cached_property
+    def convexity(self):
+        """(object vertices, obstacle vertices) Kleene int8; in a float arithmetic the
+        undetermined ones are taken from the exact scene (same function)."""
+        cls, n, M = self.cls, self.n, self.M
+        idx = np.arange(n)
+        co = convexity_code(cls, self.ovx, self.ovy, (idx - 1) % n, idx, (idx + 1) % n,
+                            self.eo2_box, self.eo == 0)
+        if M:
+            go = self.g_obs
+            cO = convexity_code(cls, self.gvx, self.gvy, self.g_prev, np.arange(M),
+                                self.g_next, self.eO2_box[go], self.eO_zero[go])
+        else:
+            cO = np.zeros(0, dtype=np.int8)
+        if not cls.exact and ((co == TRUTH_UNDETERMINED).any() or (cO == TRUTH_UNDETERMINED).any()):
+            eo_, eO_ = self.exact().convexity
+            co = np.where(co == TRUTH_UNDETERMINED, eo_, co).astype(np.int8)
+            cO = np.where(cO == TRUTH_UNDETERMINED, eO_, cO).astype(np.int8)
+        return co, cO
+
+    @cached_property
+    def convexity_untoleranced(self):
+        """Convexity with zero tolerance (exact orientation of three vertices), from the
+        exact scene."""
+        if not self.cls.exact:
+            return self.exact().convexity_untoleranced
+        n, M = self.n, self.M
+        idx = np.arange(n)
+        z = self.cls.zeros(())
+        co = convexity_code(self.cls, self.ovx, self.ovy, (idx - 1) % n, idx, (idx + 1) % n, z, True)
+        cO = (convexity_code(self.cls, self.gvx, self.gvy, self.g_prev, np.arange(M), self.g_next,
+                             z, True) if M else np.zeros(0, dtype=np.int8))
+        return co, cO
+
+    @cached_property
+    def edges_ok(self):
+        """(object edges, obstacle edges): ``|a|² > 0`` certain for the realized edge
+        vector a (exact for entries the floats leave open)."""
+        cls, n = self.cls, self.n
+        idx = np.arange(n)
+        nxt = (idx + 1) % n
+        ax = with_tolerance(cls, self.ovx[nxt], self.eo2_box, self.eo == 0) - self.ovx
+        ay = with_tolerance(cls, self.ovy[nxt], self.eo2_box, self.eo == 0) - self.ovy
+        ok_o = (ax * ax + ay * ay).is_positive() == TRUTH_TRUE
+        if self.M:
+            go, nx = self.g_obs, self.g_next
+            bx = with_tolerance(cls, self.gvx[nx], self.eO2_box[go], self.eO_zero[go]) - self.gvx
+            by = with_tolerance(cls, self.gvy[nx], self.eO2_box[go], self.eO_zero[go]) - self.gvy
+            ok_O = (bx * bx + by * by).is_positive() == TRUTH_TRUE
+        else:
+            ok_O = np.zeros(0, dtype=bool)
+        if not cls.exact and not (ok_o.all() and ok_O.all()):
+            eo_, eO_ = self.exact().edges_ok
+            ok_o, ok_O = ok_o | eo_, ok_O | eO_
+        return ok_o, ok_O
+
+    def check_edges(self, kinds, f_obj, g_obs) -> None:
+        """Raise UnsupportedError when a tolerance can shrink an edge in use to a point."""
+        ok_o, ok_O = self.edges_ok
+        for k in np.flatnonzero((kinds == 1) & ~ok_o[f_obj]):
+            v = self.task.object.vertices
+            i = int(f_obj[k])
+            _degenerate(v[i], v[(i + 1) % self.n], self.eo)
+        if self.M:
+            for k in np.flatnonzero((kinds == 0) & ~ok_O[g_obs]):
+                g = int(g_obs[k])
+                ob = self.obstacles[int(self.g_obs[g])]
+                j = int(self.g_local[g])
+                _degenerate(ob.vertices[j], ob.vertices[(j + 1) % len(ob.vertices)], ob.tolerance)
+
+    def exact(self) -> SceneData:
+        """The same task in exact rational intervals."""
+        return self if self.cls.exact else scene_data(self.task, ExactIntervals)
+
+
+def _degenerate(p, q, tol):
+    raise UnsupportedError(f"a tolerance of {tol} can shrink the edge from {p} to {q} to a point")
+
+
+_CACHE: dict = {}
+
+
+def scene_data(task, cls) -> SceneData:
+    """The (cached) :class:`SceneData` of ``task`` in arithmetic ``cls``."""
+    key = (id(task), cls)
+    hit = _CACHE.get(key)
+    if hit is not None and hit[0] is task:
+        return hit[1]
+    sd = SceneData(task, cls)
+    if len(_CACHE) > 32:
+        _CACHE.clear()
+    _CACHE[key] = (task, sd)
+    return sd
+
+
+def clear_cache() -> None:
+    """Forget every cached :class:`SceneData` (benchmarks: cold runs)."""
+    _CACHE.clear()
+
+
+class Samples:
+    """A block of path samples ``(c, v)`` as arrays of one arithmetic, with their exact
+    values; ``start`` is the index of the first one in the path."""
+
+    def __init__(self, cls, samples, start=0):
+        self.start = start
+        self.c_exact = [tuple(Q(x) for x in c) for c, _ in samples]
+        self.v_exact = [tuple(Q(x) for x in v) for _, v in samples]
+        self.S = S = len(samples)
+        flat_c = [x for c in self.c_exact for x in c]
+        flat_v = [x for v in self.v_exact for x in v]
+        C = cls.from_fmpq(flat_c).reshape(S, 3) if S else cls.zeros((0, 3))
+        V = cls.from_fmpq(flat_v).reshape(S, 3) if S else cls.zeros((0, 3))
+        self.cx, self.cy, self.cth = C[:, 0], C[:, 1], C[:, 2]
+        self.vx, self.vy, self.w = V[:, 0], V[:, 1], V[:, 2]
+
+    def poses(self, smp):
+        return self.cx[smp], self.cy[smp], self.cth[smp]
+
+    def velocities(self, smp):
+        return self.vx[smp], self.vy[smp], self.w[smp]
+
+
+class Item:
+    """One (sample, basic contact) of a bisection: the state of the level-by-level loops
+    of :mod:`pathval.motion` and :mod:`pathval.corrective`."""
+
+    __slots__ = ("smp", "kind", "f_obj", "obs", "g", "level", "labels", "undecided",
+                 "evaluated", "ill", "total", "saw_t", "saw_f", "und", "result", "corr", "tree")
+
+    def __init__(self, smp, kind, f_obj, obs, g, tree=None):
+        self.smp, self.kind, self.f_obj, self.obs, self.g = smp, kind, f_obj, obs, g
+        self.tree = tree  # None: the task's tree of the obstacle
+        self.level = [1]
+        self.labels: dict = {}
+        self.undecided: list = []
+        self.evaluated = 0
+        self.ill = False
+        self.total = None
+        self.saw_t = self.saw_f = self.und = False
+        self.result = None
+        self.corr = None
+
+    def fresh(self) -> Item:
+        """A new item for the same (sample, contact), to be run again from the root."""
+        return Item(self.smp, self.kind, self.f_obj, self.obs, self.g)
+
+    def tree_in(self, td) -> BisectionTree:
+        return self.tree if self.tree is not None else td.tree_of[self.obs]
+
+
+def item_arrays(items):
+    return (np.array([it.kind for it in items], dtype=np.int64),
+            np.array([it.f_obj for it in items], dtype=np.int64),
+            np.array([it.obs for it in items], dtype=np.int64),
+            np.array([it.g for it in items], dtype=np.int64))
+
+
+def next_level(td: SceneData, it: Item, pending, budget):
+    """The refinement step of the level-by-level loops: the halves of every pending box,
+    or None when a box cannot be split or the next level does not fit the budget (a level
+    is refined only when all of it fits, so answers do not depend on box order)."""
+    tree = it.tree_in(td)
+    kids = [tree.children(nd) for nd in pending]
+    if any(k is None for k in kids) or it.evaluated + 2 * len(pending) > budget:
+        return None
+    return [h for pair in kids for h in pair]
+
