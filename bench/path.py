@@ -3,8 +3,8 @@
 Run ``python bench/path.py [--repeats R] [--exact-sample M]``. Not a test: it prints
 timings (best of R interleaved repeats: each round runs every variant once) and ratios.
 
-* certified: ``pathval.fastpath.evaluate_samples(mode="certified")`` (float intervals
-  rounded outward, certified sin/cos, exact fallback near ties);
+* certified: ``pathval.evaluation.evaluate_samples(mode="certified")`` (float intervals
+  rounded outward, certified sin/cos, undecided thin items re-run exactly, same code);
 * float: the same algorithm in plain round-to-nearest float64, numpy sin/cos, no fallback
   (``mode="float"``; uncertified, the speed of light of this implementation);
 * exact: ``pathval.evaluation.evaluate_configuration`` per sample, timed on M samples
@@ -15,7 +15,7 @@ Scenes: the bundled task files (examples/*.toml, pathval/data/*.toml; missing on
 skipped) and a generated chamfered peg-in-hole: with N far-away obstacle edges (N = 0,
 1000, 4000, as N/4 far squares or one N-edge comb), and with the path sampled at step
 s, s/2, s/4 (path length L, 2L, 4L in samples). The one-off per-task precomputation
-(cached by the fast path) is excluded by a warm-up call and printed separately.
+(cached per task and arithmetic) is excluded by a warm-up call and printed separately.
 """
 
 from __future__ import annotations
@@ -28,10 +28,11 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from pathval import fastpath
+from exactgeo import CertifiedFloats
+from pathval import scene
 from pathval.errors import PathvalError
-from pathval.evaluation import discretize_path, evaluate_configuration
-from pathval.fastpath import FastpathStats, evaluate_samples
+from pathval.evaluation import (EvaluationStats, discretize_path, evaluate_configuration,
+                                evaluate_samples)
 from pathval.task import load_task, parse_task
 
 PLACE = {"x": "0.05", "y": "0.05", "theta": "0.001"}
@@ -85,12 +86,12 @@ def best_times(fns, repeats):
 def measure(task, repeats, exact_sample, run_exact=True):
     samples = discretize_path(task)
     n = len(samples)
-    fastpath._TASK_CACHE.clear()
+    scene.clear_cache()
     t0 = time.perf_counter()
-    fastpath._task_data(task, fastpath.FloatIntervalArray)  # per-task precomputation (cached)
+    scene.scene_data(task, CertifiedFloats).prepare()  # per-task precomputation (cached)
     pre = time.perf_counter() - t0
     evaluate_samples(task, samples[:1], mode="float")
-    stats = FastpathStats()
+    stats = EvaluationStats()
     evaluate_samples(task, samples, stats=stats)
     m = min(exact_sample, n)
     idx = sorted({round(i * (n - 1) / max(1, m - 1)) for i in range(m)})  # spread over the path

@@ -56,7 +56,7 @@ def _exact(x) -> fmpq:
 class ExactIntervalArray:
     """An array of closed rational intervals ``[lo, hi]`` (exact ``fmpq`` bounds)."""
 
-    __slots__ = ("hi", "lo", "ok")
+    __slots__ = ("hi", "lo", "ok", "pt")
     __array_ufunc__ = None
 
     #: the scalar type of the bounds
@@ -64,11 +64,14 @@ class ExactIntervalArray:
 
     # ------------------------------------------------------------------ construction
     @classmethod
-    def _make(cls, lo, hi, ok=None) -> ExactIntervalArray:
+    def _make(cls, lo, hi, ok=None, pt=False) -> ExactIntervalArray:
+        """Internal: no checks. ``pt``: every entry is a point (then ``hi`` may be the
+        very array ``lo``; :meth:`__setitem__` separates them first)."""
         obj = object.__new__(cls)
         obj.lo = lo
         obj.hi = hi
         obj.ok = np.ones(np.shape(lo), dtype=bool) if ok is None else ok
+        obj.pt = pt
         return obj
 
     @classmethod
@@ -77,7 +80,7 @@ class ExactIntervalArray:
         arr = np.asarray(x, dtype=object)
         flat = [_exact(v) for v in arr.reshape(-1)]
         lo = _obj(flat, arr.shape)
-        return cls._make(lo, lo.copy())
+        return cls._make(lo, lo, None, True)
 
     @classmethod
     def from_interval(cls, iv) -> ExactIntervalArray:
@@ -145,7 +148,7 @@ class ExactIntervalArray:
             return cls.from_fmpq(x)
         q = _exact(x)
         a = _obj([q], ())
-        return cls._make(a, a)
+        return cls._make(a, a, None, True)
 
     # ------------------------------------------------------------------ array protocol
     @property
@@ -160,16 +163,22 @@ class ExactIntervalArray:
         return len(self.lo)
 
     def __getitem__(self, idx) -> ExactIntervalArray:
-        return self._make(self.lo[idx], self.hi[idx], self.ok[idx])
+        lo = self.lo[idx]
+        return self._make(lo, lo if self.pt else self.hi[idx], self.ok[idx], self.pt)
 
     def __setitem__(self, idx, value) -> None:
         v = self._coerce(value)
+        if self.hi is self.lo:
+            self.hi = self.hi.copy()
+        self.pt = False
         self.lo[idx] = v.lo
         self.hi[idx] = v.hi
         self.ok[idx] = v.ok
 
     def reshape(self, *shape) -> ExactIntervalArray:
-        return self._make(self.lo.reshape(*shape), self.hi.reshape(*shape), self.ok.reshape(*shape))
+        lo = self.lo.reshape(*shape)
+        return self._make(lo, lo if self.pt else self.hi.reshape(*shape),
+                          self.ok.reshape(*shape), self.pt)
 
     def broadcast_to(self, shape) -> ExactIntervalArray:
         return self._make(np.broadcast_to(self.lo, shape), np.broadcast_to(self.hi, shape),
@@ -206,6 +215,9 @@ class ExactIntervalArray:
 
     # ------------------------------------------------------------------ arithmetic
     def __neg__(self):
+        if self.pt:
+            n = -self.lo
+            return self._make(n, n, self.ok, True)
         return self._make(-self.hi, -self.lo, self.ok)
 
     def __pos__(self):
@@ -213,12 +225,18 @@ class ExactIntervalArray:
 
     def __add__(self, other):
         o = self._coerce(other)
+        if self.pt and o.pt:
+            r = self.lo + o.lo
+            return self._make(r, r, self.ok & o.ok, True)
         return self._make(self.lo + o.lo, self.hi + o.hi, self.ok & o.ok)
 
     __radd__ = __add__
 
     def __sub__(self, other):
         o = self._coerce(other)
+        if self.pt and o.pt:
+            r = self.lo - o.lo
+            return self._make(r, r, self.ok & o.ok, True)
         return self._make(self.lo - o.hi, self.hi - o.lo, self.ok & o.ok)
 
     def __rsub__(self, other):
@@ -226,6 +244,14 @@ class ExactIntervalArray:
 
     def __mul__(self, other):
         o = self._coerce(other)
+        if o.pt and not self.pt:
+            self, o = o, self
+        if self.pt:  # a point times an interval: two products
+            if o.pt:
+                r = self.lo * o.lo
+                return self._make(r, r, self.ok & o.ok, True)
+            p1, p2 = self.lo * o.lo, self.lo * o.hi
+            return self._make(np.minimum(p1, p2), np.maximum(p1, p2), self.ok & o.ok)
         a, b, c, d = self.lo, self.hi, o.lo, o.hi
         p1, p2, p3, p4 = a * c, a * d, b * c, b * d
         lo = np.minimum(np.minimum(p1, p2), np.minimum(p3, p4))

@@ -57,15 +57,20 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from exactgeo import (
+    DualPlanePiece,
     HPoint,
+    Interval,
     Line,
+    LineBand,
     Membership,
     SignedCone,
     as_vector3,
     join,
     meet,
+    PointBand,
     plane_dual_line,
     signed_hull,
+    signed_hull_in_dual_plane,
     wrench_dual,
 )
 from flint import fmpq
@@ -81,6 +86,7 @@ from .decomposition import (
     contact_frame,
     label_of,
 )
+from .contacts import contact_geometry
 from .errors import CertificationError
 
 __all__ = [
@@ -363,11 +369,6 @@ def plot_dual_plane(ax, task, c, contact, v, *, sign=None, window=None, samples=
     with its sign. Returns the :class:`DualPartition` drawn. Drawing only (floats); the
     construction itself is exact."""
     # no matplotlib import is needed: the caller's axes do the drawing
-    from exactgeo import (DualPlanePiece, Interval, LineBand, PointBand,
-                          signed_hull_in_dual_plane)
-
-    from .contacts import contact_geometry
-
     geom = contact_geometry(task, c, contact)
     d = (geom.d[0].mid, geom.d[1].mid)
     nu = (geom.nu[0].mid, geom.nu[1].mid)

@@ -334,20 +334,17 @@ def identify_samples(task, samples, *, mode: str = "certified",
     return out
 
 
-def _exact_samples(ch, cache):
-    if "x" not in cache:
-        cache["x"] = Samples(ExactIntervals, list(zip(ch.c_exact, ch.v_exact)), ch.start)
-    return cache["x"]
-
-
-def _escalate(td, ch, items, thin_test, run, cache) -> int:
+def _escalate(td, ch, items, thin_test, run) -> int:
     """Re-run in exact arithmetic, through the same code (``run``), the items whose float
     answer is undecided and thin; their results replace the float ones."""
     th = thin_test(td, ch, items)
     redo = [it for it in items if th.get(id(it), False)]
     if redo:
-        fresh = [it.fresh() for it in redo]
-        run(td.exact(), _exact_samples(ch, cache), fresh)
+        smps = sorted({it.smp for it in redo})
+        pos = {s: k for k, s in enumerate(smps)}
+        chx = Samples(ExactIntervals, [(ch.c_exact[s], ch.v_exact[s]) for s in smps])
+        fresh = [Item(pos[it.smp], it.kind, it.f_obj, it.obs, it.g) for it in redo]
+        run(td.exact(), chx, fresh)
         for it, f in zip(redo, fresh):
             it.result = f.result
     return len(redo)
@@ -356,7 +353,6 @@ def _escalate(td, ch, items, thin_test, run, cache) -> int:
 def _evaluate_block(td, ch, certified, stats, motion_budget, corrective_budget, progress,
                     total):
     filtered = certified and not td.cls.exact
-    cache: dict = {}
     idents = identify_block(td, ch, certified=certified,
                             robust=robust_test(td) if filtered else None, stats=stats)
     items = [Item(s, *item) for s, idf in enumerate(idents)
@@ -367,8 +363,7 @@ def _evaluate_block(td, ch, certified, stats, motion_budget, corrective_budget, 
         cand = [it for it in items
                 if it.result.label == -1 and it.result.witness is None and it.undecided]
         stats.exact_motion += _escalate(td, ch, cand, thin_motion,
-                                        lambda t, c, its: motion_batch(t, c, its, motion_budget),
-                                        cache)
+                                        lambda t, c, its: motion_batch(t, c, its, motion_budget))
     citems = []
     for it in items:
         if it.result.label > 0:
@@ -380,7 +375,7 @@ def _evaluate_block(td, ch, certified, stats, motion_budget, corrective_budget, 
         cand = [it for it in citems if it.und and not (it.saw_t and it.saw_f)]
         stats.exact_corrective += _escalate(
             td, ch, cand, thin_corrective,
-            lambda t, c, its: corrective_batch(t, c, its, corrective_budget), cache)
+            lambda t, c, its: corrective_batch(t, c, its, corrective_budget))
     per = [[] for _ in range(ch.S)]
     for it in items:
         corr = it.corr.result if it.corr is not None else None

@@ -228,14 +228,12 @@ def _nominal_overlap_table(td, ch, near, per, certified, stats):
             table[(int(s), o)] = int(r)
             if r == 0 and certified and not td.cls.exact:
                 redo.setdefault(o, []).append(int(s))
-    if redo:
-        tdx = td.exact()
-        chx = Samples(ExactIntervals, [(ch.c_exact[s], ch.v_exact[s]) for s in range(ch.S)])
-        for o, ss in redo.items():
-            if stats is not None:
-                stats.exact_overlap += len(ss)
-            for s, r in zip(ss, nominal_overlaps(tdx, chx, np.array(ss), o)):
-                table[(s, o)] = int(r)
+    for o, ss in redo.items():
+        if stats is not None:
+            stats.exact_overlap += len(ss)
+        chx = Samples(ExactIntervals, [(ch.c_exact[s], ch.v_exact[s]) for s in ss])
+        for s, r in zip(ss, nominal_overlaps(td.exact(), chx, np.arange(len(ss)), o)):
+            table[(s, o)] = int(r)
     return table
 
 

@@ -84,7 +84,8 @@ def params_of(cls, bounds) -> tuple:
 
 
 def _mid(p, q):
-    return ((Q(p[0]) + Q(q[0])) / 2, (Q(p[1]) + Q(q[1])) / 2)
+    """The exact midpoint (task coordinates are exact rationals)."""
+    return ((p[0] + q[0]) / 2, (p[1] + q[1]) / 2)
 
 
 def convexity_code(cls, vx, vy, prev, cur, nxt, box2, zero) -> np.ndarray:
@@ -213,7 +214,8 @@ class SceneData:
     @cached_property
     def convexity(self):
         """(object vertices, obstacle vertices) Kleene int8; in a float arithmetic the
-        undetermined ones are taken from the exact scene (same function)."""
+        undetermined ones are decided in exact arithmetic (same function, those vertices
+        only)."""
         cls, n, M = self.cls, self.n, self.M
         idx = np.arange(n)
         co = convexity_code(cls, self.ovx, self.ovy, (idx - 1) % n, idx, (idx + 1) % n,
@@ -224,10 +226,14 @@ class SceneData:
                                 self.g_next, self.eO2_box[go], self.eO_zero[go])
         else:
             cO = np.zeros(0, dtype=np.int8)
-        if not cls.exact and ((co == TRUTH_UNDETERMINED).any() or (cO == TRUTH_UNDETERMINED).any()):
-            eo_, eO_ = self.exact().convexity
-            co = np.where(co == TRUTH_UNDETERMINED, eo_, co).astype(np.int8)
-            cO = np.where(cO == TRUTH_UNDETERMINED, eO_, cO).astype(np.int8)
+        if not cls.exact:
+            vs = [self.task.object.vertices]
+            tol = [self.eo]
+            for k in np.flatnonzero(co == TRUTH_UNDETERMINED):
+                co[k] = _exact_convexity(vs[0], int(k), tol[0])
+            for k in np.flatnonzero(cO == TRUTH_UNDETERMINED):
+                ob = self.obstacles[int(self.g_obs[k])]
+                cO[k] = _exact_convexity(ob.vertices, int(self.g_local[k]), ob.tolerance)
         return co, cO
 
     @cached_property
@@ -280,9 +286,25 @@ class SceneData:
                 j = int(self.g_local[g])
                 _degenerate(ob.vertices[j], ob.vertices[(j + 1) % len(ob.vertices)], ob.tolerance)
 
+    def prepare(self) -> SceneData:
+        """Compute every lazy part now (benchmarks time the precomputation this way)."""
+        _ = (self.vertex_boxes, self.edge_boxes, self.obstacle_boxes, self.convexity,
+             self.edges_ok)
+        return self
+
     def exact(self) -> SceneData:
         """The same task in exact rational intervals."""
         return self if self.cls.exact else scene_data(self.task, ExactIntervals)
+
+
+def _exact_convexity(vertices, i, tol) -> int:
+    """:func:`convexity_code` of vertex ``i`` alone, in exact rational intervals."""
+    E = ExactIntervals
+    n = len(vertices)
+    three = [vertices[(i - 1) % n], vertices[i], vertices[(i + 1) % n]]
+    vx, vy = E.from_fmpq([v[0] for v in three]), E.from_fmpq([v[1] for v in three])
+    return int(convexity_code(E, vx, vy, np.array([0]), np.array([1]), np.array([2]),
+                              E.symmetric(2 * tol), tol == 0)[0])
 
 
 def _degenerate(p, q, tol):
