@@ -316,8 +316,13 @@ class ExactIntervalArray:
     # ------------------------------------------------------------------ predicates
     def sign(self) -> np.ndarray:
         """int8: +1 / −1 / 0 (for [0, 0]) when certain, 2 otherwise."""
-        out = np.full(self.shape, _SIGN_U, dtype=np.int8)
         ok = self.ok
+        if self.pt:
+            pos, neg = self.lo > 0, self.lo < 0
+            out = pos.astype(np.int8) - neg.astype(np.int8)
+            out[~ok] = _SIGN_U
+            return out
+        out = np.full(self.shape, _SIGN_U, dtype=np.int8)
         out[ok & (self.lo > 0)] = 1
         out[ok & (self.hi < 0)] = -1
         out[ok & (self.lo == 0) & (self.hi == 0)] = 0

@@ -42,7 +42,7 @@ from exactgeo.floatintervals import TRUTH_FALSE
 from .contacts import BasicContact, ParameterBox, enclosures_at, parameter_box
 from .mechanics import MODES, STICK, SLIDE_POS, SLIDE_NEG, contact_forms, modes_and_labels
 from .planar import inverse, rotate
-from .scene import BisectionTree, Item, Samples, next_level, scene_data
+from .scene import BisectionTree, Item, Samples, level_batch, next_level, scene_data
 
 __all__ = ["CorrectiveResult", "error_corrective", "corrective_verdict", "corrective_batch",
            "margins", "margins_at", "DEFAULT_CORRECTIVE_BUDGET"]
@@ -123,32 +123,35 @@ def _hull_total(it, iv):
 
 
 def _levels(td, ch, items, budget, T):
-    """The level-by-level bisection (as in :mod:`pathval.motion`), one batched
-    evaluation per level: a box is decided when E <= 0 or E > 0 is certain there."""
-    active = list(items)
-    while active:
-        flat, nodes = [], []
-        for it in active:
-            flat.extend([it] * len(it.level))
-            nodes.extend(it.level)
+    """The level-by-level bisection (as in :mod:`pathval.motion`), batched over all
+    items: a box is decided when E <= 0 or E > 0 is certain there."""
+
+    def evaluate(flat, nodes):
         bounds = [it.tree_in(td).bounds(nd) for it, nd in zip(flat, nodes)]
         comp, margin, has, _, _ = margins_at(td, ch, flat, bounds, T)
-        t_ok = has & (margin.is_positive() == TRUTH_FALSE)  # E <= 0
-        f_ok = has & (margin.is_positive() == 1)  # E > 0
-        k = 0
+        pos = margin.is_positive()
+        t_ok = has & (pos == TRUTH_FALSE)  # E <= 0
+        f_ok = has & (pos == 1)  # E > 0
+        return [(comp[k] != TRUTH_FALSE, bool(t_ok[k]), bool(f_ok[k]), bool(has[k]),
+                 margin.interval_at(k) if has[k] else None) for k in range(len(flat))]
+
+    memo: dict = {}
+    active = list(items)
+    while active:
+        level_batch(td, active, memo, budget, evaluate)
         nxt = []
         for it in active:
             pending = []
             for nd in it.level:
                 it.evaluated += 1
-                if comp[k] != TRUTH_FALSE:
-                    if t_ok[k] or f_ok[k]:
-                        it.saw_t = it.saw_t or bool(t_ok[k])
-                        it.saw_f = it.saw_f or bool(f_ok[k])
-                        _hull_total(it, margin.interval_at(k))
+                may, t_ok, f_ok, has, m = memo[(id(it), nd)]
+                if may:
+                    if t_ok or f_ok:
+                        it.saw_t = it.saw_t or t_ok
+                        it.saw_f = it.saw_f or f_ok
+                        _hull_total(it, m)
                     else:
-                        pending.append((nd, k))
-                k += 1
+                        pending.append((nd, m))
             if it.saw_t and it.saw_f:
                 it.level = []
                 continue
@@ -156,9 +159,8 @@ def _levels(td, ch, items, budget, T):
             if pending and lv is None:
                 it.und = True
                 it.undecided = [nd for nd, _ in pending]
-                for _, kk in pending:
-                    if has[kk]:
-                        _hull_total(it, margin.interval_at(kk))
+                for _, m in pending:
+                    _hull_total(it, m)
                 it.level = []
                 continue
             it.level = lv or []

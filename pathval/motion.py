@@ -38,7 +38,7 @@ from exactgeo.floatintervals import TRUTH_FALSE, TRUTH_TRUE
 
 from .contacts import BasicContact, ContactGeometry, ParameterBox, enclosures_at, parameter_box
 from .mechanics import REGION_NAMES, contact_forms, modes_and_labels, region_label
-from .scene import BisectionTree, Item, Samples, next_level, scene_data
+from .scene import BisectionTree, Item, Samples, level_batch, next_level, scene_data
 from .witness import prove_occurrence
 
 __all__ = ["MotionRegion", "motion_region", "region_of_geometry", "witnessed_region",
@@ -135,31 +135,31 @@ def labels_at(td, ch, items, bounds, tolerances=True):
 
 
 def _levels(td, ch, items, budget):
-    """The level-by-level bisection, one batched evaluation per level for all items: a
-    level is refined only while at most one certain label has been seen and the whole
-    next level fits the budget (answers do not depend on box order)."""
-    active = list(items)
-    while active:
-        flat, nodes = [], []
-        for it in active:
-            flat.extend([it] * len(it.level))
-            nodes.extend(it.level)
+    """The level-by-level bisection, batched over all items: a level is refined only
+    while at most one certain label has been seen and the whole next level fits the
+    budget (answers do not depend on box order)."""
+
+    def evaluate(flat, nodes):
         bounds = [it.tree_in(td).bounds(nd) for it, nd in zip(flat, nodes)]
         comp, label, wp, _ = labels_at(td, ch, flat, bounds)
-        k = 0
+        return zip(comp.tolist(), label.tolist(), wp.tolist())
+
+    memo: dict = {}
+    active = list(items)
+    while active:
+        level_batch(td, active, memo, budget, evaluate)
         nxt = []
         for it in active:
             pending = []
             for nd in it.level:
                 it.evaluated += 1
-                if comp[k] != TRUTH_FALSE:  # else the contact cannot occur in this box
-                    lab = int(label[k])
+                comp, lab, wp = memo[(id(it), nd)]
+                if comp != TRUTH_FALSE:  # else the contact cannot occur in this box
                     if lab >= 0:
                         it.labels.setdefault(lab, nd)
                     else:
-                        it.ill = it.ill or wp[k] != TRUTH_TRUE
+                        it.ill = it.ill or wp != TRUTH_TRUE
                         pending.append(nd)
-                k += 1
             lv = next_level(td, it, pending, budget)
             if lv is None:
                 it.undecided.extend(pending)

@@ -27,7 +27,7 @@ from .features import (EDGE_VERTEX, VERTEX_EDGE, BasicContact, ParameterBox,
 from .planar import cross, rotate, rotation, with_tolerance
 
 __all__ = ["SceneData", "scene_data", "clear_cache", "BisectionTree", "Samples", "Item",
-           "item_arrays", "next_level", "convexity_code", "box_bounds", "params_of"]
+           "item_arrays", "next_level", "level_batch", "convexity_code", "box_bounds", "params_of"]
 
 
 class BisectionTree:
@@ -399,4 +399,43 @@ def next_level(td: SceneData, it: Item, pending, budget):
     if any(k is None for k in kids) or it.evaluated + 2 * len(pending) > budget:
         return None
     return [h for pair in kids for h in pair]
+
+
+def level_batch(td, active, memo, budget, evaluate):
+    """Evaluate what the current levels of ``active`` items need and store it in
+    ``memo[(id(item), node)]`` (``evaluate(items, nodes)`` returns one record per pair).
+
+    In a float arithmetic, once past the roots, the nodes an item could still reach
+    within its budget are evaluated too, in the same batch (speculatively: the
+    level-by-level decisions then read ``memo`` and are exactly those of one batch per
+    level, with fewer batched calls). The exact arithmetic evaluates only what is
+    needed."""
+    flat, nodes = [], []
+    for it in active:
+        todo = [nd for nd in it.level if (id(it), nd) not in memo]
+        if not todo:
+            continue
+        if not td.cls.exact and it.level != [1]:
+            todo = _reachable(td, it, budget)
+            todo = [nd for nd in todo if (id(it), nd) not in memo]
+        flat.extend([it] * len(todo))
+        nodes.extend(todo)
+    if flat:
+        for it, nd, rec in zip(flat, nodes, evaluate(flat, nodes)):
+            memo[(id(it), nd)] = rec
+
+
+def _reachable(td, it, budget):
+    """Every node the level-by-level loop could visit from the item's current level if no
+    box were decided (the budget rule of :func:`next_level`)."""
+    tree = it.tree_in(td)
+    out = list(it.level)
+    level, evaluated = list(it.level), it.evaluated
+    while True:
+        evaluated += len(level)
+        kids = [tree.children(nd) for nd in level]
+        if any(k is None for k in kids) or evaluated + 2 * len(level) > budget:
+            return out
+        level = [h for pair in kids for h in pair]
+        out.extend(level)
 
