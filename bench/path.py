@@ -28,7 +28,6 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from exactgeo import CertifiedFloats
 from pathval import scene
 from pathval.errors import PathvalError
 from pathval.evaluation import (EvaluationStats, discretize_path, evaluate_configuration,
@@ -83,13 +82,22 @@ def best_times(fns, repeats):
     return best
 
 
+def cold_time(task, samples, repeats):
+    """Best of ``repeats`` cold certified runs: every per-task cache cleared first, so
+    the time includes all precomputation (float and, where used, exact scene data)."""
+    best = float("inf")
+    for _ in range(repeats):
+        scene.clear_cache()
+        t0 = time.perf_counter()
+        evaluate_samples(task, samples)
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
 def measure(task, repeats, exact_sample, run_exact=True):
     samples = discretize_path(task)
     n = len(samples)
-    scene.clear_cache()
-    t0 = time.perf_counter()
-    scene.scene_data(task, CertifiedFloats).prepare()  # per-task precomputation (cached)
-    pre = time.perf_counter() - t0
+    cold = cold_time(task, samples, repeats)
     evaluate_samples(task, samples[:1], mode="float")
     stats = EvaluationStats()
     evaluate_samples(task, samples, stats=stats)
@@ -102,8 +110,8 @@ def measure(task, repeats, exact_sample, run_exact=True):
     t = best_times(fns, repeats)
     cert, flt = t[0], t[1]
     exact = t[2] / len(sub) * n if run_exact else float("nan")
-    return {"n": n, "cert": cert, "float": flt, "exact": exact, "pre": pre, "stats": stats,
-            "sub": len(sub)}
+    return {"n": n, "cert": cert, "float": flt, "exact": exact, "pre": max(0.0, cold - cert),
+            "cold": cold, "stats": stats, "sub": len(sub)}
 
 
 def row(name, m):
@@ -130,8 +138,8 @@ def main(argv=None):
     R, M = args.repeats, args.exact_sample
     print(f"best of {R} interleaved repeats; exact~ = exact path timed on {M} evenly spread "
           "samples, scaled to the path per configuration; c/f = certified/float time; "
-          "ex/cert = exact~/certified time; pre = one-off per-task precomputation of the "
-          "certified mode (cached per task; 'cold' ratios include it); "
+          "ex/cert = exact~/certified time; pre = cold minus warm certified time (per-task "
+          "precomputation, cached per task and arithmetic; 'cold' ratios compare cold runs); "
           "fallb = (configuration, contact) items sent to the exact path by the certified mode")
     print()
     print("bundled task files")
@@ -159,9 +167,9 @@ def main(argv=None):
                 ref = m["cert"]
             label = f"+{n_edges} far edges ({style})" if n_edges else "no far edges"
             if n_edges == 0:
-                ref_cold = m["cert"] + m["pre"]
+                ref_cold = m["cold"]
             print(row(label, m) + f"   x{m['cert'] / ref:.2f} vs none "
-                  f"(x{(m['cert'] + m['pre']) / ref_cold:.2f} cold)")
+                  f"(x{m['cold'] / ref_cold:.2f} cold)")
     print()
     print("generated chamfered peg-in-hole: path length (time vs samples)")
     print(HEAD)

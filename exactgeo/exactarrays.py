@@ -363,5 +363,11 @@ class ExactIntervalArray:
             c_lo.append(hit[2])
             c_hi.append(hit[3])
         sh = self.shape
-        return (self._make(_obj(s_lo, sh), _obj(s_hi, sh)),
-                self._make(_obj(c_lo, sh), _obj(c_hi, sh)))
+
+        def make(lo, hi):
+            if lo == hi:  # exact values (e.g. the angle 0): a point array
+                a = _obj(lo, sh)
+                return self._make(a, a, None, True)
+            return self._make(_obj(lo, sh), _obj(hi, sh))
+
+        return make(s_lo, s_hi), make(c_lo, c_hi)

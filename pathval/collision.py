@@ -52,12 +52,14 @@ def nominal_polygons(td, ch, smp, o):
     """The object at the nominal configurations of samples ``smp`` (S, n) and obstacle
     ``o`` at its nominal placement (m,), as coordinate arrays (no uncertainty)."""
     S, n = smp.size, td.n
-    off, m = int(td.off[o]), int(td.m[o])
     c, s = rotation(ch.cth[smp])
-    rx, ry = rotate((c.reshape(S, 1), s.reshape(S, 1)), td.ovx.reshape(1, n), td.ovy.reshape(1, n))
+    # unrounded: at an exact rotation (θ = 0) the polygons stay exact points
+    rx, ry = rotate((c.reshape(S, 1), s.reshape(S, 1)), td.ovx.reshape(1, n),
+                    td.ovy.reshape(1, n), bits=None)
     Px = ch.cx[smp].reshape(S, 1) + rx
     Py = ch.cy[smp].reshape(S, 1) + ry
-    return Px, Py, td.gvx[off:off + m], td.gvy[off:off + m]
+    Ox, Oy = td.obstacle_coords(o)
+    return Px, Py, Ox, Oy
 
 
 def _evidence(Px, Py, Ox, Oy):

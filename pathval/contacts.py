@@ -173,7 +173,7 @@ def _vertex_edge(td, G, F, poses, items, I, tolerances, want):
         ey = with_tolerance(cls, td.ovy[kk], td.eo2_box, eo0) - td.ovy[i]
         qx, qy = rotate(rr, ex, ey)
         app = truth_and(app, dot(nox, noy, qx, qy).is_nonnegative())
-    conv = (td.convexity if tolerances else td.convexity_untoleranced)[0][i]
+    conv = td.convexity_at(False, i) if tolerances else td.convexity_untoleranced(False, i)
     G.app[I] = truth_and(app, conv)
     G.a_x[I], G.a_y[I], G.rel_x[I], G.rel_y[I] = ax, ay, relx, rely
     if "motion" in want:
@@ -218,7 +218,7 @@ def _edge_vertex(td, G, F, poses, items, I, tolerances, want):
         ey = with_tolerance(cls, td.gvy[q], td.eO2_box[o], eO0) - td.gvy[gj]
         qx, qy = rotate(rri, ex, ey)
         app = truth_and(app, dot(mx, my, qx, qy).is_nonnegative())
-    conv = (td.convexity if tolerances else td.convexity_untoleranced)[1][gj]
+    conv = td.convexity_at(True, gj) if tolerances else td.convexity_untoleranced(True, gj)
     G.app[I] = truth_and(app, conv)
     G.a_x[I], G.a_y[I], G.rel_x[I], G.rel_y[I] = ax, ay, relx, rely
     if len(want) == 1:

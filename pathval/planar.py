@@ -22,10 +22,12 @@ def rotation(angles):
     return c, s
 
 
-def rotate(cs, ax, ay):
-    """``R (a_x, a_y)`` for every rotation whose (cos, sin) lie in ``cs``."""
+def rotate(cs, ax, ay, bits=_BITS):
+    """``R (a_x, a_y)`` for every rotation whose (cos, sin) lie in ``cs`` (``bits``: the
+    outward rounding of exact bounds; None: exact)."""
     c, s = cs
-    return (c * ax - s * ay).rounded(_BITS), (s * ax + c * ay).rounded(_BITS)
+    x, y = c * ax - s * ay, s * ax + c * ay
+    return (x, y) if bits is None else (x.rounded(bits), y.rounded(bits))
 
 
 def inverse(cs):

@@ -118,6 +118,9 @@ class SceneData:
         self.b = cls.from_fmpq(ctl.b)
         self.bt = cls.from_fmpq(ctl.b_theta)
         self.inv_L2 = cls.from_fmpq(ctl.b / ctl.b_theta)
+        om = [_mid(obj.vertices[k], obj.vertices[(k + 1) % n]) for k in range(n)]
+        self.omx = cls.from_fmpq([p[0] for p in om])  # midpoints of the object's edges
+        self.omy = cls.from_fmpq([p[1] for p in om])
         obs = task.obstacles
         self.obstacles = obs
         self.names = [ob.name for ob in obs]
@@ -130,24 +133,8 @@ class SceneData:
         self.g_local = local
         self.g_next = self.off[self.g_obs] + (local + 1) % self.m[self.g_obs]
         self.g_prev = self.off[self.g_obs] + (local - 1) % self.m[self.g_obs]
-        allv = [v for ob in obs for v in ob.vertices]
-        self.gvx = cls.from_fmpq([v[0] for v in allv])
-        self.gvy = cls.from_fmpq([v[1] for v in allv])
-        allm = [_mid(ob.vertices[j], ob.vertices[(j + 1) % len(ob.vertices)])
-                for ob in obs for j in range(len(ob.vertices))]
-        self.gmx = cls.from_fmpq([p[0] for p in allm])
-        self.gmy = cls.from_fmpq([p[1] for p in allm])
-        om = [_mid(obj.vertices[k], obj.vertices[(k + 1) % n]) for k in range(n)]
-        self.omx = cls.from_fmpq([p[0] for p in om])
-        self.omy = cls.from_fmpq([p[1] for p in om])
         self.eO_zero = np.array([ob.tolerance == 0 for ob in obs], dtype=bool)
-        self.eO_box = cls.symmetric([ob.tolerance for ob in obs])
-        self.eO2_box = cls.symmetric([2 * ob.tolerance for ob in obs])
-        self.pxB = cls.symmetric([ob.placement.x for ob in obs])
-        self.pyB = cls.symmetric([ob.placement.y for ob in obs])
-        self.pthB = cls.symmetric([ob.placement.theta for ob in obs])
-        self.orx = cls.from_fmpq([ob.origin[0] for ob in obs])
-        self.ory = cls.from_fmpq([ob.origin[1] for ob in obs])
+        self._per_obstacle: dict = {}
         # obstacles with the same placement angle share one bisection tree
         trees: dict = {}
         self.tree_of = []
@@ -157,6 +144,66 @@ class SceneData:
                 trees[key] = BisectionTree(parameter_box(task, ob), cls)
             self.tree_of.append(trees[key])
         self._contacts: dict = {}
+
+    # ------------------------------------------------------------ obstacle features (lazy)
+    @cached_property
+    def _features(self):
+        cls, obs = self.cls, self.obstacles
+        allv = [v for ob in obs for v in ob.vertices]
+        allm = [_mid(ob.vertices[j], ob.vertices[(j + 1) % len(ob.vertices)])
+                for ob in obs for j in range(len(ob.vertices))]
+        return (cls.from_fmpq([v[0] for v in allv]), cls.from_fmpq([v[1] for v in allv]),
+                cls.from_fmpq([p[0] for p in allm]), cls.from_fmpq([p[1] for p in allm]))
+
+    @property
+    def gvx(self):
+        """x of every obstacle vertex (obstacles flattened)."""
+        return self._features[0]
+
+    @property
+    def gvy(self):
+        return self._features[1]
+
+    @property
+    def gmx(self):
+        """x of the midpoint of every obstacle edge."""
+        return self._features[2]
+
+    @property
+    def gmy(self):
+        return self._features[3]
+
+    @cached_property
+    def _placements(self):
+        cls, obs = self.cls, self.obstacles
+        return (cls.symmetric([ob.tolerance for ob in obs]),
+                cls.symmetric([2 * ob.tolerance for ob in obs]),
+                cls.symmetric([ob.placement.x for ob in obs]),
+                cls.symmetric([ob.placement.y for ob in obs]),
+                cls.symmetric([ob.placement.theta for ob in obs]),
+                cls.from_fmpq([ob.origin[0] for ob in obs]),
+                cls.from_fmpq([ob.origin[1] for ob in obs]))
+
+    eO_box = property(lambda self: self._placements[0], doc="[-tol, tol] per obstacle")
+    eO2_box = property(lambda self: self._placements[1], doc="[-2 tol, 2 tol] per obstacle")
+    pxB = property(lambda self: self._placements[2], doc="placement x error box")
+    pyB = property(lambda self: self._placements[3], doc="placement y error box")
+    pthB = property(lambda self: self._placements[4], doc="placement angle error box")
+    orx = property(lambda self: self._placements[5], doc="x of each obstacle's origin")
+    ory = property(lambda self: self._placements[6], doc="y of each obstacle's origin")
+
+    def obstacle_coords(self, o):
+        """The vertex coordinate arrays of obstacle ``o`` alone (without building the
+        arrays of every obstacle when they are not there yet)."""
+        if "_features" in self.__dict__:
+            off, m = int(self.off[o]), int(self.m[o])
+            return self.gvx[off:off + m], self.gvy[off:off + m]
+        hit = self._per_obstacle.get(o)
+        if hit is None:
+            vs = self.obstacles[o].vertices
+            hit = self._per_obstacle[o] = (self.cls.from_fmpq([v[0] for v in vs]),
+                                           self.cls.from_fmpq([v[1] for v in vs]))
+        return hit
 
     def contact(self, kind, f_obj, o, j) -> BasicContact:
         """The BasicContact of (kind code 0/1, object feature, obstacle index, local j)."""
@@ -213,9 +260,8 @@ class SceneData:
     # ---------------------------------------------------------------- convexity, edges
     @cached_property
     def convexity(self):
-        """(object vertices, obstacle vertices) Kleene int8; in a float arithmetic the
-        undetermined ones are decided in exact arithmetic (same function, those vertices
-        only)."""
+        """(object vertices, obstacle vertices) Kleene int8, in this arithmetic (a float
+        arithmetic may leave some undetermined: :meth:`convexity_at` decides those)."""
         cls, n, M = self.cls, self.n, self.M
         idx = np.arange(n)
         co = convexity_code(cls, self.ovx, self.ovy, (idx - 1) % n, idx, (idx + 1) % n,
@@ -226,29 +272,40 @@ class SceneData:
                                 self.g_next, self.eO2_box[go], self.eO_zero[go])
         else:
             cO = np.zeros(0, dtype=np.int8)
-        if not cls.exact:
-            vs = [self.task.object.vertices]
-            tol = [self.eo]
-            for k in np.flatnonzero(co == TRUTH_UNDETERMINED):
-                co[k] = _exact_convexity(vs[0], int(k), tol[0])
-            for k in np.flatnonzero(cO == TRUTH_UNDETERMINED):
-                ob = self.obstacles[int(self.g_obs[k])]
-                cO[k] = _exact_convexity(ob.vertices, int(self.g_local[k]), ob.tolerance)
         return co, cO
 
-    @cached_property
-    def convexity_untoleranced(self):
-        """Convexity with zero tolerance (exact orientation of three vertices), from the
-        exact scene."""
-        if not self.cls.exact:
-            return self.exact().convexity_untoleranced
-        n, M = self.n, self.M
-        idx = np.arange(n)
-        z = self.cls.zeros(())
-        co = convexity_code(self.cls, self.ovx, self.ovy, (idx - 1) % n, idx, (idx + 1) % n, z, True)
-        cO = (convexity_code(self.cls, self.gvx, self.gvy, self.g_prev, np.arange(M), self.g_next,
-                             z, True) if M else np.zeros(0, dtype=np.int8))
-        return co, cO
+    def convexity_at(self, obstacle: bool, idx) -> np.ndarray:
+        """The convexity codes of object (or, with ``obstacle``, global obstacle) vertices
+        ``idx``; entries this arithmetic leaves undetermined are decided once in exact
+        arithmetic (same function, that vertex only)."""
+        codes = self.convexity[1 if obstacle else 0]
+        und = codes[idx] == TRUTH_UNDETERMINED
+        if not und.any() or self.cls.exact:
+            return codes[idx]
+        for k in np.unique(np.asarray(idx)[und]):
+            if obstacle:
+                ob = self.obstacles[int(self.g_obs[k])]
+                codes[k] = _exact_convexity(ob.vertices, int(self.g_local[k]), ob.tolerance)
+            else:
+                codes[k] = _exact_convexity(self.task.object.vertices, int(k), self.eo)
+        return codes[idx]
+
+    def convexity_untoleranced(self, obstacle: bool, idx) -> np.ndarray:
+        """Convexity with zero tolerance (exact orientation of three vertices), decided
+        in exact arithmetic for each vertex on first use."""
+        out = np.empty(np.size(idx), dtype=np.int8)
+        for k, i in enumerate(np.atleast_1d(idx)):
+            key = (obstacle, int(i))
+            code = self._per_obstacle.get(key)
+            if code is None:
+                if obstacle:
+                    ob = self.obstacles[int(self.g_obs[i])]
+                    code = _exact_convexity(ob.vertices, int(self.g_local[i]), 0)
+                else:
+                    code = _exact_convexity(self.task.object.vertices, int(i), 0)
+                self._per_obstacle[key] = code
+            out[k] = code
+        return out
 
     @cached_property
     def edges_ok(self):
@@ -289,7 +346,7 @@ class SceneData:
     def prepare(self) -> SceneData:
         """Compute every lazy part now (benchmarks time the precomputation this way)."""
         _ = (self.vertex_boxes, self.edge_boxes, self.obstacle_boxes, self.convexity,
-             self.edges_ok)
+             self.edges_ok)  # undetermined convexities and edges: decided on first use
         return self
 
     def exact(self) -> SceneData:
