@@ -638,13 +638,8 @@ def truth_not(t) -> np.ndarray:
 
 
 def as_truth(t) -> Truth:
-    """One Kleene int8 value as an :class:`exactgeo.signs.Truth`."""
-    v = int(t)
-    if v > 0:
-        return Truth.TRUE
-    if v < 0:
-        return Truth.FALSE
-    return Truth.UNDETERMINED
+    """One Kleene int8 value as an :class:`exactgeo.signs.Truth` (:meth:`Truth.from_code`)."""
+    return Truth.from_code(t)
 
 
 def l1_norm(x: FloatIntervalArray, y: FloatIntervalArray) -> FloatIntervalArray:

@@ -120,6 +120,18 @@ class Truth(enum.Enum):
             return self
         return Truth.of(not self.value)
 
+    @property
+    def code(self) -> int:
+        """The Kleene code of the array form (:mod:`exactgeo.floatintervals`): TRUE 1,
+        UNDETERMINED 0, FALSE −1 (AND is min, OR is max, NOT is negation)."""
+        return 1 if self is Truth.TRUE else (-1 if self is Truth.FALSE else 0)
+
+    @classmethod
+    def from_code(cls, code) -> "Truth":
+        """The Truth of a Kleene code (any number: its sign)."""
+        v = int(code)
+        return cls.TRUE if v > 0 else (cls.FALSE if v < 0 else cls.UNDETERMINED)
+
 
 class Membership(enum.Enum):
     """Where a point (or a set) lies with respect to a closed region.

@@ -136,7 +136,7 @@ def _feasible_reason(results: list[ContactResult]) -> tuple[bool, str | None]:
         return False, f"motion region undetermined at {bad.contact.describe()}: {bad.region.reason}"
     if len(labels) > 1:
         return False, ("the command gives different contact motions at different compatible "
-                       f"contacts (regions {sorted(labels)})")
+                       f"contacts (regions {sorted(int(k) for k in labels)})")
     (k,) = labels
     if len(active) > 1 and k > 4:
         return False, (f"sticking (region {k}) at several possible contacts is not accepted as "

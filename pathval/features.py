@@ -195,9 +195,8 @@ class ContactGeometry:
         """Can the contact occur: gap 0 possible, contact point within the edge possible,
         applicable possible. TRUE only when all three hold for every realization
         (:func:`compatible_code`)."""
-        code = {Truth.TRUE: 1, Truth.FALSE: -1, Truth.UNDETERMINED: 0}[self.applicable]
         return as_truth(compatible_code(_exact(self.gap), _exact(self.along),
-                                        _exact(self.along_max), np.int8(code)))
+                                        _exact(self.along_max), np.int8(self.applicable.code)))
 
     @property
     def certainly_penetrating(self) -> bool:

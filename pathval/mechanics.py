@@ -28,6 +28,7 @@ May use: :mod:`exactgeo`.
 
 from __future__ import annotations
 
+import enum
 from dataclasses import dataclass
 
 import numpy as np
@@ -44,6 +45,7 @@ __all__ = [
     "MODE_NONE",
     "MODES",
     "REGION_NAMES",
+    "Region",
     "ContactForms",
     "contact_forms",
     "decisions",
@@ -58,6 +60,19 @@ BREAK, STICK, SLIDE_POS, SLIDE_NEG = "break", "stick", "slide+", "slide-"
 #: The mode codes of :func:`modes_and_labels` (index into MODES); MODE_NONE: not certain.
 MODES = (BREAK, STICK, SLIDE_POS, SLIDE_NEG)
 MODE_NONE = -1
+
+class Region(enum.IntEnum):
+    """The paper's motion regions (equal to their numbers, −1 undetermined)."""
+
+    UNDETERMINED = -1
+    BREAK = 0
+    S_PLUS_R_MINUS = 1
+    S_PLUS_R_PLUS = 2
+    S_MINUS_R_PLUS = 3
+    S_MINUS_R_MINUS = 4
+    S_ZERO_R_MINUS = 5
+    S_ZERO_R_PLUS = 6
+
 
 #: The paper's region numbers.
 REGION_NAMES = {

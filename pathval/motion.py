@@ -37,7 +37,7 @@ from exactgeo import ExactIntervals, Interval, Q, Truth
 from exactgeo.floatintervals import TRUTH_FALSE, TRUTH_TRUE
 
 from .contacts import BasicContact, ContactGeometry, ParameterBox, enclosures_at, parameter_box
-from .mechanics import REGION_NAMES, contact_forms, modes_and_labels, region_label
+from .mechanics import REGION_NAMES, Region, contact_forms, modes_and_labels, region_label
 from .scene import BisectionTree, Item, Samples, level_batch, next_level, scene_data
 from .witness import prove_occurrence
 
@@ -222,14 +222,14 @@ def motion_batch(td, ch, items, budget=DEFAULT_SPLIT_BUDGET) -> None:
             it.result = witnessed_region(td.task, ch.c_exact[it.smp], td.contact_of(it),
                                          (tree.box(n1), k1), (tree.box(n2), k2), it.evaluated)
         elif it.undecided:
-            it.result = MotionRegion(-1, undecided_reason(it.ill, it.evaluated), None,
-                                     it.evaluated)
+            it.result = MotionRegion(Region.UNDETERMINED, undecided_reason(it.ill, it.evaluated),
+                                     None, it.evaluated)
         elif not it.labels:
             # no sub-box admits the contact: the caller asked about an incompatible contact
-            it.result = MotionRegion(0, NOT_OCCURRING, None, it.evaluated)
+            it.result = MotionRegion(Region.BREAK, NOT_OCCURRING, None, it.evaluated)
         else:
             (k,) = it.labels
-            it.result = MotionRegion(k, None, None, it.evaluated)
+            it.result = MotionRegion(Region(k), None, None, it.evaluated)
 
 
 def motion_region(task, c, contact: BasicContact, v, *, budget: int = DEFAULT_SPLIT_BUDGET,
@@ -293,7 +293,7 @@ def witnessed_region(task, c, contact, w1, w2, evaluated: int) -> MotionRegion:
     labels k1 != k2 (shared by every backend). The proof that the contact occurs in both
     boxes (:attr:`MotionRegion.occurs`) runs when it is first asked for."""
     (b1, k1), (b2, k2) = w1, w2
-    return MotionRegion(-1, witness_reason(k1, k2), (w1, w2), evaluated,
+    return MotionRegion(Region.UNDETERMINED, witness_reason(k1, k2), (w1, w2), evaluated,
                         _OccurrenceProof(task, c, contact, (b1, b2)))
 
 
