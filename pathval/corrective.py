@@ -42,7 +42,7 @@ from exactgeo.floatintervals import TRUTH_FALSE
 from .contacts import BasicContact, ParameterBox, enclosures_at, parameter_box
 from .mechanics import MODES, STICK, SLIDE_POS, SLIDE_NEG, contact_forms, modes_and_labels
 from .planar import inverse, rotate
-from .scene import BisectionTree, Item, Samples, level_batch, next_level, scene_data
+from .scene import BisectionTree, Item, LevelData, Samples, level_batch, next_level, scene_data
 
 __all__ = ["CorrectiveResult", "error_corrective", "corrective_verdict", "corrective_batch",
            "margins", "margins_at", "DEFAULT_CORRECTIVE_BUDGET"]
@@ -128,12 +128,14 @@ def _levels(td, ch, items, budget, T):
 
     def evaluate(flat, nodes):
         bounds = [it.tree_in(td).bounds(nd) for it, nd in zip(flat, nodes)]
-        comp, margin, has, _, _ = margins_at(td, ch, flat, bounds, T)
+        comp, margin, has, data, G = margins_at(td, ch, flat, bounds, T)
         pos = margin.is_positive()
         t_ok = has & (pos == TRUTH_FALSE)  # E <= 0
         f_ok = has & (pos == 1)  # E > 0
+        batch = LevelData((margin, data, G))
         return [(comp[k] != TRUTH_FALSE, bool(t_ok[k]), bool(f_ok[k]), bool(has[k]),
-                 margin.interval_at(k) if has[k] else None) for k in range(len(flat))]
+                 margin.interval_at(k) if has[k] else None, batch, k)
+                for k in range(len(flat))]
 
     memo: dict = {}
     active = list(items)
@@ -144,7 +146,7 @@ def _levels(td, ch, items, budget, T):
             pending = []
             for nd in it.level:
                 it.evaluated += 1
-                may, t_ok, f_ok, has, m = memo[(id(it), nd)]
+                may, t_ok, f_ok, has, m, _, _ = memo[(id(it), nd)]
                 if may:
                     if t_ok or f_ok:
                         it.saw_t = it.saw_t or t_ok
@@ -159,6 +161,7 @@ def _levels(td, ch, items, budget, T):
             if pending and lv is None:
                 it.und = True
                 it.undecided = [nd for nd, _ in pending]
+                it.leaves = [memo[(id(it), nd)][5:] for nd, _ in pending]
                 for _, m in pending:
                     _hull_total(it, m)
                 it.level = []

@@ -15,17 +15,18 @@ keeps its (certified) float answer, which is then at most more conservative than
 exact one. The collision status escalates on its own test (:func:`touch_robust`): where
 it hangs on a pair that touches only within rounding of its float enclosure.
 
-May use: :mod:`pathval.motion`, :mod:`pathval.corrective`, :mod:`pathval.mechanics`.
+It reads the data the bisections of :mod:`pathval.motion` and :mod:`pathval.corrective`
+keep for their undecided boxes (nothing is evaluated twice).
+
+May use: :mod:`pathval.mechanics`, :mod:`pathval.features`.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from .corrective import margins_at
 from .features import body_pose_error_bound
 from .mechanics import contact_forms, decisions
-from .motion import labels_at
 
 __all__ = ["THIN_RELATIVE", "Magnitudes", "thin", "thin_motion", "thin_corrective",
            "robust_test"]
@@ -136,43 +137,43 @@ def _mag_forms(td, dx, dy, nx, ny, v):
                          Magnitudes(td.inv_L2.mag()))
 
 
-def _leaves(td, items):
-    flat, bounds = [], []
+def _per_item(items, flags_of) -> dict:
+    """{id(item): any leaf box thin}, from each leaf's batch (computed once per batch)."""
+    out = {}
     for it in items:
-        for nd in it.undecided:
-            flat.append(it)
-            bounds.append(it.tree_in(td).bounds(nd))
-    return flat, bounds
-
-
-def _per_item(flat, th):
-    out: dict = {}
-    for k, it in enumerate(flat):
-        out[id(it)] = out.get(id(it), False) or bool(th[k])
+        th = False
+        for batch, k in it.leaves:
+            if "thin" not in batch.cache:
+                batch.cache["thin"] = flags_of(batch.data)
+            th = th or bool(batch.cache["thin"][k])
+        out[id(it)] = th
     return out
 
 
 def thin_motion(td, ch, items) -> dict:
-    """Does any undecided leaf box of an item (motion) have a thin decision? {id: bool}"""
-    flat, bounds = _leaves(td, items)
-    if not flat:
-        return {}
-    _c, _l, _w, (G, f, q, v) = labels_at(td, ch, flat, bounds)
-    fm = _mag_forms(td, G.dx, G.dy, G.nux, G.nuy, v)
-    return _per_item(flat, _thin_forms(f, fm, G.mu, q) | _geom_thin(td, G))
+    """Does any undecided leaf box of an item (motion) have a thin decision? {id: bool}
+    (from the data the bisection kept: nothing is evaluated again)."""
+
+    def flags(data):
+        G, f, q, v = data
+        fm = _mag_forms(td, G.dx, G.dy, G.nux, G.nuy, v)
+        return _thin_forms(f, fm, G.mu, q) | _geom_thin(td, G)
+
+    return _per_item(items, flags)
 
 
 def thin_corrective(td, ch, items) -> dict:
     """Does any undecided leaf box of an item (error-corrective) have a thin decision?"""
-    flat, bounds = _leaves(td, items)
-    if not flat:
-        return {}
-    _c, margin, _h, (f, q, (act, scale), v), G = margins_at(td, ch, flat, bounds)
-    fm = _mag_forms(td, G.drx, G.dry, G.nrx, G.nry, v)
-    th = _thin_forms(f, fm, G.mu, q) | _geom_thin(td, G)
-    if act.size:
-        th[act] |= thin(margin[act], scale)
-    return _per_item(flat, th)
+
+    def flags(data):
+        margin, (f, q, (act, scale), v), G = data
+        fm = _mag_forms(td, G.drx, G.dry, G.nrx, G.nry, v)
+        th = _thin_forms(f, fm, G.mu, q) | _geom_thin(td, G)
+        if act.size:
+            th[act] |= thin(margin[act], scale)
+        return th
+
+    return _per_item(items, flags)
 
 
 def robust_test(td):

@@ -203,7 +203,12 @@ def identify_block(td, ch, *, certified=True, robust=None, stats=None, keep=None
     counts = np.bincount(smp, minlength=ch.S) if smp.size else np.zeros(ch.S, dtype=np.int64)
     overlap = _nominal_overlap_table(td, ch, near, per, certified, stats)
     out = []
+    anything_near = near.any(axis=1) if near.size else np.zeros(ch.S, dtype=bool)
     for s in range(ch.S):
+        if not anything_near[s]:  # no obstacle box meets the object's: free, nothing else
+            out.append(Identified(ContactIdentification(ch.c_exact[s], (), True,
+                                                        FREE_OF_COLLISION, (), {}, (), 0), []))
+            continue
         out.append(_identify_one(td, ch, s, near, per[s], overlap, items, int(counts[s]),
                                  certified, stats, keep))
     return out

@@ -38,7 +38,7 @@ from exactgeo.floatintervals import TRUTH_FALSE, TRUTH_TRUE
 
 from .contacts import BasicContact, ContactGeometry, ParameterBox, enclosures_at, parameter_box
 from .mechanics import REGION_NAMES, Region, contact_forms, modes_and_labels, region_label
-from .scene import BisectionTree, Item, Samples, level_batch, next_level, scene_data
+from .scene import BisectionTree, Item, LevelData, Samples, level_batch, next_level, scene_data
 from .witness import prove_occurrence
 
 __all__ = ["MotionRegion", "motion_region", "region_of_geometry", "witnessed_region",
@@ -141,8 +141,10 @@ def _levels(td, ch, items, budget):
 
     def evaluate(flat, nodes):
         bounds = [it.tree_in(td).bounds(nd) for it, nd in zip(flat, nodes)]
-        comp, label, wp, _ = labels_at(td, ch, flat, bounds)
-        return zip(comp.tolist(), label.tolist(), wp.tolist())
+        comp, label, wp, data = labels_at(td, ch, flat, bounds)
+        batch = LevelData(data)
+        return [(c, lab, w, batch, k)
+                for k, (c, lab, w) in enumerate(zip(comp.tolist(), label.tolist(), wp.tolist()))]
 
     memo: dict = {}
     active = list(items)
@@ -153,7 +155,7 @@ def _levels(td, ch, items, budget):
             pending = []
             for nd in it.level:
                 it.evaluated += 1
-                comp, lab, wp = memo[(id(it), nd)]
+                comp, lab, wp, _, _ = memo[(id(it), nd)]
                 if comp != TRUTH_FALSE:  # else the contact cannot occur in this box
                     if lab >= 0:
                         it.labels.setdefault(lab, nd)
@@ -163,6 +165,7 @@ def _levels(td, ch, items, budget):
             lv = next_level(td, it, pending, budget)
             if lv is None:
                 it.undecided.extend(pending)
+                it.leaves.extend(memo[(id(it), nd)][3:] for nd in pending)
                 it.level = []
                 continue
             it.level = lv

@@ -27,7 +27,7 @@ from .features import (EDGE_VERTEX, VERTEX_EDGE, BasicContact, ParameterBox,
 from .planar import cross, rotate, rotation, with_tolerance
 
 __all__ = ["SceneData", "scene_data", "clear_cache", "BisectionTree", "Samples", "Item",
-           "item_arrays", "next_level", "level_batch", "convexity_code", "box_bounds", "params_of"]
+           "item_arrays", "next_level", "level_batch", "LevelData", "convexity_code", "box_bounds", "params_of"]
 
 
 class BisectionTree:
@@ -417,7 +417,8 @@ class Item:
     of :mod:`pathval.motion` and :mod:`pathval.corrective`."""
 
     __slots__ = ("smp", "kind", "f_obj", "obs", "g", "level", "labels", "undecided",
-                 "evaluated", "ill", "total", "saw_t", "saw_f", "und", "result", "corr", "tree")
+                 "evaluated", "ill", "total", "saw_t", "saw_f", "und", "result", "corr", "tree",
+                 "leaves")
 
     def __init__(self, smp, kind, f_obj, obs, g, tree=None):
         self.smp, self.kind, self.f_obj, self.obs, self.g = smp, kind, f_obj, obs, g
@@ -431,6 +432,7 @@ class Item:
         self.saw_t = self.saw_f = self.und = False
         self.result = None
         self.corr = None
+        self.leaves: list = []  # (LevelData, index) of each undecided box
 
     def fresh(self) -> Item:
         """A new item for the same (sample, contact), to be run again from the root."""
@@ -456,6 +458,17 @@ def next_level(td: SceneData, it: Item, pending, budget):
     if any(k is None for k in kids) or it.evaluated + 2 * len(pending) > budget:
         return None
     return [h for pair in kids for h in pair]
+
+
+class LevelData:
+    """The data of one batched evaluation (enclosures, forms, ...), kept for the
+    escalation test of the boxes left undecided; ``cache`` holds what that test derives."""
+
+    __slots__ = ("data", "cache")
+
+    def __init__(self, data):
+        self.data = data
+        self.cache: dict = {}
 
 
 def level_batch(td, active, memo, budget, evaluate):
