@@ -166,6 +166,20 @@ def _fmpq_pair(q: fmpq) -> tuple[float, float]:
     return f, math.nextafter(f, _INF)
 
 
+def _dyadic_floats(values) -> np.ndarray | None:
+    """The floats of a sequence of fmpq when every one is a float exactly (numerator of
+    at most 53 bits, power-of-two denominator of at most 2^1022), else None. Exact: both
+    parts convert exactly and the quotient by a power of two is exact (no underflow at
+    these sizes)."""
+    if not len(values) or not all(type(v) is fmpq for v in values):
+        return None
+    ps = [int(v.p) for v in values]
+    qs = [int(v.q) for v in values]
+    if any(q & (q - 1) or q > _D_MAX or not -(2**53) <= p <= 2**53 for p, q in zip(ps, qs)):
+        return None
+    return np.array(ps, dtype=np.float64) / np.array(qs, dtype=np.float64)
+
+
 def _cmp_float(f: float, p: int, d: int) -> int:
     """sign(f − p/d) exactly (d > 0, f finite or infinite)."""
     if math.isinf(f):
@@ -256,9 +270,13 @@ class FloatIntervalArray:
         :func:`~exactgeo.numbers.Q` accepts (ints, fmpq, Fraction, floats, decimal
         strings). Entry k is ``[largest float <= x_k, smallest float >= x_k]``."""
         arr = np.asarray(x, dtype=object)
+        flat = arr.reshape(-1)
+        exact = _dyadic_floats(flat)
+        if exact is not None:  # every entry is a float exactly: no rounding needed
+            e = exact.reshape(arr.shape)
+            return cls._make(e, e.copy())
         lo = np.empty(arr.shape, dtype=np.float64)
         hi = np.empty(arr.shape, dtype=np.float64)
-        flat = arr.reshape(-1)
         lf, hf = lo.reshape(-1), hi.reshape(-1)
         for k, v in enumerate(flat):
             lf[k], hf[k] = _fmpq_pair(v) if type(v) is fmpq else _outward_pair(v)

@@ -91,11 +91,8 @@ def _length_scale(td) -> float:
     hit = _SCALES.get(id(td))
     if hit is not None and hit[0] is td:
         return hit[1]
-    task = td.task
-    coords = [abs(float(x)) for v in task.object.vertices for x in v]
-    coords += [abs(float(x)) for ob in task.obstacles for v in ob.vertices for x in v]
-    coords += [abs(float(x)) for ob in task.obstacles for x in ob.origin]
-    L = 2.0 * max(coords + [1.0])
+    arrays = [td.ovx, td.ovy] + ([td.gvx, td.gvy, td.orx, td.ory] if td.M else [])
+    L = 2.0 * max([1.0] + [float(a.mag().max()) for a in arrays])
     if len(_SCALES) > 32:
         _SCALES.clear()
     _SCALES[id(td)] = (td, L)

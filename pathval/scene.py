@@ -83,11 +83,6 @@ def params_of(cls, bounds) -> tuple:
     return tuple(cls.from_bounds(cols[2 * k], cols[2 * k + 1]) for k in range(3))
 
 
-def _mid(p, q):
-    """The exact midpoint (task coordinates are exact rationals)."""
-    return ((p[0] + q[0]) / 2, (p[1] + q[1]) / 2)
-
-
 def convexity_code(cls, vx, vy, prev, cur, nxt, box2, zero) -> np.ndarray:
     """Can vertex ``cur`` of a CCW polygon be convex (interior angle <= 180°) when every
     vertex moves within its tolerance box (``box2`` = twice the tolerance)? Kleene int8:
@@ -118,9 +113,8 @@ class SceneData:
         self.b = cls.from_fmpq(ctl.b)
         self.bt = cls.from_fmpq(ctl.b_theta)
         self.inv_L2 = cls.from_fmpq(ctl.b / ctl.b_theta)
-        om = [_mid(obj.vertices[k], obj.vertices[(k + 1) % n]) for k in range(n)]
-        self.omx = cls.from_fmpq([p[0] for p in om])  # midpoints of the object's edges
-        self.omy = cls.from_fmpq([p[1] for p in om])
+        nx = (np.arange(n) + 1) % n  # midpoints of the object's edges
+        self.omx, self.omy = (self.ovx + self.ovx[nx]) * 0.5, (self.ovy + self.ovy[nx]) * 0.5
         obs = task.obstacles
         self.obstacles = obs
         self.names = [ob.name for ob in obs]
@@ -150,10 +144,9 @@ class SceneData:
     def _features(self):
         cls, obs = self.cls, self.obstacles
         allv = [v for ob in obs for v in ob.vertices]
-        allm = [_mid(ob.vertices[j], ob.vertices[(j + 1) % len(ob.vertices)])
-                for ob in obs for j in range(len(ob.vertices))]
-        return (cls.from_fmpq([v[0] for v in allv]), cls.from_fmpq([v[1] for v in allv]),
-                cls.from_fmpq([p[0] for p in allm]), cls.from_fmpq([p[1] for p in allm]))
+        gvx, gvy = cls.from_fmpq([v[0] for v in allv]), cls.from_fmpq([v[1] for v in allv])
+        nx = self.g_next  # edge midpoints, in this arithmetic (exact in exact intervals)
+        return gvx, gvy, (gvx + gvx[nx]) * 0.5, (gvy + gvy[nx]) * 0.5
 
     @property
     def gvx(self):
@@ -251,11 +244,9 @@ class SceneData:
         vbx, vby = self.vertex_boxes
         if self.M == 0:
             return tuple(np.zeros(0) for _ in range(4))
-        out = []
-        for a, low in ((vbx.lo, True), (vbx.hi, False), (vby.lo, True), (vby.hi, False)):
-            parts = np.split(a, self.off[1:])
-            out.append(np.array([p.min() if low else p.max() for p in parts], dtype=a.dtype))
-        return tuple(out)
+        return tuple((np.minimum if low else np.maximum).reduceat(a, self.off)
+                     for a, low in ((vbx.lo, True), (vbx.hi, False), (vby.lo, True),
+                                    (vby.hi, False)))
 
     # ---------------------------------------------------------------- convexity, edges
     @cached_property
