@@ -18,6 +18,7 @@ free, compliant or guarded and no sample is colliding.
 from __future__ import annotations
 
 import os
+import shlex
 import time
 from dataclasses import dataclass
 from typing import Callable
@@ -259,8 +260,6 @@ def _csv(t) -> str:
 
 
 def _shell_word(s: str) -> str:
-    import shlex
-
     return shlex.quote(s)
 
 
