@@ -11,8 +11,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 
 #: Modules whose function-level imports are for optional dependencies or start-up time
-#: (matplotlib, the command line), not cycles.
-OPTIONAL = {"pathval.cli", "pathval.plot", "exactgeo.hulls"}
+#: (matplotlib, the command line), not cycles; and two kernel modules another change owns
+#: (numpy imported lazily in exactgeo.numbers; exactgeo.hulls).
+OPTIONAL = {"pathval.cli", "pathval.plot", "exactgeo.hulls", "exactgeo.numbers"}
 
 
 def _modules():
