@@ -507,6 +507,10 @@ class FloatIntervalArray:
             if f is not None:
                 return self._scale(f)
         o = self._coerce(other)
+        if o.lo.ndim == 0 and o.lo == o.hi:  # times one exact float: two products
+            return self._scale(float(o.lo))
+        if self.lo.ndim == 0 and self.lo == self.hi:
+            return o._scale(float(self.lo))
         a, b, c, d = self.lo, self.hi, o.lo, o.hi
         p1, p2, p3, p4 = a * c, a * d, b * c, b * d
         lo = np.minimum(np.minimum(p1, p2), np.minimum(p3, p4))
