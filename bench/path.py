@@ -1,7 +1,10 @@
 """Benchmark of Path-Evaluation: certified batch floats vs plain floats vs exact rationals.
 
-Run ``python bench/path.py [--repeats R] [--exact-sample M]``. Not a test: it prints
-timings (best of R interleaved repeats: each round runs every variant once) and ratios.
+Run ``python bench/path.py [--repeats R] [--exact-sample M] [--clock cpu|wall]``. Not a
+test: it prints timings (best of R interleaved repeats: each round runs every variant
+once) and ratios. ``--clock cpu`` (default) times with the process's CPU time
+(``time.process_time``), which other processes on a shared machine disturb far less than
+the wall clock; ``--clock wall`` uses ``time.perf_counter``.
 
 * certified: ``pathval.evaluation.evaluate_samples(mode="certified")`` (float intervals
   rounded outward, certified sin/cos, undecided thin items re-run exactly, same code);
@@ -72,13 +75,17 @@ def with_far_edges(d, n_edges, style):
     return d
 
 
+CLOCK = [time.process_time]
+
+
 def best_times(fns, repeats):
+    clock = CLOCK[0]
     best = [float("inf")] * len(fns)
     for _ in range(repeats):
         for j, fn in enumerate(fns):
-            t0 = time.perf_counter()
+            t0 = clock()
             fn()
-            best[j] = min(best[j], time.perf_counter() - t0)
+            best[j] = min(best[j], clock() - t0)
     return best
 
 
@@ -88,9 +95,9 @@ def cold_time(task, samples, repeats):
     best = float("inf")
     for _ in range(repeats):
         scene.clear_cache()
-        t0 = time.perf_counter()
+        t0 = CLOCK[0]()
         evaluate_samples(task, samples)
-        best = min(best, time.perf_counter() - t0)
+        best = min(best, CLOCK[0]() - t0)
     return best
 
 
@@ -134,9 +141,12 @@ def main(argv=None):
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--exact-sample", type=int, default=40,
                     help="samples timed with the exact path (scaled per configuration)")
+    ap.add_argument("--clock", choices=("cpu", "wall"), default="cpu",
+                    help="time with the process's CPU time (default) or the wall clock")
     args = ap.parse_args(argv)
+    CLOCK[0] = time.process_time if args.clock == "cpu" else time.perf_counter
     R, M = args.repeats, args.exact_sample
-    print(f"best of {R} interleaved repeats; exact~ = exact path timed on {M} evenly spread "
+    print(f"{args.clock} time, best of {R} interleaved repeats; exact~ = exact path timed on {M} evenly spread "
           "samples, scaled to the path per configuration; c/f = certified/float time; "
           "ex/cert = exact~/certified time; pre = cold minus warm certified time (per-task "
           "precomputation, cached per task and arithmetic; 'cold' ratios compare cold runs); "

@@ -81,14 +81,49 @@ def _evidence(Px, Py, Ox, Oy):
     return r1.reshape(S, n), np.broadcast_to(r2, (S, m)), r3.reshape(S, n, m)
 
 
-def nominal_overlaps(td, ch, smp, o) -> np.ndarray:
+def nominal_overlaps(td, ch, smp, o, refine=None) -> np.ndarray:
     """Do the interiors of the object at the nominal configuration (no uncertainty) and
     the nominal obstacle ``o`` overlap (a vertex strictly inside the other polygon, or a
-    proper edge crossing)? Kleene int8 per sample, certified in ``td``'s arithmetic."""
+    proper edge crossing)? Kleene int8 per sample, certified in ``td``'s arithmetic.
+
+    ``refine(s) -> (exact scene data, exact samples, index)``: where the answer is
+    undetermined, the undetermined pieces of evidence alone are evaluated again in exact
+    arithmetic (the same tests, per point and per edge pair; the certain ones agree with
+    exact)."""
     r1, r2, r3 = _evidence(*nominal_polygons(td, ch, smp, o))
     S = smp.size
     parts = [r1.reshape(S, -1), r2.reshape(S, -1), r3.reshape(S, -1)]
-    return np.concatenate(parts, axis=1).max(axis=1, initial=-1).astype(np.int8)
+    out = np.concatenate(parts, axis=1).max(axis=1, initial=-1).astype(np.int8)
+    if refine is not None:
+        for k in np.flatnonzero(out == 0):
+            out[k] = _exact_pieces(*refine(int(smp[k])), o, r1[k], r2[k], r3[k])
+    return out
+
+
+def _exact_pieces(tdx, chx, s, o, r1, r2, r3) -> int:
+    """The overlap of sample ``s`` from its float evidence (none TRUE) with the
+    undetermined pieces evaluated in exact arithmetic."""
+    Px, Py, Ox, Oy = nominal_polygons(tdx, chx, np.array([s]), o)
+    Px, Py = Px.reshape(-1), Py.reshape(-1)
+    n, m = Px.shape[0], Ox.shape[0]
+    nx, mx = (np.arange(n) + 1) % n, (np.arange(m) + 1) % m
+    best = -1
+    u = np.flatnonzero(r1 == 0)
+    if u.size:
+        r = points_strictly_inside(Px[u].reshape(-1, 1), Py[u].reshape(-1, 1), Ox.reshape(1, m),
+                                   Oy.reshape(1, m), Ox[mx].reshape(1, m), Oy[mx].reshape(1, m))
+        best = max(best, int(r.max()))
+    u = np.flatnonzero(r2 == 0)
+    if u.size:
+        r = points_strictly_inside(Ox[u].reshape(-1, 1), Oy[u].reshape(-1, 1), Px.reshape(1, n),
+                                   Py.reshape(1, n), Px[nx].reshape(1, n), Py[nx].reshape(1, n))
+        best = max(best, int(r.max()))
+    i, j = np.nonzero(r3 == 0)
+    if i.size:
+        r = segments_cross_properly(Px[i], Py[i], Px[nx[i]], Py[nx[i]], Ox[j], Oy[j],
+                                    Ox[mx[j]], Oy[mx[j]])
+        best = max(best, int(r.max()))
+    return best
 
 
 def overlap_explained(td, ch, s, o, touching) -> tuple[Truth, str | None]:

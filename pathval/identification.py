@@ -226,19 +226,16 @@ def _nominal_overlap_table(td, ch, near, per, certified, stats):
         for o in np.flatnonzero(near[s]):
             need.setdefault(int(o), []).append(s)
     table = {}
-    redo: dict = {}
+    refine = None
+    if certified and not td.cls.exact:
+        def refine(s):
+            if stats is not None:
+                stats.exact_overlap += 1
+            return td.exact(), Samples(ExactIntervals, [(ch.c_exact[s], ch.v_exact[s])]), 0
     for o, ss in need.items():
         ss = np.array(ss, dtype=np.int64)
-        for s, r in zip(ss, nominal_overlaps(td, ch, ss, o)):
+        for s, r in zip(ss, nominal_overlaps(td, ch, ss, o, refine)):
             table[(int(s), o)] = int(r)
-            if r == 0 and certified and not td.cls.exact:
-                redo.setdefault(o, []).append(int(s))
-    for o, ss in redo.items():
-        if stats is not None:
-            stats.exact_overlap += len(ss)
-        chx = Samples(ExactIntervals, [(ch.c_exact[s], ch.v_exact[s]) for s in ss])
-        for s, r in zip(ss, nominal_overlaps(td.exact(), chx, np.arange(len(ss)), o)):
-            table[(s, o)] = int(r)
     return table
 
 
