@@ -34,7 +34,8 @@ from os import PathLike
 from pathlib import Path
 from typing import Any, Iterator
 
-from exactgeo import Interval, Q, orient2d
+from exactgeo import Interval, Q, signed_area2
+from exactgeo.polygons import simplicity_violation, simplicity_violation_under_tolerance
 from exactgeo.errors import InvalidNumberError
 from flint import fmpq
 
@@ -444,11 +445,11 @@ class _Checker:
             if p in seen:
                 self.fail(f"{fld}[{i}]", f"repeated vertex: vertex {i} equals vertex {seen[p]} {_fmt_point(p)}")
             seen[p] = i
-        bad = _first_non_simple_pair(pts)
+        bad = simplicity_violation(pts)
         if bad is not None:
             i, j, how = bad
             self.fail(fld, f"polygon is not simple: edge {i} {how} edge {j}")
-        area2 = _signed_area2(pts)
+        area2 = signed_area2(pts)
         if area2 < 0:
             self.fail(
                 fld,
@@ -460,7 +461,7 @@ class _Checker:
             self.fail(fld, "polygon has zero area")
 
     def check_tolerance(self, pts: tuple[Point, ...], tol: fmpq, fld: str) -> None:
-        bad = _tolerance_breaks_simplicity(pts, tol)
+        bad = simplicity_violation_under_tolerance(pts, tol)
         if bad is not None:
             i, j, how = bad
             self.fail(fld, f"a tolerance of {_fmt(tol)} can make the polygon non-simple: "
@@ -479,162 +480,6 @@ class _Checker:
 # --------------------------------------------------------------------------------------
 # exact polygon tests
 # --------------------------------------------------------------------------------------
-
-
-def _signed_area2(pts) -> fmpq:
-    """Twice the signed area (shoelace), exact; > 0 for a CCW simple polygon."""
-    n = len(pts)
-    s = _ZERO
-    for i in range(n):
-        (x0, y0), (x1, y1) = pts[i], pts[(i + 1) % n]
-        s += x0 * y1 - x1 * y0
-    return s
-
-
-def _o(p, q, r) -> int:
-    return int(orient2d(p, q, r))
-
-
-def _in_box(p, q, r) -> bool:
-    """r in the bounding box of segment pq (used only when p, q, r are collinear)."""
-    return min(p[0], q[0]) <= r[0] <= max(p[0], q[0]) and min(p[1], q[1]) <= r[1] <= max(p[1], q[1])
-
-
-def _segments_meet(a, b, c, d) -> str | None:
-    """How closed segments ab and cd meet, exactly: "crosses" (a proper crossing),
-    "overlaps" (collinear, sharing more than a point), "touches" (any other common point)
-    or None (disjoint)."""
-    d1, d2 = _o(c, d, a), _o(c, d, b)
-    d3, d4 = _o(a, b, c), _o(a, b, d)
-    if d1 * d2 < 0 and d3 * d4 < 0:
-        return "crosses"
-    if d1 == d2 == d3 == d4 == 0:
-        # collinear: compare the parameter ranges along the dominant axis
-        ax = 0 if a[0] != b[0] else 1
-        lo1, hi1 = sorted((a[ax], b[ax]))
-        lo2, hi2 = sorted((c[ax], d[ax]))
-        lo, hi = max(lo1, lo2), min(hi1, hi2)
-        if lo < hi:
-            return "overlaps"
-        return "touches" if lo == hi else None
-    if (
-        (d1 == 0 and _in_box(c, d, a))
-        or (d2 == 0 and _in_box(c, d, b))
-        or (d3 == 0 and _in_box(a, b, c))
-        or (d4 == 0 and _in_box(a, b, d))
-    ):
-        return "touches"
-    return None
-
-
-def _overlapping_box_pairs(boxes):
-    """Every pair (a, b), a < b, of boxes (x0, x1, y0, y1) that overlap (closed), found by a
-    sweep over the boxes sorted by their left end."""
-    order = sorted(range(len(boxes)), key=lambda j: boxes[j][0])
-    for oi, i in enumerate(order):
-        x0i, x1i, y0i, y1i = boxes[i]
-        for j in order[oi + 1:]:
-            x0j, x1j, y0j, y1j = boxes[j]
-            if x0j > x1i:
-                break
-            if y0j > y1i or y0i > y1j:
-                continue
-            yield min(i, j), max(i, j)
-
-
-def _first_non_simple_pair(pts) -> tuple[int, int, str] | None:
-    """The lexicographically first pair of edges (i < j) that violates simplicity, with how
-    they meet, or None when the polygon is simple. Exact (orient2d), O(n^2) worst case with
-    bounding-box pruning (edges sorted by their left end). Assumes >= 3 pairwise distinct
-    vertices.
-
-    Adjacent edges (sharing vertex s) may only meet at s: they violate simplicity exactly
-    when collinear and pointing the same way from s ("overlaps"). Other edge pairs must be
-    disjoint.
-    """
-    n = len(pts)
-    edges = [(pts[j], pts[(j + 1) % n]) for j in range(n)]
-    boxes = [
-        (min(p[0], q[0]), max(p[0], q[0]), min(p[1], q[1]), max(p[1], q[1])) for p, q in edges
-    ]
-    found: list[tuple[int, int, str]] = []
-    for a, b in _overlapping_box_pairs(boxes):
-        if b == a + 1 or (a == 0 and b == n - 1):
-            # adjacent: shared vertex s, other ends u (of one edge) and w (of the other)
-            if b == a + 1:
-                s, u, w = pts[b], pts[a], pts[(b + 1) % n]
-            else:  # edges n-1 and 0 share vertex 0
-                s, u, w = pts[0], pts[n - 1], pts[1]
-            if _o(u, s, w) == 0:
-                dot = (u[0] - s[0]) * (w[0] - s[0]) + (u[1] - s[1]) * (w[1] - s[1])
-                if dot > 0:
-                    found.append((a, b, "overlaps"))
-            continue
-        how = _segments_meet(*edges[a], *edges[b])
-        if how is not None:
-            found.append((a, b, how))
-    return min(found) if found else None
-
-
-def _seg_dist2(p, q, r) -> fmpq:
-    """Squared distance from point r to segment pq (p != q), exact."""
-    dx, dy = q[0] - p[0], q[1] - p[1]
-    t = ((r[0] - p[0]) * dx + (r[1] - p[1]) * dy) / (dx * dx + dy * dy)
-    t = max(fmpq(0), min(fmpq(1), t))
-    ex, ey = p[0] + t * dx - r[0], p[1] + t * dy - r[1]
-    return ex * ex + ey * ey
-
-
-def _tolerance_breaks_simplicity(pts, tol) -> tuple[int, int, str] | None:
-    """The first pair of edges (i < j) of a simple polygon that could touch or cross when
-    every vertex moves anywhere within distance ``tol`` (source (a)), or None when every
-    such realization stays simple. Exact, sufficient conditions:
-
-    * non-adjacent edges at distance > 2·tol stay disjoint (each moved edge lies within
-      tol of its nominal edge: a point λp' + (1−λ)q' differs from λp + (1−λ)q by at most
-      λ|e_p| + (1−λ)|e_q| <= tol);
-    * adjacent edges s→u, s→w can only meet away from s when u', s', w' become collinear
-      with u', w' on the same side of s'. With A = u − s, B = w − s and |u' − s' − A|,
-      |w' − s' − B| <= 2·tol, cross and dot move by at most
-      2·tol·(|A| + |B|) + 4·tol² <= 2·tol·sqrt(2(|A|² + |B|²)) + 4·tol²; excluded when
-      |cross(A, B)| or −dot(A, B) exceeds that bound (compared squared, exactly;
-      ``proofs/tolerance_simplicity.py``).
-    """
-    if tol == 0:
-        return None
-    n = len(pts)
-    edges = [(pts[j], pts[(j + 1) % n]) for j in range(n)]
-    lim = 4 * tol * tol
-    found: list[tuple[int, int, str]] = []
-    boxes = [(min(p[0], q[0]) - tol, max(p[0], q[0]) + tol, min(p[1], q[1]) - tol,
-              max(p[1], q[1]) + tol) for p, q in edges]
-
-    def clear(x, aa, bb):
-        # x > 2 tol (|A| + |B|) + 4 tol^2 follows from x - 4 tol^2 > 0 and
-        # (x - 4 tol^2)^2 > 8 tol^2 (|A|^2 + |B|^2)
-        m = x - 4 * tol * tol
-        return m > 0 and m * m > 8 * tol * tol * (aa + bb)
-
-    for s_i in range(n):  # adjacent pairs: edge s_i-1 (u -> s) and edge s_i (s -> w)
-        s, u, w = pts[s_i], pts[s_i - 1], pts[(s_i + 1) % n]
-        A = (u[0] - s[0], u[1] - s[1])
-        B = (w[0] - s[0], w[1] - s[1])
-        cross = A[0] * B[1] - A[1] * B[0]
-        dot = A[0] * B[0] + A[1] * B[1]
-        aa, bb = A[0] * A[0] + A[1] * A[1], B[0] * B[0] + B[1] * B[1]
-        if not (clear(abs(cross), aa, bb) or clear(-dot, aa, bb)):
-            i, j = sorted(((s_i - 1) % n, s_i))
-            found.append((i, j, "meet at a corner too sharp for it (they may fold onto each "
-                                "other)"))
-    for a, b in _overlapping_box_pairs(boxes):
-        if b == a + 1 or (a == 0 and b == n - 1):
-            continue
-        (p, q), (r, t) = edges[a], edges[b]
-        d2 = min(_seg_dist2(p, q, r), _seg_dist2(p, q, t), _seg_dist2(r, t, p),
-                 _seg_dist2(r, t, q))
-        if d2 <= lim:
-            found.append((a, b, "come within twice the tolerance of each other"))
-    return min(found) if found else None
 
 
 # --------------------------------------------------------------------------------------

@@ -1,4 +1,4 @@
-"""Claims behind pathval.task._tolerance_breaks_simplicity (tolerances that keep polygons
+"""Claims behind exactgeo.polygons.simplicity_violation_under_tolerance (tolerances that keep polygons
 simple). Every vertex moves by a vector of length <= t (source (a)).
 
 1. A moved edge stays within t of its nominal edge: the point at parameter λ moves by

@@ -520,7 +520,7 @@ small = st.tuples(st.integers(-3, 3), st.integers(-3, 3))
 def test_segment_meeting_matches_oracle(a, b, c, d):
     """The private segment test alone: fails if it misses or invents a common point of two
     closed segments, or misnames a crossing / collinear overlap."""
-    from pathval.task import _segments_meet
+    from exactgeo.polygons import segments_meet as _segments_meet
 
     if a == b or c == d:
         return
