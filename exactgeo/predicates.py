@@ -54,6 +54,7 @@ import numpy as np
 from flint import arb, ctx, fmpq, fmpq_mat, fmpz
 
 from .errors import ExactGeoError, FilterRangeError, InvalidNumberError, InvalidShapeError
+from .expansions import expansion_sign, expansion_sum, split, two_diff, two_product
 from .numbers import Q
 from .signs import UNDETERMINED, Sign
 
@@ -69,6 +70,7 @@ __all__ = [
     "side_of_line_float_stage",
     "StageCounts",
     "float_filter_disabled",
+    "adaptive_stage_disabled",
     "ball_filter_disabled",
     "UNIT_ROUNDOFF",
     "ORIENT2D_ERRBOUND_A",
@@ -78,6 +80,8 @@ __all__ = [
     "ORIENT2D_SAFE_RANGE",
     "SIDE_OF_LINE_SAFE_RANGE",
     "DET3_ENTRY_RANGE",
+    "ORIENT2D_ADAPTIVE_RANGE",
+    "ORIENT2D_ERRBOUND_C",
     "BALL_PRECISION_BITS",
 ]
 
@@ -121,6 +125,21 @@ SIDE_OF_LINE_SAFE_RANGE = (2.0**-495, 2.0**510)
 #: proofs/float_bounds.py, "det3 range"); other matrices go to the ball stage.
 DET3_ENTRY_RANGE = (2.0**-300, 2.0**300)
 
+#: The orient2d adaptive stage (error-free transformations, exact without fmpq) runs on a
+#: row only when every coordinate is 0 or has magnitude in this closed range. Then every
+#: coordinate, difference, tail and split half is a multiple of 2^-452 of magnitude at
+#: most 2^401, so no operation of the stage overflows, every non-zero product is normal
+#: (>= 2^-904) and Dekker's two-product is exact (proofs/adaptive_orient2d.py, "range").
+#: Rows outside it go to the ball and exact (fmpq) stages.
+ORIENT2D_ADAPTIVE_RANGE = (2.0**-400, 2.0**400)
+
+#: 16u^2 = 2^-102: the stage-C test of the adaptive orient2d. With the rounded
+#: differences' exact products L + Lt = ab, R + Rt = cd, the first-order tail terms added
+#: in float and the result det_C, the sign of det_C is exact whenever
+#: |det_C| > fl(ERRBOUND_C * fl(|L| + |R|)) on ORIENT2D_ADAPTIVE_RANGE
+#: (proofs/adaptive_orient2d.py, "stage C").
+ORIENT2D_ERRBOUND_C = 16.0 * UNIT_ROUNDOFF * UNIT_ROUNDOFF
+
 #: Working precision (bits) of the ball stage.
 BALL_PRECISION_BITS = 128
 
@@ -134,12 +153,14 @@ _TWO53 = 2**53
 # ----------------------------------------------------------------------------- switches
 
 _FLOAT_ON: contextvars.ContextVar[bool] = contextvars.ContextVar("exactgeo_float_filter", default=True)
+_ADAPT_ON: contextvars.ContextVar[bool] = contextvars.ContextVar("exactgeo_adaptive_stage", default=True)
 _BALL_ON: contextvars.ContextVar[bool] = contextvars.ContextVar("exactgeo_ball_filter", default=True)
 
 
 @contextlib.contextmanager
 def float_filter_disabled():
-    """Within the block, the predicates skip their float stage (ball and exact decide).
+    """Within the block, the predicates skip their float stages: the float filter and
+    the adaptive (expansion) stage; ball and exact decide.
 
     Used by tests to run one suite with and without the filter; results are identical
     (every stage is exact), only :class:`StageCounts` change.
@@ -149,6 +170,16 @@ def float_filter_disabled():
         yield
     finally:
         _FLOAT_ON.reset(token)
+
+
+@contextlib.contextmanager
+def adaptive_stage_disabled():
+    """Within the block, orient2d skips its adaptive (expansion) stage only."""
+    token = _ADAPT_ON.set(False)
+    try:
+        yield
+    finally:
+        _ADAPT_ON.reset(token)
 
 
 @contextlib.contextmanager
@@ -164,30 +195,35 @@ def ball_filter_disabled():
 class StageCounts:
     """How many answers each stage gave; pass one as ``stats=`` to accumulate.
 
-    Attributes ``float``, ``ball``, ``exact`` (ints). ``reset()`` zeroes them,
-    ``as_dict()`` returns ``{"float": ..., "ball": ..., "exact": ...}``, ``total`` is
-    their sum (the number of answers given).
+    Attributes ``float`` (float filter), ``adaptive`` (orient2d's expansion stage),
+    ``ball``, ``exact`` (ints). ``reset()`` zeroes them, ``as_dict()`` returns
+    ``{"float": ..., "adaptive": ..., "ball": ..., "exact": ...}``, ``total`` is their
+    sum (the number of answers given).
     """
 
-    __slots__ = ("float", "ball", "exact")
+    __slots__ = ("float", "adaptive", "ball", "exact")
 
     def __init__(self) -> None:
         self.reset()
 
     def reset(self) -> None:
         self.float = 0
+        self.adaptive = 0
         self.ball = 0
         self.exact = 0
 
     def as_dict(self) -> dict:
-        return {"float": self.float, "ball": self.ball, "exact": self.exact}
+        return {"float": self.float, "adaptive": self.adaptive, "ball": self.ball, "exact": self.exact}
 
     @property
     def total(self) -> int:
-        return self.float + self.ball + self.exact
+        return self.float + self.adaptive + self.ball + self.exact
 
     def __repr__(self) -> str:
-        return f"StageCounts(float={self.float}, ball={self.ball}, exact={self.exact})"
+        return (
+            f"StageCounts(float={self.float}, adaptive={self.adaptive}, ball={self.ball}, "
+            f"exact={self.exact})"
+        )
 
 
 def _check_stats(stats, fname):
@@ -518,6 +554,20 @@ def _all_float(vals) -> bool:
 
 # ============================================================================= orient2d
 
+def _o2d_value(px, py, qx, qy, rx, ry):
+    """The orient2d expression, written once: evaluated on arb balls (ball stage) and on
+    fmpq (exact stage)."""
+    return (qx - px) * (ry - py) - (qy - py) * (rx - px)
+
+
+def _o2d_ball(*v):
+    return _arb_sign(_o2d_value(*v))
+
+
+def _o2d_exact(*v):
+    return _exact_sign(_o2d_value(*v))
+
+
 def _o2d_float(px, py, qx, qy, rx, ry):
     """Float stage on Python floats: (sign or None, in_range). Exact op order of the proof."""
     a = qx - px
@@ -541,12 +591,132 @@ def _o2d_float(px, py, qx, qy, rx, ry):
     return None, (S - S == 0.0 and S > FLOAT_STAGE_TINY)
 
 
-def _o2d_ball(px, py, qx, qy, rx, ry):
-    return _arb_sign((qx - px) * (ry - py) - (qy - py) * (rx - px))
+def _o2d_stage_c(px, py, qx, qy, rx, ry):
+    """Adaptive stage C on floats or arrays in ORIENT2D_ADAPTIVE_RANGE: ``(det_C, T)``.
+
+    The sign of ``det_C`` is the exact sign when ``|det_C| > T`` (proofs/adaptive_orient2d.py,
+    "stage C"; the operations below, in this order, are the ones proved). Exact steps:
+    the differences with their tails (two_diff), the products of the rounded differences
+    (two_product), their difference (two_diff). Float steps: the tail products of first
+    order; the second-order products ``at*bt``, ``ct*dt`` are left out (bounded).
+    """
+    a, at = two_diff(qx, px)
+    b, bt = two_diff(ry, py)
+    c, ct = two_diff(qy, py)
+    d, dt = two_diff(rx, px)
+    L, Lt = two_product(a, b)
+    R, Rt = two_product(c, d)
+    s1, s0 = two_diff(L, R)
+    h1 = Lt - Rt
+    h2 = a * bt + at * b
+    h3 = c * dt + ct * d
+    f = h2 - h3
+    g = (s0 + h1) + f
+    det = s1 + g
+    T = ORIENT2D_ERRBOUND_C * (abs(L) + abs(R))
+    return det, T
 
 
-def _o2d_exact(px, py, qx, qy, rx, ry):
-    return _exact_sign((qx - px) * (ry - py) - (qy - py) * (rx - px))
+def _o2d_expansion_sign(px, py, qx, qy, rx, ry) -> np.ndarray:
+    """Adaptive stage D: the exact sign (int8 array) from a nonoverlapping expansion.
+
+    Arrays in ORIENT2D_ADAPTIVE_RANGE. With x - y = s + t exactly for each difference,
+    det = (a + at)(b + bt) - (c + ct)(d + dt) is the sum of eight exact products
+    (two_product: two components each), summed by expansion_sum into 16 components; rows
+    whose four tails are 0 only need the first four (``ab - cd``). Exact.
+    """
+    a, at = two_diff(qx, px)
+    b, bt = two_diff(ry, py)
+    c, ct = two_diff(qy, py)
+    d, dt = two_diff(rx, px)
+    sa, sb, sc, sd = split(a), split(b), split(c), split(d)
+    L, Lt = two_product(a, b, sa, sb)
+    R, Rt = two_product(c, d, sc, sd)
+    B = expansion_sum([Lt, L], [-Rt, -R])
+    sign = expansion_sign(B)
+    tails = (at != 0.0) | (bt != 0.0) | (ct != 0.0) | (dt != 0.0)
+    if tails.any():
+        k = np.flatnonzero(tails)
+        a, b, c, d, at, bt, ct, dt = (x[k] for x in (a, b, c, d, at, bt, ct, dt))
+        sa, sb, sc, sd = ((h[k], lo[k]) for h, lo in (sa, sb, sc, sd))
+        sat, sbt, sct, sdt = split(at), split(bt), split(ct), split(dt)
+
+        def prod(x, y, sx, sy, neg):
+            p, e = two_product(x, y, sx, sy)
+            return [-e, -p] if neg else [e, p]
+
+        C1 = expansion_sum(prod(a, bt, sa, sbt, False), prod(c, dt, sc, sdt, True))
+        C2 = expansion_sum(prod(at, b, sat, sb, False), prod(ct, d, sct, sd, True))
+        D1 = expansion_sum(prod(at, bt, sat, sbt, False), prod(ct, dt, sct, sdt, True))
+        Bk = [x[k] for x in B]
+        total = expansion_sum(expansion_sum(Bk, C1), expansion_sum(C2, D1))
+        sign[k] = expansion_sign(total)
+    return sign
+
+
+def _adaptive_in_range(*cols) -> np.ndarray:
+    """Rows (bool array) whose coordinates are all 0 or in ORIENT2D_ADAPTIVE_RANGE."""
+    lo, hi = ORIENT2D_ADAPTIVE_RANGE
+    ok = None
+    for x in cols:
+        ax = np.abs(x)
+        r = (ax == 0.0) | ((ax >= lo) & (ax <= hi))
+        ok = r if ok is None else (ok & r)
+    return ok
+
+
+def _o2d_adaptive(cols, out_signs: np.ndarray) -> np.ndarray:
+    """The adaptive stage on gathered float columns (six 1-D arrays of one length k).
+
+    Writes the exact sign of every in-range row into ``out_signs`` (int8, length k) and
+    returns the bool mask of the rows it answered (exactly the in-range rows).
+    """
+    with np.errstate(all="ignore"):
+        ok = _adaptive_in_range(*cols)
+        sel = None if ok.all() else np.flatnonzero(ok)
+        c = cols if sel is None else [x[sel] for x in cols]
+        if len(c[0]) == 0:
+            return ok
+        det, T = _o2d_stage_c(*c)
+        sgn = np.sign(det).astype(np.int8)
+        hard = ~(np.abs(det) > T)
+        if hard.any():
+            h = np.flatnonzero(hard)
+            sgn[h] = _o2d_expansion_sign(*[x[h] for x in c])
+    if sel is None:
+        out_signs[:] = sgn
+    else:
+        out_signs[sel] = sgn
+    return ok
+
+
+def _o2d_adaptive_scalar(vals):
+    """Scalar stage C on six Python floats: a sign, or None (out of range / undecided)."""
+    lo, hi = ORIENT2D_ADAPTIVE_RANGE
+    for v in vals:
+        av = abs(v)
+        if not (av == 0.0 or lo <= av <= hi):
+            return None
+    det, T = _o2d_stage_c(*vals)
+    if det > T:
+        return 1
+    if -det > T:
+        return -1
+    return None
+
+
+_SIGNS = (Sign.NEGATIVE, Sign.ZERO, Sign.POSITIVE)
+_FAST_INT_MAX = 2**53
+
+
+def _fast_float(x):
+    """x as a Python float when it is a float or an int a float holds exactly, else None."""
+    t = type(x)
+    if t is float:
+        return x
+    if t is int and -_FAST_INT_MAX <= x <= _FAST_INT_MAX:
+        return float(x)
+    return None
 
 
 def orient2d(p, q, r, *, stats: StageCounts | None = None) -> Sign:
@@ -555,6 +725,10 @@ def orient2d(p, q, r, *, stats: StageCounts | None = None) -> Sign:
     POSITIVE when p, q, r turn counter-clockwise (r left of the directed line p->q),
     NEGATIVE clockwise, ZERO collinear (``docs/conventions.md``). Guarantee: **exact**
     for the exact values of the inputs (floats by their binary value).
+
+    Float and int coordinates take a fast path (the float filter on Python floats, no
+    fmpq built); the adaptive stage C, the ball and the exact stage follow only when the
+    filter cannot decide.
 
     Parameters
     ----------
@@ -576,6 +750,29 @@ def orient2d(p, q, r, *, stats: StageCounts | None = None) -> Sign:
     >>> orient2d((0, 0), ("1/3", "1/3"), (1, 1))
     <Sign.ZERO: 0>
     """
+    if type(p) in _PAIR_TYPES and type(q) in _PAIR_TYPES and type(r) in _PAIR_TYPES:
+        if len(p) == 2 and len(q) == 2 and len(r) == 2:
+            px, py = p
+            qx, qy = q
+            rx, ry = r
+            if not (type(px) is float and type(py) is float and type(qx) is float
+                    and type(qy) is float and type(rx) is float and type(ry) is float):
+                px, py, qx, qy, rx, ry = (_fast_float(v) for v in (px, py, qx, qy, rx, ry))
+            if None not in (px, py, qx, qy, rx, ry) and _FLOAT_ON.get() and _python_env_ok():
+                # the float stage of _o2d_float, inlined (same operations, same order)
+                a = qx - px
+                b = ry - py
+                c = qy - py
+                d = rx - px
+                L = a * b
+                R = c * d
+                D = L - R
+                T = ORIENT2D_ERRBOUND_A * (abs(L) + abs(R)) + FLOAT_STAGE_TINY
+                if D > T or -D > T:
+                    if stats is not None:
+                        _check_stats(stats, "orient2d")
+                        stats.float += 1
+                    return _SIGNS[2] if D > 0.0 else _SIGNS[0]
     fname = "orient2d"
     _check_stats(stats, fname)
     vals = (
@@ -587,7 +784,16 @@ def orient2d(p, q, r, *, stats: StageCounts | None = None) -> Sign:
             if stats is not None:
                 stats.float += 1
             return Sign(s)
+        if _ADAPT_ON.get():
+            s = _o2d_adaptive_scalar(vals)
+            if s is not None:
+                if stats is not None:
+                    stats.adaptive += 1
+                return _SIGNS[s + 1]
     return _scalar_later(vals, stats, _o2d_ball, _o2d_exact)
+
+
+_PAIR_TYPES = (tuple, list)
 
 
 def orient2d_float_stage(p, q, r):
@@ -627,59 +833,110 @@ def _require_floats(vals, fname, names):
             )
 
 
-def _o2d_float_batch(px, py, qx, qy, rx, ry, n: int, out: np.ndarray) -> np.ndarray:
-    """Vectorised orient2d float stage over n rows (columns: 1-D float arrays or floats).
+def _o2d_float_batch_points(P, Qp, R, n: int, out: np.ndarray) -> np.ndarray:
+    """Vectorised orient2d float stage over n rows of point arrays (each (n, 2) or (1, 2)).
 
     Writes the certain signs into ``out`` (int8) and returns the sorted indices of the
-    rows it could not decide. Same operations, in the same order, as the proof.
+    rows it could not decide. Per chunk, first a semi-static test: with
+    ``T_c = fl(fl(E * fl(m + m)) + TINY)``, ``m`` the largest ``|L|`` or ``|R|`` of the
+    chunk, every row with ``|D| > T_c`` also passes its own test
+    ``|D| > fl(fl(E * fl(|L| + |R|)) + TINY)`` (rounding is monotone and
+    ``|L| + |R| <= m + m``), which is the proven one (proofs/float_bounds.py); the rows
+    passing it are counted, and when some row of the chunk fails it (or a value is not
+    finite, which fails every comparison), the per-row test decides the chunk. Same
+    operations, in the same order, as the proof.
     """
     E, TINY = ORIENT2D_ERRBOUND_A, FLOAT_STAGE_TINY
     ch = min(_CHUNK, max(n, 1))
-    a, b, c, d = (np.empty(ch) for _ in range(4))
-    ok = np.empty(ch, dtype=bool)
-    cols = (px, py, qx, qy, rx, ry)
-    arrs = [isinstance(x, np.ndarray) for x in cols]
+    u = np.empty((ch, 2))
+    v = np.empty((ch, 2))
+    LR = np.empty((2, ch))
+    Db, Wb = np.empty(ch), np.empty(ch)
+    pos = np.empty(ch, dtype=bool)
+    neg = np.empty(ch, dtype=bool)
+    bP, bQ, bR = P.shape[0] == 1, Qp.shape[0] == 1, R.shape[0] == 1
     undecided = []
     with np.errstate(all="ignore"):
         for s in range(0, n, ch):
             e = min(n, s + ch)
-            if e - s != ch:
-                m = e - s
-                a, b, c, d, ok = a[:m], b[:m], c[:m], d[:m], ok[:m]
-            Px, Py, Qx, Qy, Rx, Ry = (x[s:e] if isa else x for x, isa in zip(cols, arrs))
-            np.subtract(Qx, Px, out=a)
-            np.subtract(Ry, Py, out=b)
-            np.subtract(Qy, Py, out=c)
-            np.subtract(Rx, Px, out=d)
-            np.multiply(a, b, out=a)  # L
-            np.multiply(c, d, out=c)  # R
-            np.subtract(a, c, out=b)  # D = L - R
-            np.abs(a, out=a)
-            np.abs(c, out=c)
-            np.add(a, c, out=a)  # S = |L| + |R|
-            np.multiply(a, E, out=a)  # T = fl(E S)
-            np.add(a, TINY, out=a)  # T' = fl(T + TINY)
-            np.abs(b, out=c)
-            np.greater(c, a, out=ok)  # |D| > T'  (False for inf / nan)
-            np.sign(b, out=out[s:e], casting="unsafe")
-            if not ok.all():
-                undecided.append(np.flatnonzero(~ok) + s)
+            m = e - s
+            if m != ch:
+                u, v, LR, Db, Wb, pos, neg = u[:m], v[:m], LR[:, :m], Db[:m], Wb[:m], pos[:m], neg[:m]
+            Lb, Rb = LR[0], LR[1]
+            Ps = P if bP else P[s:e]
+            np.subtract(Qp if bQ else Qp[s:e], Ps, out=u)  # (a, c) = (qx - px, qy - py)
+            np.subtract(R if bR else R[s:e], Ps, out=v)  # (d, b) = (rx - px, ry - py)
+            np.multiply(u[:, 0], v[:, 1], out=Lb)  # L = a b
+            np.multiply(u[:, 1], v[:, 0], out=Rb)  # R = c d
+            np.subtract(Lb, Rb, out=Db)  # D = L - R
+            mx = max(float(LR.max()), -float(LR.min()))  # m (nan propagates)
+            Tc = E * (mx + mx)
+            Tc = Tc + TINY
+            np.greater(Db, Tc, out=pos)
+            np.less(Db, -Tc, out=neg)
+            np.subtract(pos.view(np.int8), neg.view(np.int8), out=out[s:e])
+            if np.count_nonzero(pos) + np.count_nonzero(neg) == m:
+                continue
+            # per-row test on this chunk
+            np.greater(Db, 0.0, out=pos)
+            np.less(Db, 0.0, out=neg)
+            np.subtract(pos.view(np.int8), neg.view(np.int8), out=out[s:e])
+            np.abs(Db, out=Wb)
+            np.abs(Lb, out=Lb)
+            np.abs(Rb, out=Rb)
+            np.add(Lb, Rb, out=Lb)  # S = |L| + |R|
+            np.multiply(Lb, E, out=Lb)  # T = fl(E S)
+            np.add(Lb, TINY, out=Lb)  # T' = fl(T + TINY)
+            np.greater(Wb, Lb, out=pos)  # |D| > T'  (False for inf / nan)
+            if not pos.all():
+                undecided.append(np.flatnonzero(~pos) + s)
     if not undecided:
         return np.empty(0, dtype=np.intp)
     idx = np.concatenate(undecided)
     # exact-zero shortcut on the refused rows (vectorised over the subset)
-    g = [x[idx] if isa else x for x, isa in zip(cols, arrs)]
+    g = _gather_o2d(P, Qp, R, idx)
     with np.errstate(all="ignore"):
         a = g[2] - g[0]
         b = g[5] - g[1]
         c = g[3] - g[1]
         d = g[4] - g[0]
         zero = (((a == 0.0) | (b == 0.0)) & ((c == 0.0) | (d == 0.0))) & (np.abs(a * b) + np.abs(c * d) == 0.0)
-    zero = np.broadcast_to(zero, idx.shape)
     if zero.any():
         out[idx[zero]] = 0
         idx = idx[~zero]
     return idx
+
+
+def _gather_o2d(P, Qp, R, idx):
+    """The six coordinate columns (px, py, qx, qy, rx, ry) of rows ``idx``, as arrays."""
+    cols = []
+    for A in (P, Qp, R):
+        if A.shape[0] == 1:
+            cols += [np.full(len(idx), A[0, 0]), np.full(len(idx), A[0, 1])]
+        else:
+            sub = A[idx]
+            cols += [sub[:, 0], sub[:, 1]]
+    return cols
+
+
+def _o2d_batch(P, Qp, R, n, out):
+    """Float filter then adaptive stage on float point arrays (each (n, 2) or (1, 2)).
+
+    Returns ``(undecided, adaptive)``: the rows left for the ball and exact stages (out
+    of the adaptive stage's range) and the rows the adaptive stage answered.
+    """
+    und = _o2d_float_batch_points(P, Qp, R, n, out)
+    if len(und) == 0 or not _ADAPT_ON.get():
+        return und, _NO_ROWS
+    cols = _gather_o2d(P, Qp, R, und)
+    sg = np.empty(len(und), dtype=np.int8)
+    done = _o2d_adaptive(cols, sg)
+    ad = und[done]
+    out[ad] = sg[done]
+    return und[~done], ad
+
+
+_NO_ROWS = np.empty(0, dtype=np.intp)
 
 
 def _run_batch(fname, args, stats, float_batch, ball_fn, exact_fn):
@@ -688,23 +945,29 @@ def _run_batch(fname, args, stats, float_batch, ball_fn, exact_fn):
     if n == 0:
         return out
     nonfloat = _nonfloat_rows(n, *args)
-    if _FLOAT_ON.get() and (nonfloat is None or not nonfloat.all()) and _numpy_env_ok():
-        und = float_batch(args, n, out)
+    if (
+        _FLOAT_ON.get()
+        and (nonfloat is None or not nonfloat.all())
+        and _numpy_env_ok()
+        and _python_env_ok()
+    ):
+        und, ad = float_batch(args, n, out)
         if nonfloat is not None:
+            # rows with a non-binary64 entry ran on placeholders: their answers do not count
             und = np.union1d(und[~nonfloat[und]], np.flatnonzero(nonfloat))
-        nfloat = n - len(und)
+            ad = ad[~nonfloat[ad]]
+        if stats is not None:
+            stats.adaptive += len(ad)
+            stats.float += n - len(und) - len(ad)
     else:
         und = np.arange(n)
-        nfloat = 0
-    if stats is not None:
-        stats.float += nfloat
     _later_stages(fname, und, out, stats, ball_fn, exact_fn, *args)
     return out
 
 
 def _o2d_batch_args(args, n, out):
     P, Qa, R = args
-    return _o2d_float_batch(P.col(0), P.col(1), Qa.col(0), Qa.col(1), R.col(0), R.col(1), n, out)
+    return _o2d_batch(P.f, Qa.f, R.f, n, out)
 
 
 def orient2d_many(p, q, r, *, stats: StageCounts | None = None) -> np.ndarray:
@@ -716,10 +979,13 @@ def orient2d_many(p, q, r, *, stats: StageCounts | None = None) -> np.ndarray:
     Returns an ``int8`` array of shape (n,) with +1 (counter-clockwise), -1, 0.
     Guarantee: **exact**, entry by entry, as :func:`orient2d`.
 
-    The float stage runs on whole arrays (in cache-sized chunks, no Python loop); only
-    the rows it leaves undecided go to the ball and exact stages. Rows holding a number
-    that is not exactly a binary64 value skip the float stage. ``stats`` is incremented
-    by the number of answers of each stage (they add up to n).
+    Stages, all vectorised over whole arrays (no Python loop per row): the float filter
+    (in cache-sized chunks); for the rows it refuses, the adaptive stage (error-free
+    transformations: stage C with a proven bound, then an exact expansion), which
+    answers every row whose coordinates are 0 or in :data:`ORIENT2D_ADAPTIVE_RANGE`.
+    Only the remaining rows (coordinates beyond that range, or numbers that are not
+    exactly binary64 values) go to the ball and exact stages, one Python call each.
+    ``stats`` is incremented by the number of answers of each stage (they add up to n).
 
     Raises InvalidShapeError (wrong or non-broadcastable shapes, ragged lists) and
     InvalidNumberError (NaN, infinities, bools, strings that are not numbers), naming
@@ -762,12 +1028,17 @@ def _sol_float(a, b, c, x, y):
     return None, (S - S == 0.0 and S > FLOAT_STAGE_TINY)
 
 
-def _sol_ball(a, b, c, x, y):
-    return _arb_sign(a * x + b * y + c)
+def _sol_value(a, b, c, x, y):
+    """The side_of_line expression, written once for the ball and the exact stage."""
+    return a * x + b * y + c
 
 
-def _sol_exact(a, b, c, x, y):
-    return _exact_sign(a * x + b * y + c)
+def _sol_ball(*v):
+    return _arb_sign(_sol_value(*v))
+
+
+def _sol_exact(*v):
+    return _exact_sign(_sol_value(*v))
 
 
 def _line_tuple(line, fname, name="line"):
@@ -822,6 +1093,10 @@ def side_of_line_float_stage(line, point):
 
 
 def _sol_float_batch(args, n, out):
+    return _sol_float_rows(args, n, out), _NO_ROWS
+
+
+def _sol_float_rows(args, n, out):
     Lz, Pt = args
     cols = (Lz.col(0), Lz.col(1), Lz.col(2), Pt.col(0), Pt.col(1))
     arrs = [isinstance(x, np.ndarray) for x in cols]
@@ -985,6 +1260,10 @@ def det3_float_stage(m):
 
 
 def _det3_float_batch(args, n, out):
+    return _det3_float_rows(args, n, out), _NO_ROWS
+
+
+def _det3_float_rows(args, n, out):
     (A,) = args
     F = A.f
     lo, hi = DET3_ENTRY_RANGE

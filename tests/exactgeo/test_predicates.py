@@ -171,11 +171,11 @@ def test_orient2d_float_stage_never_wrong(tri):
 def test_orient2d_batch_float_stage_never_wrong_and_matches_scalar(tris):
     """The vectorised float stage decides exactly the rows the scalar float stage decides,
     with the exact sign (fails on a wrong batch certificate or a batch/scalar mismatch)."""
-    from exactgeo.predicates import _o2d_float_batch
+    from exactgeo.predicates import _o2d_float_batch_points
 
     A = np.array([[c for pt in t for c in pt] for t in tris], dtype=np.float64)
     out = np.full(len(A), 99, dtype=np.int8)
-    und = set(_o2d_float_batch(*(A[:, j] for j in range(6)), len(A), out).tolist())
+    und = set(_o2d_float_batch_points(A[:, 0:2], A[:, 2:4], A[:, 4:6], len(A), out).tolist())
     for i, t in enumerate(tris):
         try:
             s = orient2d_float_stage(*t)
@@ -235,7 +235,7 @@ def test_float_stages_are_useful_on_ordinary_input():
     n = 5000
     st_ = StageCounts()
     orient2d_many(rng.random((n, 2)), rng.random((n, 2)), rng.random((n, 2)), stats=st_)
-    assert st_.as_dict() == {"float": n, "ball": 0, "exact": 0}
+    assert st_.as_dict() == {"float": n, "adaptive": 0, "ball": 0, "exact": 0}
     st_.reset()
     det3_sign_many(rng.standard_normal((n, 3, 3)), stats=st_)
     assert st_.float == n
@@ -719,7 +719,7 @@ def test_stage_counts_and_switches():
     """StageCounts accumulates and resets; the switches restore the previous state, also
     after an exception (fails if a switch leaked)."""
     c = StageCounts()
-    assert c.as_dict() == {"float": 0, "ball": 0, "exact": 0}
+    assert c.as_dict() == {"float": 0, "adaptive": 0, "ball": 0, "exact": 0}
     orient2d((0.0, 0.0), (1.0, 0.0), (0.0, 1.0), stats=c)
     orient2d((0, 0), (Fraction(1, 3), Fraction(1, 3)), (1, 1), stats=c)
     assert c.float == 1 and c.total == 2
@@ -736,7 +736,7 @@ def test_stage_counts_and_switches():
     c.reset()
     with ball_filter_disabled():
         orient2d((0, 0), (Fraction(1, 3), Fraction(1, 3)), (1, 1), stats=c)
-    assert c.as_dict() == {"float": 0, "ball": 0, "exact": 1}
+    assert c.as_dict() == {"float": 0, "adaptive": 0, "ball": 0, "exact": 1}
 
 
 def test_large_ints_are_exact():
