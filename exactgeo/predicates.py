@@ -665,14 +665,45 @@ def _adaptive_in_range(*cols) -> np.ndarray:
     return ok
 
 
+#: Rows out of ORIENT2D_ADAPTIVE_RANGE are scaled by a power of two (one per row) so that
+#: their largest coordinate magnitude lies in [2^389, 2^390): orient2d is homogeneous of
+#: degree 2, so the sign is unchanged, and the scaled row is used only if it is in range
+#: and no non-zero coordinate became 0 (then no scaled value is subnormal or was flushed,
+#: so the scaling was exact).
+_RESCALE_TOP = 390
+
+
+def _rescale_rows(cols):
+    """Each row of the six columns times 2^k(row) (exact where used, see _RESCALE_TOP)."""
+    m = np.abs(cols[0])
+    for x in cols[1:]:
+        m = np.maximum(m, np.abs(x))
+    _, e = np.frexp(m)  # m = f 2^e, 0.5 <= f < 1 (e = 0 for m = 0)
+    k = _RESCALE_TOP - e
+    return [np.ldexp(x, k) for x in cols]
+
+
 def _o2d_adaptive(cols, out_signs: np.ndarray) -> np.ndarray:
     """The adaptive stage on gathered float columns (six 1-D arrays of one length k).
 
-    Writes the exact sign of every in-range row into ``out_signs`` (int8, length k) and
-    returns the bool mask of the rows it answered (exactly the in-range rows).
+    Writes the exact sign of every row it answers into ``out_signs`` (int8, length k) and
+    returns the bool mask of those rows: the rows in ORIENT2D_ADAPTIVE_RANGE, and the
+    rows that a power-of-two scaling brings into it.
     """
     with np.errstate(all="ignore"):
         ok = _adaptive_in_range(*cols)
+        if not ok.all():
+            out_idx = np.flatnonzero(~ok)
+            orig = [x[out_idx] for x in cols]
+            scaled = _rescale_rows(orig)
+            fixed = _adaptive_in_range(*scaled)
+            for x, y in zip(orig, scaled):
+                fixed &= (x == 0.0) == (y == 0.0)  # a non-zero flushed to 0 was not exact
+            if fixed.any():
+                cols = [x.copy() for x in cols]
+                for x, y in zip(cols, scaled):
+                    x[out_idx[fixed]] = y[fixed]
+                ok[out_idx[fixed]] = True
         sel = None if ok.all() else np.flatnonzero(ok)
         c = cols if sel is None else [x[sel] for x in cols]
         if len(c[0]) == 0:
@@ -968,6 +999,26 @@ def _run_batch(fname, args, stats, float_batch, ball_fn, exact_fn):
 def _o2d_batch_args(args, n, out):
     P, Qa, R = args
     return _o2d_batch(P.f, Qa.f, R.f, n, out)
+
+
+def _orient2d_float_points(P, Qp, R) -> np.ndarray:
+    """Exact orient2d signs (int8) for finite float64 point arrays (each (n, 2) or (1, 2)).
+
+    Internal (used by :mod:`exactgeo.hulls`): no parsing; the same stages as
+    :func:`orient2d_many`.
+    """
+    n = max(P.shape[0], Qp.shape[0], R.shape[0])
+    out = np.zeros(n, dtype=np.int8)
+    if _FLOAT_ON.get() and _numpy_env_ok() and _python_env_ok():
+        und, _ = _o2d_batch(P, Qp, R, n, out)
+    else:
+        und = np.arange(n)
+    if len(und):
+        cols = _gather_o2d(P, Qp, R, und)
+        rows = np.column_stack(cols).tolist()
+        for pos, vals in zip(und.tolist(), rows):
+            out[pos] = _scalar_later(tuple(vals), None, _o2d_ball, _o2d_exact)
+    return out
 
 
 def orient2d_many(p, q, r, *, stats: StageCounts | None = None) -> np.ndarray:
