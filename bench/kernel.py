@@ -1,16 +1,24 @@
-"""Benchmark of the filtered orient2d: certified batch vs raw float64 vs exact only.
+"""Benchmark of the exact kernel against plain numpy and compiled libraries, side by side.
 
-Run ``python bench/kernel.py [--n N] [--repeats R] [--exact-sample M]``. Not a test: it
-prints timings (best of R interleaved repeats) and ratios, the stage counts, and checks
-that on the near-degenerate grid every certified answer equals the exact one.
+Run ``python bench/kernel.py [--n N] [--repeats R] [--grid K] [--quick]``. Not a test: it
+prints timings (best of R interleaved repeats, in one process) and ratios, and checks
+every exact answer against an independent exact oracle (Python integers / fmpq).
+Optional competitors (the ``bench`` extra: scipy, shapely, cgal, shewchuk) are skipped
+with a note when not installed. CGAL is GPL: used here only, never by the library.
 
-* raw: numpy float64 ``(qx-px)*(ry-py) - (qy-py)*(rx-px)`` on the same arrays (no
-  guarantee), and the same followed by ``np.sign(...).astype(int8)`` (the same output
-  type as the certified function).
-* certified: ``exactgeo.orient2d_many`` (float stage vectorised, undecided rows to the
-  ball and exact stages).
-* exact only: ``orient2d_many`` with the float and ball stages disabled, timed on a
-  subsample of M rows and scaled to n per element (stated in the output).
+1. orient2d_many on n random point triples: the best plain numpy we could write (chunked,
+   contiguous, det and sign as int8; the fastest of several variants, all listed) against
+   the certified batch.
+2. The Kettner et al. near-degenerate grid (K x K consecutive doubles around (0.5, 0.5),
+   q = (12, 12), r = (24, 24)): certified batch vs Shewchuk's adaptive predicates (the
+   ``shewchuk`` C extension) called once per row, vs CGAL's Epick ``orientation`` on
+   pre-built ``Point_2`` objects; wrong signs of each against the exact oracle.
+3. Scalar orient2d per call on floats: exactgeo vs shewchuk vs CGAL (building points).
+4. convex_hull of n points (square, disc, circle, grid): exactgeo (indices and the fmpq
+   vertex list) vs scipy's qhull, shapely, CGAL (pre-built points and including building
+   them); every exactgeo hull checked against the fmpq monotone chain.
+5. Degenerate hull sets (collinear, duplicates, near-collinear at 1e300, subnormal grid):
+   exactgeo against the exact oracle; what qhull, shapely and CGAL return.
 """
 
 from __future__ import annotations
@@ -24,48 +32,138 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from exactgeo.predicates import (  # noqa: E402
-    StageCounts,
-    ball_filter_disabled,
-    float_filter_disabled,
-    orient2d_many,
-)
+from exactgeo.hulls import _hull_indices_exact, convex_hull, convex_hull_indices  # noqa: E402
 from exactgeo.numbers import Q  # noqa: E402
+from exactgeo.predicates import StageCounts, orient2d, orient2d_many  # noqa: E402
+
+try:
+    import shewchuk
+except ImportError:  # pragma: no cover
+    shewchuk = None
+try:
+    from CGAL import CGAL_Convex_hull_2
+    from CGAL.CGAL_Kernel import Point_2
+    from CGAL.CGAL_Kernel import orientation as cgal_orientation
+except ImportError:  # pragma: no cover
+    Point_2 = None
+try:
+    from scipy.spatial import ConvexHull
+    from scipy.spatial import QhullError
+except ImportError:  # pragma: no cover
+    ConvexHull = None
+try:
+    import shapely
+except ImportError:  # pragma: no cover
+    shapely = None
+
+CH = 16384
 
 
-def raw_det(P, Qa, R):
-    px, py = P[:, 0], P[:, 1]
-    qx, qy = Qa[:, 0], Qa[:, 1]
-    rx, ry = R[:, 0], R[:, 1]
-    return (qx - px) * (ry - py) - (qy - py) * (rx - px)
-
-
-def raw_sign(P, Qa, R):
-    return np.sign(raw_det(P, Qa, R)).astype(np.int8)
-
-
-def certified(P, Qa, R, stats=None):
-    return orient2d_many(P, Qa, R, stats=stats)
-
-
-def exact_only(P, Qa, R, stats=None):
-    with float_filter_disabled(), ball_filter_disabled():
-        return orient2d_many(P, Qa, R, stats=stats)
-
-
-def best_times(fns, repeats):
-    """Interleaved repeats: round i runs every fn once; returns the best time of each."""
-    best = [float("inf")] * len(fns)
+# ----------------------------------------------------------------------------- helpers
+def best_times(fns: dict, repeats: int) -> dict:
+    """Interleaved repeats: round i runs every fn once; the best time of each."""
+    best = {k: float("inf") for k in fns}
     for _ in range(repeats):
-        for j, fn in enumerate(fns):
+        for k, fn in fns.items():
             t0 = time.perf_counter()
             fn()
-            best[j] = min(best[j], time.perf_counter() - t0)
+            best[k] = min(best[k], time.perf_counter() - t0)
     return best
 
 
-def kettner_grid(k=256):
-    """p = (0.5 + i*ulp, 0.5 + j*ulp), q = (12, 12), r = (24, 24), i, j < k (Kettner et al.)."""
+def exact_signs(P, Qa, R):
+    """Exact orient2d signs with Python integers (every float is m 2^e; scale by 2^1100)."""
+
+    def I(x):
+        n, d = x.as_integer_ratio()
+        return n * (2**1100 // d)
+
+    out = np.empty(len(P), dtype=np.int8)
+    Qa = np.broadcast_to(Qa, P.shape)
+    R = np.broadcast_to(R, P.shape)
+    for i, (p, q, r) in enumerate(zip(P.tolist(), Qa.tolist(), R.tolist())):
+        px, py, qx, qy, rx, ry = I(p[0]), I(p[1]), I(q[0]), I(q[1]), I(r[0]), I(r[1])
+        v = (qx - px) * (ry - py) - (qy - py) * (rx - px)
+        out[i] = (v > 0) - (v < 0)
+    return out
+
+
+# ----------------------------------------------------------------------------- plain numpy
+def plain_whole(P, Qa, R):
+    """One expression on strided column views (seven full-size temporaries)."""
+    d = (Qa[:, 0] - P[:, 0]) * (R[:, 1] - P[:, 1]) - (Qa[:, 1] - P[:, 1]) * (R[:, 0] - P[:, 0])
+    return np.sign(d).astype(np.int8)
+
+
+def plain_chunked_sign(P, Qa, R):
+    """Chunked, contiguous (n, 2) differences, det, np.sign cast to int8."""
+    n = len(P)
+    out = np.empty(n, np.int8)
+    u, v, L, Rr = np.empty((CH, 2)), np.empty((CH, 2)), np.empty(CH), np.empty(CH)
+    for s in range(0, n, CH):
+        e = min(n, s + CH)
+        m = e - s
+        uu, vv, LL, RR = u[:m], v[:m], L[:m], Rr[:m]
+        np.subtract(Qa[s:e], P[s:e], out=uu)
+        np.subtract(R[s:e], P[s:e], out=vv)
+        np.multiply(uu[:, 0], vv[:, 1], out=LL)
+        np.multiply(uu[:, 1], vv[:, 0], out=RR)
+        np.subtract(LL, RR, out=LL)
+        np.sign(LL, out=out[s:e], casting="unsafe")
+    return out
+
+
+def plain_chunked_bool(P, Qa, R):
+    """As plain_chunked_sign, the sign as (det > 0) - (det < 0) on bool views (faster)."""
+    n = len(P)
+    out = np.empty(n, np.int8)
+    u, v, L, Rr = np.empty((CH, 2)), np.empty((CH, 2)), np.empty(CH), np.empty(CH)
+    b1, b2 = np.empty(CH, bool), np.empty(CH, bool)
+    for s in range(0, n, CH):
+        e = min(n, s + CH)
+        m = e - s
+        uu, vv, LL, RR, p1, p2 = u[:m], v[:m], L[:m], Rr[:m], b1[:m], b2[:m]
+        np.subtract(Qa[s:e], P[s:e], out=uu)
+        np.subtract(R[s:e], P[s:e], out=vv)
+        np.multiply(uu[:, 0], vv[:, 1], out=LL)
+        np.multiply(uu[:, 1], vv[:, 0], out=RR)
+        np.subtract(LL, RR, out=LL)
+        np.greater(LL, 0.0, out=p1)
+        np.less(LL, 0.0, out=p2)
+        np.subtract(p1.view(np.int8), p2.view(np.int8), out=out[s:e])
+    return out
+
+
+PLAIN = {
+    "plain numpy, whole arrays": plain_whole,
+    "plain numpy, chunked + np.sign": plain_chunked_sign,
+    "plain numpy, chunked + bool sign": plain_chunked_bool,
+}
+
+
+# ----------------------------------------------------------------------------- sections
+def section_random(n, repeats):
+    rng = np.random.default_rng(20240601)
+    P, Qa, R = rng.random((n, 2)), rng.random((n, 2)), rng.random((n, 2))
+    fns = {k: (lambda f=f: f(P, Qa, R)) for k, f in PLAIN.items()}
+    fns["certified orient2d_many"] = lambda: orient2d_many(P, Qa, R)
+    t = best_times(fns, repeats)
+    st = StageCounts()
+    got = orient2d_many(P, Qa, R, stats=st)
+    best_plain = min(t[k] for k in PLAIN)
+    print(f"\n== 1. orient2d_many, {n} random triples in [0,1)^2 (best of {repeats})")
+    for k, v in t.items():
+        print(f"  {k:34s} {v * 1e3:9.2f} ms  {v / n * 1e9:7.2f} ns/row")
+    ratio = t["certified orient2d_many"] / best_plain
+    print(f"  certified / best plain numpy      : {ratio:6.3f}   (target <= 1.3)")
+    print(f"  stage counts: {st.as_dict()}")
+    m = min(n, 20000)
+    agree = int((got[:m] == exact_signs(P[:m], Qa[:m], R[:m])).sum())
+    print(f"  certified == exact on the first {m} rows: {agree} / {m}")
+    return {"random_ratio": ratio}
+
+
+def kettner_grid(k):
     ulp = 2.0**-53  # spacing of doubles in [0.5, 1)
     i, j = np.meshgrid(np.arange(k), np.arange(k), indexing="ij")
     P = np.column_stack([0.5 + i.ravel() * ulp, 0.5 + j.ravel() * ulp])
@@ -73,79 +171,207 @@ def kettner_grid(k=256):
     return P, np.tile([12.0, 12.0], (n, 1)), np.tile([24.0, 24.0], (n, 1))
 
 
-def exact_reference(P, Qa, R):
-    out = np.empty(len(P), dtype=np.int8)
-    for i in range(len(P)):
-        px, py = Q(float(P[i, 0])), Q(float(P[i, 1]))
-        v = (Q(float(Qa[i, 0])) - px) * (Q(float(R[i, 1])) - py) - (Q(float(Qa[i, 1])) - py) * (
-            Q(float(R[i, 0])) - px
-        )
-        out[i] = (v > 0) - (v < 0)
-    return out
-
-
-def report(label, P, Qa, R, repeats, m_exact, targets=True):
+def section_grid(k, repeats):
+    P, Qa, R = kettner_grid(k)
     n = len(P)
+    fns = {
+        "certified orient2d_many": lambda: orient2d_many(P, Qa, R),
+        "certified, q and r broadcast": lambda: orient2d_many(P, (12.0, 12.0), (24.0, 24.0)),
+        "plain numpy (no guarantee)": lambda: plain_chunked_bool(P, Qa, R),
+    }
+    res = {}
+    if shewchuk is not None:
+        o = shewchuk.orientation
+        rows = np.column_stack([P, Qa, R]).tolist()
+
+        def shew():
+            return [o(*r) for r in rows]
+
+        fns["shewchuk.orientation per row"] = shew
+    if Point_2 is not None:
+        pts = [(Point_2(a, b), Point_2(c, d), Point_2(e, f)) for a, b, c, d, e, f in np.column_stack([P, Qa, R]).tolist()]
+
+        def cgal():
+            return [cgal_orientation(p, q, r) for p, q, r in pts]
+
+        fns["CGAL Epick orientation, pre-built"] = cgal
+    t = best_times(fns, repeats)
     st = StageCounts()
-    certified(P, Qa, R, stats=st)  # warm-up and counts
-    m = min(m_exact, n)
-    sub = (P[:m], Qa[:m], R[:m])
-    t_raw, t_raws, t_cert, t_ex_sub = best_times(
-        [
-            lambda: raw_det(P, Qa, R),
-            lambda: raw_sign(P, Qa, R),
-            lambda: certified(P, Qa, R),
-            lambda: exact_only(*sub),
-        ],
-        repeats,
-    )
-    t_ex = t_ex_sub / m * n
-    print(f"\n== {label}: n = {n}")
-    print(f"  raw numpy float64 det : {t_raw * 1e3:10.2f} ms   ({t_raw / n * 1e9:8.1f} ns/pt)")
-    print(f"  raw det + sign to int8 : {t_raws * 1e3:10.2f} ms   ({t_raws / n * 1e9:8.1f} ns/pt)")
-    print(f"  certified orient2d_many: {t_cert * 1e3:10.2f} ms   ({t_cert / n * 1e9:8.1f} ns/pt)")
-    print(
-        f"  exact-only path        : {t_ex * 1e3:10.2f} ms   ({t_ex / n * 1e9:8.1f} ns/pt)"
-        f"   [timed on the first {m} rows, scaled per element]"
-    )
-    tgt = (lambda t: f"   (target >= {t})") if targets else (lambda t: "")
-    print(f"  certified speed / raw det speed : {t_raw / t_cert:6.2f}{tgt(0.5)}")
-    print(f"  certified speed / raw sign speed: {t_raws / t_cert:6.2f}")
-    print(f"  certified speed / exact speed   : {t_ex / t_cert:8.1f}{tgt(20)}")
-    print(f"  stage counts (certified run)    : {st.as_dict()}   total = {st.total}")
-    return st
+    got = orient2d_many(P, Qa, R, stats=st)
+    ref = exact_signs(P, Qa, R)
+    print(f"\n== 2. Kettner grid {k}x{k} = {n} rows: p = (0.5,0.5) + (i,j) ulp, q = (12,12), r = (24,24)"
+          f" (best of {repeats})")
+    tc = t["certified orient2d_many"]
+    for name, v in t.items():
+        print(f"  {name:36s} {v * 1e3:9.1f} ms   ratio to certified {v / tc:6.2f}")
+    print(f"  stage counts: {st.as_dict()}")
+    print(f"  wrong signs vs exact: certified {int((got != ref).sum())}, "
+          f"plain numpy {int((plain_chunked_bool(P, Qa, R) != ref).sum())}", end="")
+    if shewchuk is not None:
+        print(f", shewchuk {int((np.array(fns['shewchuk.orientation per row']()) != ref).sum())}", end="")
+        res["grid_vs_shewchuk"] = t["shewchuk.orientation per row"] / tc
+    if Point_2 is not None:
+        print(f", CGAL {int((np.array(fns['CGAL Epick orientation, pre-built']()) != ref).sum())}", end="")
+        res["grid_vs_cgal"] = t["CGAL Epick orientation, pre-built"] / tc
+    print(f"   (exactly 0: {int((ref == 0).sum())})")
+    return res
+
+
+def section_scalar(calls):
+    p, q, r = (0.1, 0.2), (0.3, 0.5), (0.7, 0.1)
+    pi, qi, ri = (1, 2), (3, 5), (7, 1)
+    fns = {
+        "exactgeo orient2d, floats": lambda: [orient2d(p, q, r) for _ in range(calls)],
+        "exactgeo orient2d, ints": lambda: [orient2d(pi, qi, ri) for _ in range(calls)],
+    }
+    if shewchuk is not None:
+        fns["shewchuk.orientation"] = lambda: [shewchuk.orientation(0.1, 0.2, 0.3, 0.5, 0.7, 0.1) for _ in range(calls)]
+    if Point_2 is not None:
+        fns["CGAL, building the points"] = lambda: [
+            cgal_orientation(Point_2(0.1, 0.2), Point_2(0.3, 0.5), Point_2(0.7, 0.1)) for _ in range(calls)
+        ]
+    t = best_times(fns, 5)
+    print(f"\n== 3. scalar orient2d, {calls} calls (best of 5)")
+    for k, v in t.items():
+        print(f"  {k:34s} {v / calls * 1e6:7.3f} us/call")
+    return {"scalar_us": t["exactgeo orient2d, floats"] / calls * 1e6}
+
+
+def layouts(n, rng):
+    th = rng.random(n) * 2 * np.pi
+    r = np.sqrt(rng.random(n))
+    k = int(round(np.sqrt(n)))
+    g = np.arange(float(k))
+    gx, gy = np.meshgrid(g, g)
+    return {
+        "square": rng.random((n, 2)),
+        "disc": np.column_stack([r * np.cos(th), r * np.sin(th)]),
+        "circle": np.column_stack([np.cos(th), np.sin(th)]),
+        "grid": np.column_stack([gx.ravel(), gy.ravel()]),
+    }
+
+
+def oracle_hull(X):
+    pts = [(Q(a), Q(b)) for a, b in X.tolist()]
+    return [pts[i] for i in _hull_indices_exact(pts)]
+
+
+def section_hulls(n, repeats, check):
+    rng = np.random.default_rng(7)
+    res = {}
+    print(f"\n== 4. convex hull of {n} points (best of {repeats}; 1 run for the circle)")
+    for name, X in layouts(n, rng).items():
+        X = X[rng.permutation(len(X))]
+        fns = {"exactgeo convex_hull_indices": lambda: convex_hull_indices(X)}
+        hv = len(convex_hull_indices(X))
+        if hv < 10000:
+            fns["exactgeo convex_hull (fmpq list)"] = lambda: convex_hull(X)
+        if ConvexHull is not None:
+            fns["scipy ConvexHull (qhull)"] = lambda: ConvexHull(X).vertices
+        if shapely is not None:
+            fns["shapely convex_hull"] = lambda: shapely.convex_hull(shapely.multipoints(X))
+        if Point_2 is not None:
+            rows = X.tolist()
+            built = [Point_2(a, b) for a, b in rows]
+
+            def cgal_prebuilt():
+                out = []
+                CGAL_Convex_hull_2.convex_hull_2(built, out)
+                return out
+
+            def cgal_build():
+                out = []
+                CGAL_Convex_hull_2.convex_hull_2([Point_2(a, b) for a, b in rows], out)
+                return out
+
+            fns["CGAL convex_hull_2, pre-built"] = cgal_prebuilt
+            fns["CGAL convex_hull_2 + building"] = cgal_build
+        t = best_times(fns, 1 if name == "circle" else repeats)
+        te = t["exactgeo convex_hull_indices"]
+        print(f"  -- {name}: {hv} exact hull vertices")
+        for k, v in t.items():
+            print(f"     {k:34s} {v * 1e3:10.1f} ms   ratio to exactgeo {v / te:7.2f}")
+        counts = []
+        if ConvexHull is not None:
+            counts.append(f"qhull {len(ConvexHull(X).vertices)}")
+        if Point_2 is not None:
+            counts.append(f"CGAL {len(cgal_prebuilt())}")
+        print(f"     vertices: exactgeo {hv}, " + ", ".join(counts))
+        if ConvexHull is not None:
+            res[f"hull_{name}_vs_qhull"] = te / t["scipy ConvexHull (qhull)"]
+        if Point_2 is not None:
+            res[f"hull_{name}_vs_cgal_build"] = t["CGAL convex_hull_2 + building"] / te
+        if check and name != "circle":
+            print(f"     exactgeo == fmpq oracle: {convex_hull(X) == oracle_hull(X)}")
+    return res
+
+
+def degenerate_sets(rng):
+    t = rng.random(3000)
+    k = 60
+    ulp = 2.0**-53
+    i, j = np.meshgrid(np.arange(k), np.arange(k))
+    ket = np.column_stack([0.5 + i.ravel() * ulp, 0.5 + j.ravel() * ulp])
+    g = np.arange(40.0)
+    gx, gy = np.meshgrid(g, g)
+    return {
+        "collinear (x, x) floats": np.column_stack([t, t]),
+        "collinear integers (i, 3i + 1)": np.column_stack([np.arange(3000.0), 3 * np.arange(3000.0) + 1]),
+        "duplicates (100 points x 30)": np.repeat(rng.random((100, 2)), 30, axis=0),
+        "near-collinear at 1e300": np.vstack([ket * 1e300, [[12e300, 12e300], [24e300, 24e300]]]),
+        "Kettner grid + (12,12), (24,24)": np.vstack([ket, [[12.0, 12.0], [24.0, 24.0]]]),
+        "subnormal grid (i, j) * 2^-1074": np.column_stack([gx.ravel(), gy.ravel()]) * 5e-324,
+    }
+
+
+def section_degenerate():
+    rng = np.random.default_rng(3)
+    print("\n== 5. degenerate hull sets: exactgeo against the fmpq oracle; what the others return")
+    bad = 0
+    for name, X in degenerate_sets(rng).items():
+        X = X[rng.permutation(len(X))]
+        t0 = time.perf_counter()
+        h = convex_hull(X)
+        te = time.perf_counter() - t0
+        ok = h == oracle_hull(X)
+        bad += not ok
+        other = []
+        if ConvexHull is not None:
+            try:
+                other.append(f"qhull {len(ConvexHull(X).vertices)} vertices")
+            except QhullError as e:
+                other.append(f"qhull raises {type(e).__name__}")
+        if Point_2 is not None:
+            out = []
+            CGAL_Convex_hull_2.convex_hull_2([Point_2(a, b) for a, b in X.tolist()], out)
+            other.append(f"CGAL {len(out)}")
+        if shapely is not None:
+            g = shapely.convex_hull(shapely.multipoints(X))
+            other.append(f"shapely {g.geom_type} {len(shapely.get_coordinates(g)) - (g.geom_type == 'Polygon')}")
+        print(f"  {name:34s} n={len(X):5d}  exactgeo {len(h)} vertices, exact: {ok}  ({te * 1e3:.1f} ms)   "
+              + "; ".join(other))
+    return bad
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--n", type=int, default=10**6, help="number of random point triples")
+    ap.add_argument("--n", type=int, default=10**6, help="number of random triples / hull points")
     ap.add_argument("--repeats", type=int, default=5, help="interleaved repeats (best taken)")
-    ap.add_argument("--exact-sample", type=int, default=20000, help="rows timed on the exact-only path")
-    ap.add_argument("--grid", type=int, default=256, help="side of the near-degenerate grid")
+    ap.add_argument("--grid", type=int, default=1000, help="side of the Kettner grid")
+    ap.add_argument("--quick", action="store_true", help="skip the hull oracle checks on large sets")
     args = ap.parse_args(argv)
-
-    rng = np.random.default_rng(20240601)
-    n = args.n
-    P, Qa, R = rng.random((n, 2)), rng.random((n, 2)), rng.random((n, 2))
-    print(f"numpy {np.__version__}; best of {args.repeats} interleaved repeats")
-    report("uniform random points in [0,1)^2", P, Qa, R, args.repeats, args.exact_sample)
-
-    G = kettner_grid(args.grid)
-    report(
-        f"near-degenerate grid {args.grid}x{args.grid} (Kettner et al.: p = (0.5,0.5) + (i,j) ulp, q = (12,12), r = (24,24))",
-        *G,
-        max(1, args.repeats // 2),
-        args.exact_sample,
-        targets=False,
-    )
-    got = certified(*G)
-    ref = exact_reference(*G)
-    raw_sign = np.sign(raw_det(*G)).astype(np.int8)
-    agree = int((got == ref).sum())
-    print(f"  certified == exact on the grid: {agree} / {len(ref)}")
-    print(f"  raw float sign == exact on the grid: {int((raw_sign == ref).sum())} / {len(ref)}"
-          f"   (zero {int((ref == 0).sum())}, positive {int((ref > 0).sum())}, negative {int((ref < 0).sum())} exactly)")
-    return 0 if agree == len(ref) else 1
+    missing = [nm for nm, mod in (("shewchuk", shewchuk), ("cgal", Point_2), ("scipy", ConvexHull), ("shapely", shapely)) if mod is None]
+    print(f"numpy {np.__version__}; optional competitors missing: {missing or 'none'}")
+    res = {}
+    res.update(section_random(args.n, args.repeats))
+    res.update(section_grid(args.grid, max(1, args.repeats // 2)))
+    res.update(section_scalar(100000))
+    res.update(section_hulls(args.n, max(1, args.repeats // 2), not args.quick))
+    bad = section_degenerate()
+    print("\n== summary (ratios > 1 mean exactgeo is faster, except the first and the qhull ones)")
+    for k, v in res.items():
+        print(f"  {k:32s} {v:8.3f}")
+    return 0 if bad == 0 else 1
 
 
 if __name__ == "__main__":

@@ -150,6 +150,9 @@ _CHUNK = 16384
 
 _TWO53 = 2**53
 
+# Chunk length of the adaptive stage (its temporaries are many: smaller chunks).
+_ADAPT_CHUNK = 8192
+
 # ----------------------------------------------------------------------------- switches
 
 _FLOAT_ON: contextvars.ContextVar[bool] = contextvars.ContextVar("exactgeo_float_filter", default=True)
@@ -657,6 +660,15 @@ def _o2d_expansion_sign(px, py, qx, qy, rx, ry) -> np.ndarray:
 def _adaptive_in_range(*cols) -> np.ndarray:
     """Rows (bool array) whose coordinates are all 0 or in ORIENT2D_ADAPTIVE_RANGE."""
     lo, hi = ORIENT2D_ADAPTIVE_RANGE
+    # fast check by reductions: every column's largest |x| <= hi, smallest non-zero >= lo
+    fine = True
+    for x in cols:
+        ax = np.abs(x)
+        if not (ax.max(initial=0.0) <= hi and ax.min(initial=np.inf, where=ax != 0.0) >= lo):
+            fine = False
+            break
+    if fine:
+        return np.ones(len(cols[0]), dtype=bool)
     ok = None
     for x in cols:
         ax = np.abs(x)
@@ -706,13 +718,20 @@ def _o2d_adaptive(cols, out_signs: np.ndarray) -> np.ndarray:
                 ok[out_idx[fixed]] = True
         sel = None if ok.all() else np.flatnonzero(ok)
         c = cols if sel is None else [x[sel] for x in cols]
-        if len(c[0]) == 0:
+        k = len(c[0])
+        if k == 0:
             return ok
-        det, T = _o2d_stage_c(*c)
-        sgn = np.sign(det).astype(np.int8)
-        hard = ~(np.abs(det) > T)
-        if hard.any():
-            h = np.flatnonzero(hard)
+        sgn = np.empty(k, dtype=np.int8)
+        hard = []
+        for s in range(0, k, _ADAPT_CHUNK):  # chunks: the ~80 temporaries stay in cache
+            e = min(k, s + _ADAPT_CHUNK)
+            det, T = _o2d_stage_c(*[x[s:e] for x in c])
+            sgn[s:e] = np.sign(det)
+            h = ~(np.abs(det) > T)
+            if h.any():
+                hard.append(np.flatnonzero(h) + s)
+        if hard:
+            h = np.concatenate(hard)
             sgn[h] = _o2d_expansion_sign(*[x[h] for x in c])
     if sel is None:
         out_signs[:] = sgn
@@ -864,11 +883,12 @@ def _require_floats(vals, fname, names):
             )
 
 
-def _o2d_float_batch_points(P, Qp, R, n: int, out: np.ndarray) -> np.ndarray:
+def _o2d_float_batch_points(P, Qp, R, n: int, out: np.ndarray):
     """Vectorised orient2d float stage over n rows of point arrays (each (n, 2) or (1, 2)).
 
     Writes the certain signs into ``out`` (int8) and returns the sorted indices of the
-    rows it could not decide. Per chunk, first a semi-static test: with
+    rows it could not decide, and the rows with ``fl(|L| + |R|) == 0`` (the only ones
+    the exact-zero shortcut can answer). Per chunk, first a semi-static test: with
     ``T_c = fl(fl(E * fl(m + m)) + TINY)``, ``m`` the largest ``|L|`` or ``|R|`` of the
     chunk, every row with ``|D| > T_c`` also passes its own test
     ``|D| > fl(fl(E * fl(|L| + |R|)) + TINY)`` (rounding is monotone and
@@ -887,6 +907,7 @@ def _o2d_float_batch_points(P, Qp, R, n: int, out: np.ndarray) -> np.ndarray:
     neg = np.empty(ch, dtype=bool)
     bP, bQ, bR = P.shape[0] == 1, Qp.shape[0] == 1, R.shape[0] == 1
     undecided = []
+    zeros = []
     with np.errstate(all="ignore"):
         for s in range(0, n, ch):
             e = min(n, s + ch)
@@ -916,26 +937,28 @@ def _o2d_float_batch_points(P, Qp, R, n: int, out: np.ndarray) -> np.ndarray:
             np.abs(Lb, out=Lb)
             np.abs(Rb, out=Rb)
             np.add(Lb, Rb, out=Lb)  # S = |L| + |R|
+            np.equal(Lb, 0.0, out=neg)  # S == 0: candidates of the exact-zero shortcut
+            if neg.any():
+                zeros.append(np.flatnonzero(neg) + s)
             np.multiply(Lb, E, out=Lb)  # T = fl(E S)
             np.add(Lb, TINY, out=Lb)  # T' = fl(T + TINY)
             np.greater(Wb, Lb, out=pos)  # |D| > T'  (False for inf / nan)
             if not pos.all():
                 undecided.append(np.flatnonzero(~pos) + s)
     if not undecided:
-        return np.empty(0, dtype=np.intp)
-    idx = np.concatenate(undecided)
-    # exact-zero shortcut on the refused rows (vectorised over the subset)
-    g = _gather_o2d(P, Qp, R, idx)
+        return _NO_ROWS, _NO_ROWS
+    return np.concatenate(undecided), (np.concatenate(zeros) if zeros else _NO_ROWS)
+
+
+def _o2d_zero_shortcut(g) -> np.ndarray:
+    """Exact-zero shortcut of the float stage on gathered columns: rows where a factor of
+    each product is exactly 0 (fl(x - y) == 0 iff x == y), so the value is exactly 0."""
     with np.errstate(all="ignore"):
         a = g[2] - g[0]
         b = g[5] - g[1]
         c = g[3] - g[1]
         d = g[4] - g[0]
-        zero = (((a == 0.0) | (b == 0.0)) & ((c == 0.0) | (d == 0.0))) & (np.abs(a * b) + np.abs(c * d) == 0.0)
-    if zero.any():
-        out[idx[zero]] = 0
-        idx = idx[~zero]
-    return idx
+        return (((a == 0.0) | (b == 0.0)) & ((c == 0.0) | (d == 0.0))) & (np.abs(a * b) + np.abs(c * d) == 0.0)
 
 
 def _gather_o2d(P, Qp, R, idx):
@@ -945,7 +968,7 @@ def _gather_o2d(P, Qp, R, idx):
         if A.shape[0] == 1:
             cols += [np.full(len(idx), A[0, 0]), np.full(len(idx), A[0, 1])]
         else:
-            sub = A[idx]
+            sub = A.take(idx, axis=0)  # much faster than A[idx] for (n, 2) arrays
             cols += [sub[:, 0], sub[:, 1]]
     return cols
 
@@ -954,12 +977,23 @@ def _o2d_batch(P, Qp, R, n, out):
     """Float filter then adaptive stage on float point arrays (each (n, 2) or (1, 2)).
 
     Returns ``(undecided, adaptive)``: the rows left for the ball and exact stages (out
-    of the adaptive stage's range) and the rows the adaptive stage answered.
+    of the adaptive stage's range) and the rows the adaptive stage answered. The float
+    filter's exact-zero shortcut counts as float stage.
     """
-    und = _o2d_float_batch_points(P, Qp, R, n, out)
-    if len(und) == 0 or not _ADAPT_ON.get():
+    und, zc = _o2d_float_batch_points(P, Qp, R, n, out)
+    if len(und) == 0:
+        return und, _NO_ROWS
+    if len(zc):
+        zc = np.intersect1d(zc, und, assume_unique=True)
+        zc = zc[_o2d_zero_shortcut(_gather_o2d(P, Qp, R, zc))]
+        if len(zc):
+            out[zc] = 0
+            und = np.setdiff1d(und, zc, assume_unique=True)
+    if len(und) == 0:
         return und, _NO_ROWS
     cols = _gather_o2d(P, Qp, R, und)
+    if len(und) == 0 or not _ADAPT_ON.get():
+        return und, _NO_ROWS
     sg = np.empty(len(und), dtype=np.int8)
     done = _o2d_adaptive(cols, sg)
     ad = und[done]

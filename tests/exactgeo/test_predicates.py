@@ -171,11 +171,13 @@ def test_orient2d_float_stage_never_wrong(tri):
 def test_orient2d_batch_float_stage_never_wrong_and_matches_scalar(tris):
     """The vectorised float stage decides exactly the rows the scalar float stage decides,
     with the exact sign (fails on a wrong batch certificate or a batch/scalar mismatch)."""
-    from exactgeo.predicates import _o2d_float_batch_points
+    from exactgeo.predicates import _o2d_batch, adaptive_stage_disabled
 
     A = np.array([[c for pt in t for c in pt] for t in tris], dtype=np.float64)
     out = np.full(len(A), 99, dtype=np.int8)
-    und = set(_o2d_float_batch_points(A[:, 0:2], A[:, 2:4], A[:, 4:6], len(A), out).tolist())
+    with adaptive_stage_disabled():  # the float stage alone (filter + exact-zero shortcut)
+        und, _ = _o2d_batch(A[:, 0:2], A[:, 2:4], A[:, 4:6], len(A), out)
+    und = set(und.tolist())
     for i, t in enumerate(tris):
         try:
             s = orient2d_float_stage(*t)
