@@ -216,7 +216,7 @@ def _scalar_chain(X, seq) -> list[int]:
 def _sorted_unique(X, idx) -> np.ndarray:
     """The rows ``idx`` (increasing) of X in lexicographic order, first occurrence of each
     point (ties in x ordered by y then by index; equal points keep the first)."""
-    x = X[idx, 0]
+    x = X[:, 0].take(idx)
     order = np.argsort(x)
     xs = x[order]
     eq = xs[1:] == xs[:-1]
@@ -227,10 +227,10 @@ def _sorted_unique(X, idx) -> np.ndarray:
         T = np.flatnonzero(tied)
         gid = np.cumsum(np.concatenate(([True], ~eq)))
         sub = order[T]
-        order[T] = sub[np.lexsort((sub, X[idx[sub], 1], gid[T]))]
+        order[T] = sub[np.lexsort((sub, X[:, 1].take(idx[sub]), gid[T]))]
     idx = idx[order]
     if len(idx) > 1:
-        P = X[idx]
+        P = X.take(idx, axis=0)
         new = np.empty(len(idx), dtype=bool)
         new[0] = True
         np.not_equal(P[1:, 0], P[:-1, 0], out=new[1:])
@@ -258,7 +258,9 @@ def _vector_chain(Xs) -> np.ndarray:
         if len(pos) == 0:
             return chain
         c = chain[pos]
-        s = _orient2d_float_points(Xs[chain[pos - 1]], Xs[c], Xs[chain[pos + 1]])
+        s = _orient2d_float_points(
+            Xs.take(chain[pos - 1], axis=0), Xs.take(c, axis=0), Xs.take(chain[pos + 1], axis=0)
+        )
         rem = pos[s <= 0]
         if len(rem) == 0:
             return chain
@@ -341,13 +343,13 @@ def _hull_indices_float(X) -> np.ndarray:
         k = len(V)
         for i in range(k):
             t = np.flatnonzero(inside)
-            s_ = _orient2d_float_points(V[i : i + 1], V[(i + 1) % k : (i + 1) % k + 1], X[keep[t]])
+            s_ = _orient2d_float_points(V[i : i + 1], V[(i + 1) % k : (i + 1) % k + 1], X.take(keep[t], axis=0))
             inside[t[s_ <= 0]] = False
         keep = keep[~inside]
     seq = _sorted_unique(X, keep)
     if len(seq) == 1:
         return seq
-    Xs = X[seq]  # sorted copy: the chain rounds then read it in increasing order
+    Xs = X.take(seq, axis=0)  # sorted copy: the chain rounds then read it in increasing order
     m = len(seq)
     lower = _vector_chain(Xs)
     upper = (m - 1) - _vector_chain(Xs[::-1])

@@ -756,17 +756,9 @@ def _o2d_adaptive_scalar(vals):
 
 
 _SIGNS = (Sign.NEGATIVE, Sign.ZERO, Sign.POSITIVE)
-_FAST_INT_MAX = 2**53
 
 
-def _fast_float(x):
-    """x as a Python float when it is a float or an int a float holds exactly, else None."""
-    t = type(x)
-    if t is float:
-        return x
-    if t is int and -_FAST_INT_MAX <= x <= _FAST_INT_MAX:
-        return float(x)
-    return None
+_FAST_TYPES = frozenset((float, int))
 
 
 def orient2d(p, q, r, *, stats: StageCounts | None = None) -> Sign:
@@ -800,15 +792,30 @@ def orient2d(p, q, r, *, stats: StageCounts | None = None) -> Sign:
     >>> orient2d((0, 0), ("1/3", "1/3"), (1, 1))
     <Sign.ZERO: 0>
     """
-    if type(p) in _PAIR_TYPES and type(q) in _PAIR_TYPES and type(r) in _PAIR_TYPES:
+    tp, tq, tr = type(p), type(q), type(r)
+    if (tp is tuple or tp is list) and (tq is tuple or tq is list) and (tr is tuple or tr is list):
         if len(p) == 2 and len(q) == 2 and len(r) == 2:
             px, py = p
             qx, qy = q
             rx, ry = r
-            if not (type(px) is float and type(py) is float and type(qx) is float
+            if (type(px) is float and type(py) is float and type(qx) is float
                     and type(qy) is float and type(rx) is float and type(ry) is float):
-                px, py, qx, qy, rx, ry = (_fast_float(v) for v in (px, py, qx, qy, rx, ry))
-            if None not in (px, py, qx, qy, rx, ry) and _FLOAT_ON.get() and _python_env_ok():
+                v = (px, py, qx, qy, rx, ry)
+            else:
+                v = None
+                t = _FAST_TYPES
+                if (type(px) in t and type(py) in t and type(qx) in t and type(qy) in t
+                        and type(rx) in t and type(ry) in t):
+                    try:
+                        v = (float(px), float(py), float(qx), float(qy), float(rx), float(ry))
+                    except OverflowError:
+                        pass
+                    else:  # int == float comparisons are exact: v holds the same values
+                        if not (v[0] == px and v[1] == py and v[2] == qx and v[3] == qy
+                                and v[4] == rx and v[5] == ry):
+                            v = None
+            if v is not None and _FLOAT_ON.get() and _python_env_ok():
+                px, py, qx, qy, rx, ry = v
                 # the float stage of _o2d_float, inlined (same operations, same order)
                 a = qx - px
                 b = ry - py
@@ -841,9 +848,6 @@ def orient2d(p, q, r, *, stats: StageCounts | None = None) -> Sign:
                     stats.adaptive += 1
                 return _SIGNS[s + 1]
     return _scalar_later(vals, stats, _o2d_ball, _o2d_exact)
-
-
-_PAIR_TYPES = (tuple, list)
 
 
 def orient2d_float_stage(p, q, r):
