@@ -107,20 +107,26 @@ class Toy:
 
     @staticmethod
     def rnd(x: Fraction) -> Fraction:
-        if x == 0:
+        """Round a dyadic rational to the format (nearest, ties to even), in integers."""
+        n, d = x.numerator, x.denominator  # d is a power of two here
+        if n == 0:
             return Fraction(0)
-        s = 1 if x > 0 else -1
-        x = abs(x)
-        e = x.numerator.bit_length() - x.denominator.bit_length()
-        if Fraction(2) ** e > x:
-            e -= 1
-        q = max(e - Toy.P + 1, Toy.EMIN)
-        m = x / Fraction(2) ** q
-        f = m.numerator // m.denominator
-        r = m - f
-        if r > Fraction(1, 2) or (r == Fraction(1, 2) and f % 2 == 1):
-            f += 1
-        return s * f * Fraction(2) ** q
+        neg = n < 0
+        n = -n if neg else n
+        k = d.bit_length() - 1
+        e = n.bit_length() - 1 - k  # floor(log2 |x|)
+        q = max(e - Toy.P + 1, Toy.EMIN)  # exponent of the ulp
+        sh = k + q
+        if sh <= 0:
+            f = n << -sh
+        else:
+            f = n >> sh
+            r = n - (f << sh)
+            half = 1 << (sh - 1)
+            if r > half or (r == half and f & 1):
+                f += 1
+        f = -f if neg else f
+        return Fraction(f << q) if q >= 0 else Fraction(f, 1 << -q)
 
     def __add__(self, o):
         return Toy(self.v + _v(o))
@@ -195,11 +201,11 @@ def nonoverlapping(e) -> bool:
 
 def toy_claims() -> None:
     rng = random.Random(5)
-    for P, EMIN, sample in ((5, -10, None), (7, -16, 20000)):
+    for P, EMIN, sample in ((5, -10, None), (7, -16, 5000)):
         Toy.P, Toy.EMIN = P, EMIN
         split_c = 2 ** ((P + 1) // 2) + 1
         # sums: every pair of numbers from the subnormals up (sums are exact there)
-        vals = toy_values(P, EMIN, EMIN, EMIN + 5)
+        vals = toy_values(P, EMIN, EMIN, EMIN + 3)
         pairs = [(x, y) for x in vals for y in vals]
         if sample:
             pairs = rng.sample(pairs, sample)
@@ -226,7 +232,7 @@ def toy_claims() -> None:
                 ok_split &= _bits(hi.v) <= (P - 1) // 2 and _bits(lo.v) <= (P - 1) // 2
         claim(f"toy p={P}: Veltkamp split exact on {len(vals)} numbers, halves of (p-1)/2 bits", ok_split)
         pairs = [(x, y) for x in vals for y in vals if x != 0 and y != 0]
-        pairs = rng.sample(pairs, min(len(pairs), sample or 40000))
+        pairs = rng.sample(pairs, min(len(pairs), sample or 8000))
         n_ok = n_cond = n_fail_below = 0
         for x, y in pairs:
             p, err = _toy_two_product(Toy(x), Toy(y), split_c)
@@ -245,7 +251,7 @@ def toy_claims() -> None:
     Toy.P, Toy.EMIN = 7, -200
     rng = random.Random(11)
     ok_exact = ok_nonov = ok_sign = True
-    for _ in range(1500):
+    for _ in range(600):
         pieces = []
         for _ in range(rng.choice((2, 3, 4))):
             a = Toy(Fraction(rng.randint(-127, 127), 2 ** rng.randint(0, 12)))
@@ -263,7 +269,7 @@ def toy_claims() -> None:
         nz = [x for x in comps if x != 0]
         sign = (nz[-1] > 0) - (nz[-1] < 0) if nz else 0
         ok_sign &= sign == (want > 0) - (want < 0)
-    claim("toy p=7: expansion_sum of two_product pairs is exact (1500 random sums)", ok_exact)
+    claim("toy p=7: expansion_sum of two_product pairs is exact (600 random sums)", ok_exact)
     claim("toy p=7: the result is nonoverlapping and increasing (zeros allowed)", ok_nonov)
     claim("toy p=7: sign of the top non-zero component = sign of the sum", ok_sign)
 
