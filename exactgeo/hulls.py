@@ -339,12 +339,12 @@ def _hull_indices_float(X) -> np.ndarray:
         keep = np.flatnonzero(~inside)
     if V is not None and len(keep) > _EDGE_FILTER_MIN:
         # then the polygon itself: strictly left of every edge (exact signs) = interior
+        Xk = X.take(keep, axis=0)  # one gather; every edge test then reads it in order
         inside = np.ones(len(keep), dtype=bool)
         k = len(V)
         for i in range(k):
-            t = np.flatnonzero(inside)
-            s_ = _orient2d_float_points(V[i : i + 1], V[(i + 1) % k : (i + 1) % k + 1], X.take(keep[t], axis=0))
-            inside[t[s_ <= 0]] = False
+            j = (i + 1) % k
+            inside &= _orient2d_float_points(V[i : i + 1], V[j : j + 1], Xk) > 0
         keep = keep[~inside]
     seq = _sorted_unique(X, keep)
     if len(seq) == 1:

@@ -242,6 +242,7 @@ _P_ONE = 1.0
 _P_3U2 = 3.0 * 2.0**-54
 _P_U2 = 2.0**-54
 _P_1ULP = 1.0 + 2.0**-52
+_P_M1ULP = -_P_1ULP
 _NP_PROBE_A = np.array([2.0**-1073, 1.0, -1.0, 1.0])
 _NP_PROBE_B = np.array([0.5, 3.0 * 2.0**-54, -3.0 * 2.0**-54, 2.0**-54])
 _NP_EXPECT_MUL0 = 2.0**-1074
@@ -252,7 +253,7 @@ def _python_env_ok() -> bool:
     return (
         _P_TINY * _P_HALF == _NP_EXPECT_MUL0
         and _P_ONE + _P_3U2 == _P_1ULP
-        and -_P_ONE - _P_3U2 == -_P_1ULP
+        and -_P_ONE - _P_3U2 == _P_M1ULP
         and _P_ONE + _P_U2 == _P_ONE
     )
 
@@ -756,6 +757,7 @@ def _o2d_adaptive_scalar(vals):
 
 
 _SIGNS = (Sign.NEGATIVE, Sign.ZERO, Sign.POSITIVE)
+_POS, _NEG = Sign.POSITIVE, Sign.NEGATIVE
 
 
 _FAST_TYPES = frozenset((float, int))
@@ -794,42 +796,46 @@ def orient2d(p, q, r, *, stats: StageCounts | None = None) -> Sign:
     """
     tp, tq, tr = type(p), type(q), type(r)
     if (tp is tuple or tp is list) and (tq is tuple or tq is list) and (tr is tuple or tr is list):
-        if len(p) == 2 and len(q) == 2 and len(r) == 2:
+        try:
             px, py = p
             qx, qy = q
             rx, ry = r
-            if (type(px) is float and type(py) is float and type(qx) is float
-                    and type(qy) is float and type(rx) is float and type(ry) is float):
-                v = (px, py, qx, qy, rx, ry)
-            else:
-                v = None
+        except ValueError:  # not pairs: the general path reports it
+            ok = False
+        else:
+            ok = (type(px) is float and type(py) is float and type(qx) is float
+                  and type(qy) is float and type(rx) is float and type(ry) is float)
+            if not ok:
                 t = _FAST_TYPES
                 if (type(px) in t and type(py) in t and type(qx) in t and type(qy) in t
                         and type(rx) in t and type(ry) in t):
                     try:
-                        v = (float(px), float(py), float(qx), float(qy), float(rx), float(ry))
+                        fx = (float(px), float(py), float(qx), float(qy), float(rx), float(ry))
                     except OverflowError:
                         pass
-                    else:  # int == float comparisons are exact: v holds the same values
-                        if not (v[0] == px and v[1] == py and v[2] == qx and v[3] == qy
-                                and v[4] == rx and v[5] == ry):
-                            v = None
-            if v is not None and _FLOAT_ON.get() and _python_env_ok():
-                px, py, qx, qy, rx, ry = v
-                # the float stage of _o2d_float, inlined (same operations, same order)
-                a = qx - px
-                b = ry - py
-                c = qy - py
-                d = rx - px
-                L = a * b
-                R = c * d
-                D = L - R
-                T = ORIENT2D_ERRBOUND_A * (abs(L) + abs(R)) + FLOAT_STAGE_TINY
-                if D > T or -D > T:
-                    if stats is not None:
-                        _check_stats(stats, "orient2d")
-                        stats.float += 1
-                    return _SIGNS[2] if D > 0.0 else _SIGNS[0]
+                    else:  # int == float comparisons are exact: same values, or refuse
+                        if (fx[0] == px and fx[1] == py and fx[2] == qx and fx[3] == qy
+                                and fx[4] == rx and fx[5] == ry):
+                            px, py, qx, qy, rx, ry = fx
+                            ok = True
+        # the float stage of _o2d_float, inlined (same operations, same order); the
+        # environment probes of _python_env_ok, inlined
+        if (ok and _FLOAT_ON.get() and _P_TINY * _P_HALF == _NP_EXPECT_MUL0
+                and _P_ONE + _P_3U2 == _P_1ULP and -_P_ONE - _P_3U2 == _P_M1ULP
+                and _P_ONE + _P_U2 == _P_ONE):
+            a = qx - px
+            b = ry - py
+            c = qy - py
+            d = rx - px
+            L = a * b
+            R = c * d
+            D = L - R
+            T = ORIENT2D_ERRBOUND_A * (abs(L) + abs(R)) + FLOAT_STAGE_TINY
+            if D > T or -D > T:
+                if stats is not None:
+                    _check_stats(stats, "orient2d")
+                    stats.float += 1
+                return _POS if D > 0.0 else _NEG
     fname = "orient2d"
     _check_stats(stats, fname)
     vals = (
