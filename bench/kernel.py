@@ -134,10 +134,42 @@ def plain_chunked_bool(P, Qa, R):
     return out
 
 
+def plain_chunked_views(P, Qa, R, ch=CH):
+    """As plain_chunked_bool, with every buffer view made once (the certified loop does
+    the same): the fastest plain numpy we found."""
+    n = len(P)
+    out = np.empty(n, np.int8)
+    u, v = np.empty((ch, 2)), np.empty((ch, 2))
+    L, Rr = np.empty(ch), np.empty(ch)
+    b1, b2 = np.empty(ch, bool), np.empty(ch, bool)
+    u0, u1, v0, v1 = u[:, 0], u[:, 1], v[:, 0], v[:, 1]
+    i1, i2 = b1.view(np.int8), b2.view(np.int8)
+    sub, mul, gt, lt = np.subtract, np.multiply, np.greater, np.less
+    for s in range(0, n, ch):
+        e = min(n, s + ch)
+        if e - s != ch:
+            m = e - s
+            u, v, L, Rr, b1, b2 = u[:m], v[:m], L[:m], Rr[:m], b1[:m], b2[:m]
+            u0, u1, v0, v1 = u[:, 0], u[:, 1], v[:, 0], v[:, 1]
+            i1, i2 = b1.view(np.int8), b2.view(np.int8)
+        sub(Qa[s:e], P[s:e], out=u)
+        sub(R[s:e], P[s:e], out=v)
+        mul(u0, v1, out=L)
+        mul(u1, v0, out=Rr)
+        sub(L, Rr, out=L)
+        gt(L, 0.0, out=b1)
+        lt(L, 0.0, out=b2)
+        sub(i1, i2, out=out[s:e])
+    return out
+
+
 PLAIN = {
     "plain numpy, whole arrays": plain_whole,
     "plain numpy, chunked + np.sign": plain_chunked_sign,
     "plain numpy, chunked + bool sign": plain_chunked_bool,
+    "plain numpy, chunked, views once": plain_chunked_views,
+    "plain numpy, same, chunk 8192": lambda P, Qa, R: plain_chunked_views(P, Qa, R, 8192),
+    "plain numpy, same, chunk 32768": lambda P, Qa, R: plain_chunked_views(P, Qa, R, 32768),
 }
 
 

@@ -899,8 +899,8 @@ def _o2d_float_batch_points(P, Qp, R, n: int, out: np.ndarray):
     Writes the certain signs into ``out`` (int8) and returns the sorted indices of the
     rows it could not decide, and the rows with ``fl(|L| + |R|) == 0`` (the only ones
     the exact-zero shortcut can answer). Per chunk, first a semi-static test: with
-    ``T_c = fl(fl(E * fl(m + m)) + TINY)``, ``m`` the largest ``|L|`` or ``|R|`` of the
-    chunk, every row with ``|D| > T_c`` also passes its own test
+    ``T_c = fl(fl(E * fl(m + m)) + TINY)``, ``m = |max| + |min|`` over the chunk's L and
+    R values (so ``m >=`` every ``|L|``, ``|R|``), every row with ``|D| > T_c`` also passes its own test
     ``|D| > fl(fl(E * fl(|L| + |R|)) + TINY)`` (rounding is monotone and
     ``|L| + |R| <= m + m``), which is the proven one (proofs/float_bounds.py); the rows
     passing it are counted, and when some row of the chunk fails it (or a value is not
@@ -918,26 +918,32 @@ def _o2d_float_batch_points(P, Qp, R, n: int, out: np.ndarray):
     bP, bQ, bR = P.shape[0] == 1, Qp.shape[0] == 1, R.shape[0] == 1
     undecided = []
     zeros = []
+    u0, u1, v0, v1 = u[:, 0], u[:, 1], v[:, 0], v[:, 1]
+    Lb, Rb = LR[0], LR[1]
+    pos8, neg8 = pos.view(np.int8), neg.view(np.int8)
+    mul, sub, gt, lt, cnz = np.multiply, np.subtract, np.greater, np.less, np.count_nonzero
     with np.errstate(all="ignore"):
         for s in range(0, n, ch):
             e = min(n, s + ch)
             m = e - s
             if m != ch:
                 u, v, LR, Db, Wb, pos, neg = u[:m], v[:m], LR[:, :m], Db[:m], Wb[:m], pos[:m], neg[:m]
-            Lb, Rb = LR[0], LR[1]
+                u0, u1, v0, v1 = u[:, 0], u[:, 1], v[:, 0], v[:, 1]
+                Lb, Rb = LR[0], LR[1]
+                pos8, neg8 = pos.view(np.int8), neg.view(np.int8)
             Ps = P if bP else P[s:e]
-            np.subtract(Qp if bQ else Qp[s:e], Ps, out=u)  # (a, c) = (qx - px, qy - py)
-            np.subtract(R if bR else R[s:e], Ps, out=v)  # (d, b) = (rx - px, ry - py)
-            np.multiply(u[:, 0], v[:, 1], out=Lb)  # L = a b
-            np.multiply(u[:, 1], v[:, 0], out=Rb)  # R = c d
-            np.subtract(Lb, Rb, out=Db)  # D = L - R
-            mx = max(float(LR.max()), -float(LR.min()))  # m (nan propagates)
+            sub(Qp if bQ else Qp[s:e], Ps, out=u)  # (a, c) = (qx - px, qy - py)
+            sub(R if bR else R[s:e], Ps, out=v)  # (d, b) = (rx - px, ry - py)
+            mul(u0, v1, out=Lb)  # L = a b
+            mul(u1, v0, out=Rb)  # R = c d
+            sub(Lb, Rb, out=Db)  # D = L - R
+            mx = abs(float(LR.max())) + abs(float(LR.min()))  # >= every |L|, |R| (nan stays nan)
             Tc = E * (mx + mx)
             Tc = Tc + TINY
-            np.greater(Db, Tc, out=pos)
-            np.less(Db, -Tc, out=neg)
-            np.subtract(pos.view(np.int8), neg.view(np.int8), out=out[s:e])
-            if np.count_nonzero(pos) + np.count_nonzero(neg) == m:
+            gt(Db, Tc, out=pos)
+            lt(Db, -Tc, out=neg)
+            sub(pos8, neg8, out=out[s:e])
+            if cnz(pos) + cnz(neg) == m:
                 continue
             # per-row test on this chunk
             np.greater(Db, 0.0, out=pos)

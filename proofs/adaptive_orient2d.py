@@ -39,8 +39,9 @@ Claims:
   scaled exactly (a power-of-two scaling is exact unless the result is subnormal or
   overflows), and orient2d is homogeneous of degree 2: the sign is unchanged.
 * "semi-static": the chunk test of the float filter, |D| > fl(fl(E fl(m + m)) + TINY)
-  with m the chunk's largest |L| or |R|, implies the proven per-row test (rounding is
-  monotone, |L| + |R| <= m + m); checked on sampled chunks too.
+  with m = fl(|max| + |min|) over the chunk's L and R values (so m >= every |L|, |R|),
+  implies the proven per-row test (rounding is monotone, |L| + |R| <= m + m); checked on
+  sampled chunks too.
 * "sampled": the numpy implementation against exact integer arithmetic on random
   near-degenerate rows across the range.
 """
@@ -415,7 +416,8 @@ def sampled() -> None:
         a, b, cc, d = (rng.standard_normal(256) * 10.0 ** rng.integers(-5, 5) for _ in range(4))
         L, R = a * b, cc * d
         D = L - R
-        mx = max(float(np.abs(L).max()), float(np.abs(R).max()))
+        LR = np.concatenate([L, R])
+        mx = abs(float(LR.max())) + abs(float(LR.min()))
         Tc = E * (mx + mx) + TINY
         Tr = E * (np.abs(L) + np.abs(R)) + TINY
         viol += int(((np.abs(D) > Tc) & ~(np.abs(D) > Tr)).sum())
