@@ -942,8 +942,9 @@ def _o2d_float_batch_points(P, Qp, R, n: int, out: np.ndarray):
             Tc = Tc + TINY
             gt(Db, Tc, out=pos)
             lt(Db, -Tc, out=neg)
-            sub(pos8, neg8, out=out[s:e])
-            if cnz(pos) + cnz(neg) == m:
+            o = out[s:e]
+            sub(pos8, neg8, out=o)
+            if cnz(o) == m:  # every row is +1 or -1: all passed (Tc > 0, nan fails both)
                 continue
             # per-row test on this chunk
             np.greater(Db, 0.0, out=pos)
