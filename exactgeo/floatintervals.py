@@ -166,6 +166,20 @@ def _fmpq_pair(q: fmpq) -> tuple[float, float]:
     return f, math.nextafter(f, _INF)
 
 
+def _dyadic_floats(values) -> np.ndarray | None:
+    """The floats of a sequence of fmpq when every one is a float exactly (numerator of
+    at most 53 bits, power-of-two denominator of at most 2^1022), else None. Exact: both
+    parts convert exactly and the quotient by a power of two is exact (no underflow at
+    these sizes)."""
+    if not len(values) or not all(type(v) is fmpq for v in values):
+        return None
+    ps = [int(v.p) for v in values]
+    qs = [int(v.q) for v in values]
+    if any(q & (q - 1) or q > _D_MAX or not -(2**53) <= p <= 2**53 for p, q in zip(ps, qs)):
+        return None
+    return np.array(ps, dtype=np.float64) / np.array(qs, dtype=np.float64)
+
+
 def _cmp_float(f: float, p: int, d: int) -> int:
     """sign(f − p/d) exactly (d > 0, f finite or infinite)."""
     if math.isinf(f):
@@ -256,9 +270,13 @@ class FloatIntervalArray:
         :func:`~exactgeo.numbers.Q` accepts (ints, fmpq, Fraction, floats, decimal
         strings). Entry k is ``[largest float <= x_k, smallest float >= x_k]``."""
         arr = np.asarray(x, dtype=object)
+        flat = arr.reshape(-1)
+        exact = _dyadic_floats(flat)
+        if exact is not None:  # every entry is a float exactly: no rounding needed
+            e = exact.reshape(arr.shape)
+            return cls._make(e, e.copy())
         lo = np.empty(arr.shape, dtype=np.float64)
         hi = np.empty(arr.shape, dtype=np.float64)
-        flat = arr.reshape(-1)
         lf, hf = lo.reshape(-1), hi.reshape(-1)
         for k, v in enumerate(flat):
             lf[k], hf[k] = _fmpq_pair(v) if type(v) is fmpq else _outward_pair(v)
@@ -341,6 +359,30 @@ class FloatIntervalArray:
             f"expected a FloatIntervalArray, float, int, fmpq, Fraction or Interval, got "
             f"{type(x).__name__}")
 
+    @classmethod
+    def from_bounds(cls, lo, hi) -> FloatIntervalArray:
+        """Entries ``[lo_k, hi_k]`` from two sequences of floats taken as exact (already
+        outward, e.g. from :meth:`bounds_of`)."""
+        return cls._make(np.array(lo, dtype=np.float64), np.array(hi, dtype=np.float64))
+
+    @staticmethod
+    def bounds_of(iv: Interval) -> tuple[float, float]:
+        """The float bounds this arithmetic stores for an exact interval (outward)."""
+        return fmpq_to_float_down(iv.lo), fmpq_to_float_up(iv.hi)
+
+    @classmethod
+    def symmetric(cls, q) -> FloatIntervalArray:
+        """``[-q, q]`` for exact q >= 0 (a number or a sequence), outward."""
+        h = cls.from_fmpq(q)
+        return cls._make(-h.hi, h.hi.copy())
+
+    @classmethod
+    def zeros(cls, shape) -> FloatIntervalArray:
+        return cls._make(np.zeros(shape), np.zeros(shape))
+
+    #: the bounds are floats (not exact rationals)
+    exact = False
+
     # ------------------------------------------------------------------ rounding hooks
     @staticmethod
     def _dn(x):
@@ -419,6 +461,22 @@ class FloatIntervalArray:
             raise InvalidNumberError(f"cannot convert a non-finite bound to an Interval: [{lo}, {hi}]")
         return Interval(Q(lo), Q(hi))
 
+    def interval_at(self, k) -> Interval | None:
+        """Entry ``k`` as an exact :class:`Interval` (None for a non-finite bound)."""
+        lo, hi = float(self.lo[k]), float(self.hi[k])
+        if not (math.isfinite(lo) and math.isfinite(hi)):
+            return None
+        return Interval(Q(lo), Q(hi))
+
+    def rounded(self, bits: int = 80) -> FloatIntervalArray:
+        """The shared algorithms round exact bounds to short dyadics after compound
+        expressions; float bounds are short already: unchanged."""
+        return self
+
+    def trig(self):
+        """``(sin, cos)`` enclosures of each entry (:func:`sin_cos`, Taylor)."""
+        return self._sin_cos("taylor")
+
     def to_intervals(self) -> list[Interval]:
         """Every entry (C order) as an exact :class:`Interval` (see :meth:`to_interval`)."""
         return [self[k].to_interval() for k in np.ndindex(self.shape)]
@@ -449,6 +507,10 @@ class FloatIntervalArray:
             if f is not None:
                 return self._scale(f)
         o = self._coerce(other)
+        if o.lo.ndim == 0 and o.lo == o.hi:  # times one exact float: two products
+            return self._scale(float(o.lo))
+        if self.lo.ndim == 0 and self.lo == self.hi:
+            return o._scale(float(self.lo))
         a, b, c, d = self.lo, self.hi, o.lo, o.hi
         p1, p2, p3, p4 = a * c, a * d, b * c, b * d
         lo = np.minimum(np.minimum(p1, p2), np.minimum(p3, p4))
@@ -598,13 +660,8 @@ def truth_not(t) -> np.ndarray:
 
 
 def as_truth(t) -> Truth:
-    """One Kleene int8 value as an :class:`exactgeo.signs.Truth`."""
-    v = int(t)
-    if v > 0:
-        return Truth.TRUE
-    if v < 0:
-        return Truth.FALSE
-    return Truth.UNDETERMINED
+    """One Kleene int8 value as an :class:`exactgeo.signs.Truth` (:meth:`Truth.from_code`)."""
+    return Truth.from_code(t)
 
 
 def l1_norm(x: FloatIntervalArray, y: FloatIntervalArray) -> FloatIntervalArray:
