@@ -1,10 +1,13 @@
 """Benchmark of Path-Evaluation: certified batch floats vs plain floats vs exact rationals.
 
-Run ``python bench/path.py [--repeats R] [--exact-sample M]``. Not a test: it prints
-timings (best of R interleaved repeats: each round runs every variant once) and ratios.
+Run ``python bench/path.py [--repeats R] [--exact-sample M] [--clock cpu|wall]``. Not a
+test: it prints timings (best of R interleaved repeats: each round runs every variant
+once) and ratios. ``--clock cpu`` (default) times with the process's CPU time
+(``time.process_time``), which other processes on a shared machine disturb far less than
+the wall clock; ``--clock wall`` uses ``time.perf_counter``.
 
-* certified: ``pathval.fastpath.evaluate_samples(mode="certified")`` (float intervals
-  rounded outward, certified sin/cos, exact fallback near ties);
+* certified: ``pathval.evaluation.evaluate_samples(mode="certified")`` (float intervals
+  rounded outward, certified sin/cos, undecided thin items re-run exactly, same code);
 * float: the same algorithm in plain round-to-nearest float64, numpy sin/cos, no fallback
   (``mode="float"``; uncertified, the speed of light of this implementation);
 * exact: ``pathval.evaluation.evaluate_configuration`` per sample, timed on M samples
@@ -15,7 +18,7 @@ Scenes: the bundled task files (examples/*.toml, pathval/data/*.toml; missing on
 skipped) and a generated chamfered peg-in-hole: with N far-away obstacle edges (N = 0,
 1000, 4000, as N/4 far squares or one N-edge comb), and with the path sampled at step
 s, s/2, s/4 (path length L, 2L, 4L in samples). The one-off per-task precomputation
-(cached by the fast path) is excluded by a warm-up call and printed separately.
+(cached per task and arithmetic) is excluded by a warm-up call and printed separately.
 """
 
 from __future__ import annotations
@@ -28,10 +31,10 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from pathval import fastpath
+from pathval import scene
 from pathval.errors import PathvalError
-from pathval.evaluation import discretize_path, evaluate_configuration
-from pathval.fastpath import FastpathStats, evaluate_samples
+from pathval.evaluation import (EvaluationStats, discretize_path, evaluate_configuration,
+                                evaluate_samples)
 from pathval.task import load_task, parse_task
 
 PLACE = {"x": "0.05", "y": "0.05", "theta": "0.001"}
@@ -72,25 +75,38 @@ def with_far_edges(d, n_edges, style):
     return d
 
 
+CLOCK = [time.process_time]
+
+
 def best_times(fns, repeats):
+    clock = CLOCK[0]
     best = [float("inf")] * len(fns)
     for _ in range(repeats):
         for j, fn in enumerate(fns):
-            t0 = time.perf_counter()
+            t0 = clock()
             fn()
-            best[j] = min(best[j], time.perf_counter() - t0)
+            best[j] = min(best[j], clock() - t0)
+    return best
+
+
+def cold_time(task, samples, repeats):
+    """Best of ``repeats`` cold certified runs: every per-task cache cleared first, so
+    the time includes all precomputation (float and, where used, exact scene data)."""
+    best = float("inf")
+    for _ in range(repeats):
+        scene.clear_cache()
+        t0 = CLOCK[0]()
+        evaluate_samples(task, samples)
+        best = min(best, CLOCK[0]() - t0)
     return best
 
 
 def measure(task, repeats, exact_sample, run_exact=True):
     samples = discretize_path(task)
     n = len(samples)
-    fastpath._TASK_CACHE.clear()
-    t0 = time.perf_counter()
-    fastpath._task_data(task, fastpath.FloatIntervalArray)  # per-task precomputation (cached)
-    pre = time.perf_counter() - t0
+    cold = cold_time(task, samples, repeats)
     evaluate_samples(task, samples[:1], mode="float")
-    stats = FastpathStats()
+    stats = EvaluationStats()
     evaluate_samples(task, samples, stats=stats)
     m = min(exact_sample, n)
     idx = sorted({round(i * (n - 1) / max(1, m - 1)) for i in range(m)})  # spread over the path
@@ -101,8 +117,8 @@ def measure(task, repeats, exact_sample, run_exact=True):
     t = best_times(fns, repeats)
     cert, flt = t[0], t[1]
     exact = t[2] / len(sub) * n if run_exact else float("nan")
-    return {"n": n, "cert": cert, "float": flt, "exact": exact, "pre": pre, "stats": stats,
-            "sub": len(sub)}
+    return {"n": n, "cert": cert, "float": flt, "exact": exact, "pre": max(0.0, cold - cert),
+            "cold": cold, "stats": stats, "sub": len(sub)}
 
 
 def row(name, m):
@@ -125,12 +141,15 @@ def main(argv=None):
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--exact-sample", type=int, default=40,
                     help="samples timed with the exact path (scaled per configuration)")
+    ap.add_argument("--clock", choices=("cpu", "wall"), default="cpu",
+                    help="time with the process's CPU time (default) or the wall clock")
     args = ap.parse_args(argv)
+    CLOCK[0] = time.process_time if args.clock == "cpu" else time.perf_counter
     R, M = args.repeats, args.exact_sample
-    print(f"best of {R} interleaved repeats; exact~ = exact path timed on {M} evenly spread "
+    print(f"{args.clock} time, best of {R} interleaved repeats; exact~ = exact path timed on {M} evenly spread "
           "samples, scaled to the path per configuration; c/f = certified/float time; "
-          "ex/cert = exact~/certified time; pre = one-off per-task precomputation of the "
-          "certified mode (cached per task; 'cold' ratios include it); "
+          "ex/cert = exact~/certified time; pre = cold minus warm certified time (per-task "
+          "precomputation, cached per task and arithmetic; 'cold' ratios compare cold runs); "
           "fallb = (configuration, contact) items sent to the exact path by the certified mode")
     print()
     print("bundled task files")
@@ -158,9 +177,9 @@ def main(argv=None):
                 ref = m["cert"]
             label = f"+{n_edges} far edges ({style})" if n_edges else "no far edges"
             if n_edges == 0:
-                ref_cold = m["cert"] + m["pre"]
+                ref_cold = m["cold"]
             print(row(label, m) + f"   x{m['cert'] / ref:.2f} vs none "
-                  f"(x{(m['cert'] + m['pre']) / ref_cold:.2f} cold)")
+                  f"(x{m['cold'] / ref_cold:.2f} cold)")
     print()
     print("generated chamfered peg-in-hole: path length (time vs samples)")
     print(HEAD)

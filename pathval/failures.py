@@ -16,11 +16,14 @@ Two kinds of failure leave the command line, and they never share an exit code:
 
 from __future__ import annotations
 
+import time
 import traceback
 
 from exactgeo.errors import ExactGeoError
+from exactgeo.numbers import format_number
 
 from .errors import InputError, InternalError
+from .evaluation import discretize_path, evaluate_configuration
 
 __all__ = [
     "EXIT_BAD_INPUT",
@@ -63,7 +66,6 @@ def _describe(exc: BaseException) -> str:
 def _triple(values) -> str:
     """Exact ``x,y,z`` (as ``--at`` takes it) unless a number is very long (then ``~`` and
     scientific text)."""
-    from exactgeo.numbers import format_number
 
     return ",".join(str(x) if len(str(x)) <= 60 else format_number(x) for x in values)
 
@@ -95,9 +97,6 @@ def locate_failure(task, start: int = 0, *, seconds: float = 10.0):
     input: ``(configuration, velocity)``, or None when none does within ``seconds`` of
     work. Used after a failure of the fast path to name the configuration that triggered
     it; the samples are those of :func:`~pathval.evaluation.discretize_path`."""
-    import time
-
-    from .evaluation import discretize_path, evaluate_configuration
 
     t_end = time.monotonic() + seconds
     samples = discretize_path(task)

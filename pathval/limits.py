@@ -36,7 +36,7 @@ import math
 import re
 
 from exactgeo.numbers import MAX_DIGITS as MAX_NUMBER_DIGITS
-from exactgeo.numbers import MAX_EXPONENT
+from exactgeo.numbers import MAX_EXPONENT, format_number
 from flint import fmpq
 
 from .errors import TaskError
@@ -287,6 +287,4 @@ def _count(n: int) -> str:
 
 
 def _short_q(q: fmpq) -> str:
-    from exactgeo.numbers import format_number
-
     return format_number(q)

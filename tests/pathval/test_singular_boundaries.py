@@ -142,21 +142,15 @@ def test_internal_failure_exit_3_one_line(tmp_path, capsys, monkeypatch, debug):
     configuration (located by the exact evaluation) and how to report it; the traceback
     only with --debug."""
     import pathval.evaluation as ev
-    import pathval.fastpath as fp
 
     f = tmp_path / "spike.toml"
     f.write_text(ISSUE_TASK)
-    real = ev.evaluate_configuration
 
-    def boom(task, c, v, **kw):
-        if c[1] < 4:  # samples after the first few
-            raise SingularEnclosureError("simulated defect")
-        return real(task, c, v, **kw)
+    def boom(*a, **kw):  # every evaluation of a block of samples (floats or exact)
+        raise SingularEnclosureError("simulated defect")
 
-    monkeypatch.setattr(ev, "evaluate_configuration", boom)
-    monkeypatch.setattr(fp, "evaluate_configuration", boom)
+    monkeypatch.setattr(ev, "_evaluate_block", boom)
     argv = ["verify", f, "--format", "json"] + (["--debug"] if debug else [])
-    monkeypatch.setattr(fp, "_evaluate_chunk", lambda *a, **k: boom(None, (0, 0, 0), None))
     code, out, err = run(capsys, *argv)
     assert code == EXIT_INTERNAL
     lines = err.strip().splitlines()
@@ -194,3 +188,27 @@ def test_stick_determinant_identity_and_enclosure():
                            Interval(bt))
         det = stick_determinant(fi, Interval(b), Interval(bt))
         assert det.contains(stick_determinant(f, b, bt)) and det.lo > 0
+
+
+@pytest.mark.parametrize("arith", ["exact", "floats"])
+def test_stick_divisor_containing_zero_is_unbounded_in_both_arithmetics(arith):
+    """The batch margins divide by the stick determinant in interval arrays: an enclosure of
+    it that contains 0 (nu may be 0) must give an unbounded quotient (every predicate
+    undetermined), never an exception; one that excludes 0 gives a certain sign. Fails if
+    either arithmetic raises or returns a certain sign across the singular point."""
+    from exactgeo import CertifiedFloats, ExactIntervals
+
+    cls = ExactIntervals if arith == "exact" else CertifiedFloats
+    e = fmpq(1, 1000)
+
+    def box(x):
+        return cls.from_interval([Interval(x - e, x + e)])
+
+    v = tuple(cls.from_fmpq([q]) for q in (fmpq(1), fmpq(-1), fmpq(0)))
+    b, bt = cls.from_fmpq([fmpq(2)]), cls.from_fmpq([fmpq(7, 3)])
+    d = (box(fmpq(3, 7)), box(fmpq(-5, 3)))
+    f = contact_forms(d, (box(fmpq(2, 5)), box(fmpq(3, 2))), v, b, bt)
+    assert stick_determinant(f, b, bt).sign()[0] == 1
+    f0 = contact_forms(d, (box(fmpq(0)), box(fmpq(0))), v, b, bt)
+    q = f0.P / stick_determinant(f0, b, bt)
+    assert q.interval_at(0) is None and q.sign()[0] not in (-1, 0, 1)

@@ -520,7 +520,7 @@ small = st.tuples(st.integers(-3, 3), st.integers(-3, 3))
 def test_segment_meeting_matches_oracle(a, b, c, d):
     """The private segment test alone: fails if it misses or invents a common point of two
     closed segments, or misnames a crossing / collinear overlap."""
-    from pathval.task import _segments_meet
+    from exactgeo.polygons import segments_meet as _segments_meet
 
     if a == b or c == d:
         return
@@ -738,8 +738,8 @@ def test_tolerance_on_a_sharp_spike_is_refused():
 
 def _brute_tolerance_first_pair(pts, tol):
     """Every pair of edges, in order, with the documented per-pair conditions: the
-    oracle of the candidate enumeration (pathval.task._BoxPartners)."""
-    from pathval.task import _seg_dist2
+    oracle of the candidate enumeration (exactgeo.polygons._BoxPartners)."""
+    from exactgeo.polygons import _seg_dist2
 
     n = len(pts)
     e = [(pts[j], pts[(j + 1) % n]) for j in range(n)]
@@ -781,7 +781,7 @@ def test_tolerance_check_reports_the_first_pair(radii, tol):
     the prefilter loses a pair or the walk is out of order."""
     import math
 
-    from pathval.task import _tolerance_breaks_simplicity
+    from exactgeo.polygons import simplicity_violation_under_tolerance as _tolerance_breaks_simplicity
 
     n = len(radii)
     pts = [(Q(round(radii[k] * math.cos(2 * math.pi * k / n), 3)),
