@@ -5,8 +5,14 @@ summary or one JSON object; ``pathval explain TASK --at X,Y,THETA --velocity VX,
 shows, for one configuration and command, the compatible contacts, distinguishability,
 and per contact the motion region and error-corrective answer with the reasons.
 
+``pathval verify A.toml B.toml DIR ...`` verifies several tasks in parallel
+(:mod:`pathval.commands`, :mod:`pathval.batch`); ``pathval margin TASK`` finds how far the
+uncertainty bounds can be scaled before the path fails (:mod:`pathval.margin`).
+
 Exit codes: ``verify`` 0 when the path is feasible (free, compliant or guarded), 1 when
-not (ambiguous or colliding); ``explain`` 0; 2 for bad input or usage. Bad input never
+not (ambiguous or colliding), with several tasks the worst of the tasks (3 internal
+failure > 2 > 1 > 0); ``margin`` the code ``verify`` gives the task as given; ``explain``
+0; 2 for bad input or usage. Bad input never
 gives a traceback: one line ``pathval: error: <message>`` on stderr. Task files are only
 read; a plot is never written over the task file.
 """
@@ -96,7 +102,10 @@ def _build_parser() -> argparse.ArgumentParser:
                     "when the path is feasible (free, compliant or guarded), 1 when not, 2 "
                     "on bad input.",
     )
-    v.add_argument("task", nargs="?", metavar="TASK", help="task file (default: bundled example)")
+    v.add_argument("task", nargs="*", metavar="TASK",
+                   help="task file (default: bundled example); several files, a directory "
+                        "(its *.toml and *.json files) or a quoted glob pattern verify every "
+                        "task in parallel, with a summary table (exit code: the worst)")
     v.add_argument("--format", choices=("text", "json"), default="text",
                    help="output: a short summary (text, default) or one JSON object")
     v.add_argument("--plot", metavar="FILE.png",
@@ -108,6 +117,41 @@ def _build_parser() -> argparse.ArgumentParser:
     v.add_argument("--stop-at-first-ambiguous", action="store_true",
                    help="stop at the first ambiguous or colliding configuration, as the "
                         "paper's pseudo-code does (the path class is the same)")
+    _add_parallel_options(v)
+
+    m = sub.add_parser(
+        "margin",
+        help="how far can the uncertainty bounds grow before the path fails?",
+        description="Find a scale factor s such that TASK with every bound of the "
+                    "uncertainty sources (a)-(e) multiplied by s is feasible and with s "
+                    "times (1 + precision) is not, both verified (certified evaluations; "
+                    "see docs/model.md, 'Tolerance margins'). Exit code: as 'pathval "
+                    "verify TASK' (0 feasible as given, 1 not), 2 on bad input.",
+    )
+    m.add_argument("task", metavar="TASK", help="task file")
+    m.add_argument("--precision", default="0.01", metavar="P",
+                   help="relative precision of s: the scale above is at most s*(1+P) "
+                        "(exact number, default 0.01)")
+    m.add_argument("--max-scale", default="100", metavar="S",
+                   help="largest scale tried (default 100)")
+    m.add_argument("--probes-per-round", type=int, default=2, metavar="K",
+                   help="scales verified at once in each round (k-section; default 2); the "
+                        "result depends on K but not on --jobs")
+    m.add_argument("--friction", action="store_true",
+                   help="also scale the width of the friction interval (about its midpoint)")
+    m.add_argument("--per-source", action="store_true",
+                   help="also the margin of each source alone, the others at their bounds")
+    m.add_argument("--write-scaled", metavar="FILE.toml",
+                   help="write the task with the bounds scaled by s to this new file "
+                        "(.toml or .json; never the task file)")
+    m.add_argument("--plot", metavar="FILE.png", help="draw the class against the scale")
+    m.add_argument("--plot-points", type=int, default=21, metavar="N",
+                   help="with --plot: also verify N evenly spaced scales (default 21)")
+    m.add_argument("--format", choices=("text", "json"), default="text")
+    m.add_argument("-q", "--quiet", action="store_true", help="print only s; no progress line")
+    m.add_argument("--progress", action="store_true",
+                   help="show a progress line on stderr even when it is not a terminal")
+    _add_parallel_options(m)
 
     e = sub.add_parser(
         "explain",
@@ -128,6 +172,14 @@ def _build_parser() -> argparse.ArgumentParser:
     e.add_argument("--contact", type=int, default=0, metavar="N",
                    help="index of the contact to draw with --plot (default 0)")
     return p
+
+
+def _add_parallel_options(p) -> None:
+    p.add_argument("--jobs", type=int, default=None, metavar="N",
+                   help="worker processes of the local Dask cluster (default: the number "
+                        "of cores; 1: no cluster, in this process)")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="run on the existing Dask cluster at ADDRESS (tcp://host:port)")
 
 
 def _glue_value_options(argv: list[str]) -> list[str]:
@@ -222,7 +274,14 @@ def _isatty(stream) -> bool:
 
 
 def _cmd_verify(args, out, err) -> int:
+    from .batch import is_batch
     from .report import evaluate_path
+
+    if is_batch(args.task):
+        from .commands import cmd_verify_many
+
+        return cmd_verify_many(args, out, err)
+    args.task = args.task[0] if args.task else None
 
     bundled = args.task is None
     with contextlib.ExitStack() as stack:
@@ -358,11 +417,15 @@ def main(argv: list[str] | None = None) -> int:
         return int(e.code) if isinstance(e.code, int) else EXIT_USAGE
     if args.command is None:
         parser.print_usage(err)
-        err.write("pathval: error: a command is required (verify or explain)\n")
+        err.write("pathval: error: a command is required (verify, margin or explain)\n")
         return EXIT_USAGE
     try:
         if args.command == "verify":
             return _cmd_verify(args, out, err)
+        if args.command == "margin":
+            from .commands import cmd_margin
+
+            return cmd_margin(args, out, err)
         return _cmd_explain(args, out, err)
     except BrokenPipeError:
         # the reader of our output went away (e.g. `pathval verify --format json | head`)

@@ -1,0 +1,202 @@
+"""Running independent verifications in parallel: serially in this process, or on a Dask
+cluster (``dask.distributed``).
+
+:func:`open_runner` gives a runner whose :meth:`~SerialRunner.map` applies a function to a
+list of items and returns the results **in the order of the items**, whatever order the
+workers finish in. The function and the items must be picklable (module-level functions,
+tasks, numbers). A runner never changes a result: a function run on a worker computes the
+same thing as in this process, so the parallel results equal the serial ones (the tests
+check it).
+
+* ``jobs=1`` and no scheduler: :class:`SerialRunner`, no Dask at all.
+* otherwise, without a scheduler: a local Dask cluster on the loopback interface (127.0.0.1)
+  with ``jobs`` worker processes (default: the number of cores), one thread each, closed
+  when the ``with`` block ends. One thread per worker because python-flint's working
+  precision (``ctx.prec``) is process-wide: two threads of one process could change it
+  under each other, and the evaluation is CPU-bound Python anyway (a second thread would
+  not run it faster).
+* ``scheduler="tcp://HOST:PORT"``: an existing cluster; its workers must be able to import
+  this version of pathval (start them with ``--nthreads 1`` for the reason above).
+
+Failures of the cluster itself (no scheduler at the address, Dask not installed, a worker
+that died) raise :class:`ClusterError`, one line; the command line reports it with exit
+code 2.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import os
+import tempfile
+from typing import Any, Callable, Iterator, Sequence
+
+from .errors import PathvalError
+
+__all__ = [
+    "ClusterError",
+    "SerialRunner",
+    "DaskRunner",
+    "open_runner",
+    "ProgressLine",
+    "DASK_MESSAGE",
+]
+
+DASK_MESSAGE = "parallel runs need dask.distributed: pip install 'pathval[dask]' (or use --jobs 1)"
+
+#: Seconds to wait for a scheduler to answer, and for its first worker.
+CONNECT_TIMEOUT = 20
+
+
+class ClusterError(PathvalError):
+    """The Dask cluster cannot be started or reached, or lost the work (one line)."""
+
+
+def _require_distributed():
+    try:
+        import distributed  # noqa: F401
+    except ImportError:
+        raise ClusterError(DASK_MESSAGE) from None
+    return distributed
+
+
+class SerialRunner:
+    """Runs everything in this process, one item after the other."""
+
+    workers = 1
+
+    def describe(self) -> str:
+        return "serially in this process (no cluster)"
+
+    def map(self, fn: Callable, items: Sequence, progress: Callable[[int, int], None] | None = None
+            ) -> list:
+        """``[fn(x) for x in items]``, calling ``progress(done, total)`` after each."""
+        out = []
+        total = len(items)
+        for i, x in enumerate(items):
+            out.append(fn(x))
+            if progress is not None:
+                progress(i + 1, total)
+        return out
+
+
+class DaskRunner:
+    """Runs on a ``distributed.Client``; results come back in the order of the items."""
+
+    def __init__(self, client, description: str):
+        self.client = client
+        self._description = description
+
+    @property
+    def workers(self) -> int:
+        """Threads across the cluster's workers (at least 1)."""
+        try:
+            return max(1, sum(self.client.nthreads().values()))
+        except Exception:  # pragma: no cover - a cluster that went away
+            return 1
+
+    def describe(self) -> str:
+        return self._description.format(workers=self.workers,
+                                        s="s" if self.workers != 1 else "")
+
+    def map(self, fn: Callable, items: Sequence, progress: Callable[[int, int], None] | None = None
+            ) -> list:
+        """``fn`` applied to every item on the cluster; the list of results in item order.
+        ``progress(done, total)`` is called as results arrive (in completion order)."""
+        from distributed import as_completed
+
+        items = list(items)
+        if not items:
+            return []
+        try:
+            futures = self.client.map(fn, items, pure=False)
+            total = len(futures)
+            if progress is not None:
+                for done, _ in enumerate(as_completed(futures), start=1):
+                    progress(done, total)
+            return self.client.gather(futures)
+        except ClusterError:
+            raise
+        except Exception as e:  # KilledWorker, CommClosedError, a lost scheduler, ...
+            raise ClusterError(f"the Dask cluster failed: {type(e).__name__}: "
+                               f"{' '.join(str(e).split())}") from None
+
+
+@contextlib.contextmanager
+def open_runner(jobs: int | None = None, scheduler: str | None = None, *,
+                processes: bool = True) -> Iterator[Any]:
+    """A runner for the ``with`` block (see the module docstring): serial for ``jobs=1``
+    without ``scheduler``; a new local cluster of ``jobs`` workers (default
+    ``os.cpu_count()``) on 127.0.0.1, closed at the end of the block; or the cluster at
+    ``scheduler``. ``processes=False`` runs the local workers as threads of this process
+    (only for tests of the plumbing; see the module docstring about precision)."""
+    if jobs is not None and jobs < 1:
+        raise ClusterError(f"--jobs: expected a number of workers >= 1, got {jobs}")
+    if scheduler is None and jobs == 1:
+        yield SerialRunner()
+        return
+    _require_distributed()
+    from distributed import Client, LocalCluster
+
+    with contextlib.ExitStack() as stack:
+        if scheduler is not None:
+            try:
+                client = Client(scheduler, timeout=CONNECT_TIMEOUT)
+            except Exception as e:
+                raise ClusterError(f"--scheduler: cannot connect to the Dask scheduler at "
+                                   f"{scheduler!r}: {' '.join(str(e).split()) or type(e).__name__}"
+                                   ) from None
+            stack.callback(client.close)
+            try:
+                client.wait_for_workers(1, timeout=CONNECT_TIMEOUT)
+            except Exception:
+                raise ClusterError(f"--scheduler: the Dask scheduler at {scheduler!r} has no "
+                                   f"worker (waited {CONNECT_TIMEOUT} s)") from None
+            yield DaskRunner(client, f"on the Dask cluster at {scheduler} "
+                                     "({workers} worker thread{s})")
+            return
+        n = jobs or os.cpu_count() or 1
+        scratch = stack.enter_context(tempfile.TemporaryDirectory(prefix="pathval-dask-"))
+        try:
+            cluster = LocalCluster(
+                n_workers=n, threads_per_worker=1, processes=processes,
+                host="127.0.0.1", dashboard_address="127.0.0.1:0",
+                silence_logs=logging.ERROR, local_directory=scratch,
+            )
+        except Exception as e:
+            raise ClusterError(f"cannot start a local Dask cluster of {n} workers: "
+                               f"{' '.join(str(e).split()) or type(e).__name__}") from None
+        stack.callback(cluster.close)
+        client = Client(cluster)
+        stack.callback(client.close)
+        kind = "processes" if processes else "threads"
+        yield DaskRunner(client, f"on a local Dask cluster of {n} worker {kind}")
+
+
+class ProgressLine:
+    """A progress line on ``stream`` (stderr), rewritten in place:
+    ``[pathval] 37/200 tasks (18%)``; silent unless ``enabled``."""
+
+    def __init__(self, stream, enabled: bool, unit: str):
+        self.stream = stream
+        self.enabled = enabled
+        self.unit = unit
+        self.shown = False
+        self.last = -1
+
+    def __call__(self, done: int, total: int) -> None:
+        if not self.enabled:
+            return
+        pct = int(100 * done / total) if total else 100
+        if pct == self.last and done != total:
+            return
+        self.last = pct
+        self.stream.write(f"\r[pathval] {done}/{total} {self.unit} ({pct}%)")
+        self.stream.flush()
+        self.shown = True
+
+    def close(self) -> None:
+        if self.shown:
+            self.stream.write("\n")
+            self.stream.flush()
+            self.shown = False
