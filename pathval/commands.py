@@ -74,11 +74,14 @@ def _exact_option(text, option):
 def cmd_margin(args, out, err) -> int:
     """``pathval margin TASK``: the tolerance margin (see :mod:`pathval.margin`)."""
     from .cli import UsageError, _check_plot_target
-    from .margin import check_write_target, margin, write_scaled_task
+    from .margin import check_margin_options, check_write_target, margin, write_scaled_task
     from .task import load_task
 
     precision = _exact_option(args.precision, "--precision")
     max_scale = _exact_option(args.max_scale, "--max-scale")
+    check_margin_options(precision, max_scale, args.probes_per_round)
+    if args.jobs is not None and args.jobs < 1:
+        raise UsageError(f"--jobs: expected a number of workers >= 1, got {args.jobs}")
     if args.plot_points < 2:
         raise UsageError(f"--plot-points: expected at least 2 scales, got {args.plot_points}")
     _check_plot_target(args.plot, args.task)

@@ -78,6 +78,7 @@ __all__ = [
     "scan",
     "write_scaled_task",
     "check_write_target",
+    "check_margin_options",
     "exact_text",
 ]
 
@@ -259,8 +260,11 @@ def _probe(item) -> Probe:
 
 def shortest_decimal_between(lo: fmpq, hi: fmpq) -> fmpq:
     """The decimal with the fewest digits after the point in the closed interval
-    ``[lo, hi]`` (0 <= lo <= hi), the one nearest the middle among those (exact)."""
+    ``[lo, hi]`` (0 <= lo <= hi), the one nearest the middle among those (exact); ``lo``
+    itself when ``lo == hi`` (the only candidate, decimal or not)."""
     lo, hi = Q(lo), Q(hi)
+    if lo >= hi:
+        return lo
     mid = (lo + hi) / 2
     d = 0
     while True:
@@ -631,7 +635,11 @@ def _run_rounds(task, searches: dict, runner, cache: dict, progress, counter: li
     return results, asked
 
 
-def _check_options(precision, max_scale) -> tuple[fmpq, fmpq]:
+def check_margin_options(precision, max_scale, probes_per_round: int = 1) -> tuple[fmpq, fmpq]:
+    """The exact precision and maximum scale, or :class:`MarginError` (one line) when
+    ``precision`` is not in (0, 1), ``max_scale`` < 1 or ``probes_per_round`` < 1."""
+    if probes_per_round < 1:
+        raise MarginError(f"--probes-per-round: expected at least 1, got {probes_per_round}")
     try:
         p, m = Q(precision), Q(max_scale)
     except InvalidNumberError as e:
@@ -658,7 +666,7 @@ def margin(task, *, precision=DEFAULT_PRECISION, max_scale=DEFAULT_MAX_SCALE,
     above (for the plot and a monotonicity check); ``progress(verifications, rounds)``."""
     from .parallel import SerialRunner
 
-    p, m = _check_options(precision, max_scale)
+    p, m = check_margin_options(precision, max_scale, probes_per_round)
     runner = runner or SerialRunner()
     t0 = time.perf_counter()
     cache: dict = {}
@@ -670,8 +678,6 @@ def margin(task, *, precision=DEFAULT_PRECISION, max_scale=DEFAULT_MAX_SCALE,
         for k in wanted:
             plan[k] = (k,) if has_source(task, k) else ()
     active = [n for n, keys in plan.items() if keys]
-    if probes_per_round < 1:
-        raise MarginError(f"--probes-per-round: expected at least 1, got {probes_per_round}")
     width = probes_per_round
     searches = {n: (plan[n], _search(p, m, width)) for n in active}
     # the task as given (every factor 1) is a probe of every search; absent ones need it too
