@@ -26,9 +26,13 @@ code 2.
 from __future__ import annotations
 
 import contextlib
+import json
 import logging
 import os
+import subprocess
+import sys
 import tempfile
+import time
 from typing import Any, Callable, Iterator, Sequence
 
 from .errors import PathvalError
@@ -40,6 +44,7 @@ __all__ = [
     "open_runner",
     "ProgressLine",
     "DASK_MESSAGE",
+    "separate_loopback_cluster",
 ]
 
 DASK_MESSAGE = "parallel runs need dask.distributed: pip install 'pathval[dask]' (or use --jobs 1)"
@@ -124,12 +129,14 @@ class DaskRunner:
 
 @contextlib.contextmanager
 def open_runner(jobs: int | None = None, scheduler: str | None = None, *,
-                processes: bool = True) -> Iterator[Any]:
+                processes: bool = True, connect_timeout: float = CONNECT_TIMEOUT
+                ) -> Iterator[Any]:
     """A runner for the ``with`` block (see the module docstring): serial for ``jobs=1``
     without ``scheduler``; a new local cluster of ``jobs`` workers (default
     ``os.cpu_count()``) on 127.0.0.1, closed at the end of the block; or the cluster at
     ``scheduler``. ``processes=False`` runs the local workers as threads of this process
-    (only for tests of the plumbing; see the module docstring about precision)."""
+    (only for tests of the plumbing; see the module docstring about precision);
+    ``connect_timeout``: seconds to wait for the scheduler and its first worker."""
     if jobs is not None and jobs < 1:
         raise ClusterError(f"--jobs: expected a number of workers >= 1, got {jobs}")
     if scheduler is None and jobs == 1:
@@ -141,17 +148,17 @@ def open_runner(jobs: int | None = None, scheduler: str | None = None, *,
     with contextlib.ExitStack() as stack:
         if scheduler is not None:
             try:
-                client = Client(scheduler, timeout=CONNECT_TIMEOUT)
+                client = Client(scheduler, timeout=connect_timeout)
             except Exception as e:
                 raise ClusterError(f"--scheduler: cannot connect to the Dask scheduler at "
                                    f"{scheduler!r}: {' '.join(str(e).split()) or type(e).__name__}"
                                    ) from None
             stack.callback(client.close)
             try:
-                client.wait_for_workers(1, timeout=CONNECT_TIMEOUT)
+                client.wait_for_workers(1, timeout=connect_timeout)
             except Exception:
                 raise ClusterError(f"--scheduler: the Dask scheduler at {scheduler!r} has no "
-                                   f"worker (waited {CONNECT_TIMEOUT} s)") from None
+                                   f"worker (waited {connect_timeout} s)") from None
             yield DaskRunner(client, f"on the Dask cluster at {scheduler} "
                                      "({workers} worker thread{s})")
             return
@@ -200,3 +207,50 @@ class ProgressLine:
             self.stream.write("\n")
             self.stream.flush()
             self.shown = False
+
+
+@contextlib.contextmanager
+def separate_loopback_cluster(n_workers: int = 1, *, timeout: float = 60) -> Iterator[str]:
+    """Start ``dask scheduler`` and ``dask worker`` (``n_workers`` processes of one thread)
+    as separate processes listening on 127.0.0.1 only, yield the scheduler's address, and
+    stop both (by their process ids) when the block ends. The workers import pathval from
+    the directory that holds this package. For tests and benchmarks of ``--scheduler``."""
+    _require_distributed()
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    env = dict(os.environ)
+    env["PYTHONPATH"] = root + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
+    procs: list[subprocess.Popen] = []
+    with tempfile.TemporaryDirectory(prefix="pathval-dask-") as tmp:
+        sched_file = os.path.join(tmp, "scheduler.json")
+        log = open(os.path.join(tmp, "log.txt"), "wb")
+        try:
+            procs.append(subprocess.Popen(
+                [sys.executable, "-m", "dask", "scheduler", "--host", "127.0.0.1", "--port", "0",
+                 "--no-dashboard", "--scheduler-file", sched_file],
+                cwd=tmp, env=env, stdin=subprocess.DEVNULL, stdout=log, stderr=log))
+            deadline = time.monotonic() + timeout
+            address = None
+            while address is None:
+                if procs[0].poll() is not None or time.monotonic() > deadline:
+                    raise ClusterError("the separate Dask scheduler did not start")
+                try:
+                    with open(sched_file) as f:
+                        address = json.load(f)["address"]
+                except (OSError, ValueError, KeyError):
+                    time.sleep(0.1)
+            procs.append(subprocess.Popen(
+                [sys.executable, "-m", "dask", "worker", "--scheduler-file", sched_file,
+                 "--nthreads", "1", "--nworkers", str(n_workers), "--host", "127.0.0.1",
+                 "--no-dashboard", "--local-directory", tmp],
+                cwd=tmp, env=env, stdin=subprocess.DEVNULL, stdout=log, stderr=log))
+            yield address
+        finally:
+            for p in reversed(procs):
+                if p.poll() is None:
+                    p.terminate()
+                    try:
+                        p.wait(timeout=15)
+                    except subprocess.TimeoutExpired:
+                        p.kill()
+                        p.wait()
+            log.close()
