@@ -117,7 +117,7 @@ def _build_parser() -> argparse.ArgumentParser:
     v.add_argument("--stop-at-first-ambiguous", action="store_true",
                    help="stop at the first ambiguous or colliding configuration, as the "
                         "paper's pseudo-code does (the path class is the same)")
-    _add_parallel_options(v)
+    _add_parallel_options(v, "; used only with several tasks")
 
     m = sub.add_parser(
         "margin",
@@ -174,12 +174,13 @@ def _build_parser() -> argparse.ArgumentParser:
     return p
 
 
-def _add_parallel_options(p) -> None:
+def _add_parallel_options(p, note: str = "") -> None:
     p.add_argument("--jobs", type=int, default=None, metavar="N",
                    help="worker processes of the local Dask cluster (default: the number "
-                        "of cores; 1: no cluster, in this process)")
+                        f"of cores; 1: no cluster, in this process){note}")
     p.add_argument("--scheduler", metavar="ADDRESS",
-                   help="run on the existing Dask cluster at ADDRESS (tcp://host:port)")
+                   help="run on the existing Dask cluster at ADDRESS (tcp://host:port)"
+                        f"{note}")
 
 
 def _glue_value_options(argv: list[str]) -> list[str]:
