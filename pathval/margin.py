@@ -792,7 +792,7 @@ def write_scaled_task(task, keys: Iterable[str], scale, target) -> "object":
         text = f"# {note}\n" + tomli_w.dumps(data)
     target.write_text(text, encoding="utf-8")
     back = load_task(target)
-    if back != scaled.replace(name=back.name) or back.name != scaled.name:
+    if back != scaled:
         raise CertificationError(f"--write-scaled: {str(target)!r} does not read back as the "
                                  "scaled task (a defect of pathval)")
     return scaled

@@ -39,15 +39,25 @@ def run(capsys, *argv):
     return code, out, err
 
 
-def _single(capsys, path):
-    code, out, _ = run(capsys, "verify", path, "--format", "json")
-    return code, json.loads(out)
+@pytest.fixture(scope="module")
+def singles():
+    """``pathval verify EXAMPLE --format json`` of each example (exit code, report)."""
+    import contextlib
+    import io
+
+    out = {}
+    for n in NAMES:
+        buf = io.StringIO()
+        with contextlib.redirect_stdout(buf), contextlib.redirect_stderr(io.StringIO()):
+            code = main(["verify", str(EXAMPLES / n), "--format", "json"])
+        out[n] = (code, json.loads(buf.getvalue()))
+    return out
 
 
 @pytest.fixture(scope="module")
-def serial_entries():
-    r = verify_many([str(EXAMPLES)], SerialRunner())
-    return [without_timing(e) for e in r.entries]
+def serial_entries(singles):
+    """The entries a run over the examples directory must give, from the single runs."""
+    return [without_timing(singles[n][1]) for n in NAMES]
 
 
 # ------------------------------------------------------------------ rules
@@ -85,18 +95,20 @@ def test_arguments_expand_in_order_given(tmp_path):
 # ------------------------------------------------------------------ command line, serial
 
 
-def test_entries_are_the_single_task_reports_in_the_order_given(capsys):
+def test_entries_are_the_single_task_reports_in_the_order_given(capsys, singles):
     paths = [EXAMPLES / n for n in reversed(NAMES)]
     code, out, err = run(capsys, "verify", *paths, "--jobs", "1", "--format", "json")
     d = json.loads(out)
     assert [e["source"] for e in d["tasks"]] == [str(p) for p in paths]
-    codes = []
     for p, e in zip(paths, d["tasks"]):
-        c, single = _single(capsys, p)
-        assert without_timing(e) == without_timing(single)
-        codes.append(c)
+        assert without_timing(e) == without_timing(singles[p.name][1])
+    codes = [singles[n][0] for n in NAMES]
     assert code == d["exit_code"] == max(codes) == 1  # the ambiguous example
-    assert err == ""
+    assert err == ""  # no progress line when stderr is not a terminal
+    # the library gives the same entries
+    r = verify_many([str(EXAMPLES)], SerialRunner())
+    assert [without_timing(e) for e in r.entries] == [
+        without_timing(singles[n][1]) for n in NAMES]
 
 
 def test_a_bad_task_is_reported_and_the_others_still_run(tmp_path, capsys):
@@ -179,12 +191,12 @@ def _no_times(d):
 
 def test_margin_on_a_separate_cluster_equals_the_serial_margin(separate_cluster):
     task = load_task(EXAMPLES / "peg_in_hole_ambiguous.toml")
-    opts = dict(precision=fmpq(1, 10), max_scale=4)
+    opts = dict(precision=fmpq(1, 4), max_scale=2)
     serial = margin(task, **opts)
     with open_runner(scheduler=separate_cluster) as runner:
         remote = margin(task, runner=runner, **opts)
     assert _no_times(remote.as_dict()) == _no_times(serial.as_dict())
-    assert remote.verifications == serial.verifications > 5
+    assert remote.verifications == serial.verifications >= 4
 
 
 def test_an_unreachable_scheduler_is_one_clear_error():

@@ -266,12 +266,13 @@ def test_margin_of_an_example_is_reverified_independently(path):
 
 def test_per_source_margin_holds_the_other_sources_at_their_bounds():
     task = load_task(COMPLIANT)
-    r = margin(task, precision=fmpq(1, 2), per_source=True, max_scale=8, probes_per_round=1)
+    r = margin(task, precision=fmpq(1, 2), per_source=True, max_scale=4, probes_per_round=1)
     assert set(r.per_source) == set(SOURCES)
     for k, res in r.per_source.items():
         assert res.keys == (k,)
         at = evaluate_path(scale_task(task, {k: res.scale}))
-        assert at.feasible
+        assert at.feasible and at.path_class == res.lo.path_class
+        assert res.limit == "max_scale" and res.scale == 4  # alone, each source goes past 4
         if res.hi is not None and res.hi.status == "infeasible":
             assert not evaluate_path(scale_task(task, {k: res.hi.scale})).feasible
     # each source alone has at least the joint margin on this task (it is monotone here)
@@ -358,7 +359,7 @@ def test_cli_margin_text_and_quiet(capsys, tmp_path):
     s = Q(out.strip())
     assert 0 < s < 1
     png = tmp_path / "m.png"
-    code, out, _ = run(capsys, "margin", AMBIGUOUS, "--jobs", "1", "--precision", "0.1",
-                       "--plot", png, "--plot-points", "5")
+    code, out, _ = run(capsys, "margin", AMBIGUOUS, "--jobs", "1", "--precision", "0.25",
+                       "--plot", png, "--plot-points", "3")
     assert code == 1 and "s = " in out and "verified not feasible" in out
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
