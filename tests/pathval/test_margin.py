@@ -363,3 +363,20 @@ def test_cli_margin_text_and_quiet(capsys, tmp_path):
                        "--plot", png, "--plot-points", "3")
     assert code == 1 and "s = " in out and "verified not feasible" in out
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_the_validity_of_the_scaled_task_limits_the_search():
+    """The box stays free at every scale, so the friction interval [0.2, 0.4] can widen
+    only until it reaches 0 (scale 3): above that the scaled task is invalid, which is
+    reported as the limit with class_above null."""
+    t = task_from_toml_string(TWO_SOURCE_TASK)
+    r = margin(t, friction=True, per_source=True, precision=fmpq(1, 100), max_scale=64)
+    assert FRICTION in r.joint.keys
+    fr = r.per_source[FRICTION]
+    assert fr.limit == "invalid" and fr.hi.status == "invalid" and "below 0" in fr.hi.reason
+    assert fr.scale <= 3 < fr.hi.scale <= fr.scale * fmpq(101, 100)
+    d = fr.as_dict()
+    assert d["class_above"] is None and d["class_at"] == "free"
+    # source (a): the object's tolerance may not reach half the box's height
+    a = r.per_source["a"]
+    assert a.limit == "invalid" and "non-simple" in a.hi.reason
