@@ -152,7 +152,7 @@ def scale_task(task, factors: Mapping[str, object]):
     :class:`~pathval.errors.TaskError` (one line) when the scaled task is not a valid task,
     e.g. a scaled tolerance under which a polygon may stop being simple, or a friction
     interval that would go below 0. The input task is not changed."""
-    from .task import ForceBound, PoseBound, parse_task, task_to_dict  # noqa: F401
+    from .task import parse_task, task_to_dict
 
     f = {k: _factor(v, task, k) for k, v in factors.items()}
     for k in f:
