@@ -27,6 +27,8 @@ from typing import Callable, Sequence
 from exactgeo.errors import ExactGeoError
 
 from .errors import PathvalError, TaskError
+from .report import evaluate_path
+from .task import load_task
 
 __all__ = [
     "EXIT_OK",
@@ -135,8 +137,6 @@ def _evaluate_entry(item) -> dict:
     for a task's own reasons: a bad-input error (as ``pathval verify`` classes it) gives an
     entry with exit code 2, anything else one with :data:`EXIT_INTERNAL`."""
     task, stop = item
-    from .report import evaluate_path
-
     try:
         report = evaluate_path(task, stop_at_first_ambiguous=stop)
         return single_task_report(report)
@@ -219,8 +219,6 @@ def verify_many(arguments: Sequence[str], runner, *, stop_at_first_ambiguous: bo
     given. Each file is loaded here, once; a file that is bad input becomes an error entry
     (exit code 2) and ``on_error(message)`` is called with its one-line message; the others
     are evaluated on the runner. ``progress(done, total)`` counts evaluated tasks."""
-    from .task import load_task
-
     t0 = time.perf_counter()
     entries: list[dict | None] = []
     work: list[tuple[int, tuple]] = []

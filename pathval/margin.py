@@ -52,12 +52,16 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Iterable, Mapping, Sequence
 
+import tomli_w
 from exactgeo import Q
 from exactgeo.errors import InvalidNumberError
 from flint import fmpq
 
 from .batch import BAD_INPUT_ERRORS, EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_NOT_FEASIBLE, EXIT_OK
 from .errors import CertificationError, PathvalError, TaskError
+from .parallel import SerialRunner
+from .report import evaluate_path
+from .task import load_task, parse_task, task_to_dict
 
 __all__ = [
     "SOURCES",
@@ -152,8 +156,6 @@ def scale_task(task, factors: Mapping[str, object]):
     :class:`~pathval.errors.TaskError` (one line) when the scaled task is not a valid task,
     e.g. a scaled tolerance under which a polygon may stop being simple, or a friction
     interval that would go below 0. The input task is not changed."""
-    from .task import parse_task, task_to_dict
-
     f = {k: _factor(v, task, k) for k, v in factors.items()}
     for k in f:
         has_source(task, k)  # refuses unknown keys
@@ -231,8 +233,6 @@ def _probe(item) -> Probe:
     """Worker function: verify ``task`` with the sources ``keys`` scaled by ``scale``.
     Never raises for the task's reasons (the status says what happened)."""
     task, keys, scale = item
-    from .report import evaluate_path
-
     t0 = time.perf_counter()
     try:
         scaled = scale_task(task, {k: scale for k in keys})
@@ -664,8 +664,6 @@ def margin(task, *, precision=DEFAULT_PRECISION, max_scale=DEFAULT_MAX_SCALE,
     not depend on it); ``probes_per_round``: the k of the k-section (>= 1);
     ``scan_points``: also verify that many evenly spaced scales from 0 to twice the scale
     above (for the plot and a monotonicity check); ``progress(verifications, rounds)``."""
-    from .parallel import SerialRunner
-
     p, m = check_margin_options(precision, max_scale, probes_per_round)
     runner = runner or SerialRunner()
     t0 = time.perf_counter()
@@ -776,8 +774,6 @@ def write_scaled_task(task, keys: Iterable[str], scale, target) -> "object":
     JSON by its suffix; every number an exact string) and return the scaled task. The file
     is read back and compared with the scaled task; a difference raises
     :class:`~pathval.errors.CertificationError` (a defect, never expected)."""
-    from .task import load_task, task_to_dict
-
     keys = tuple(keys)
     scaled = scale_task(task, {k: scale for k in keys})
     data = _decimals(task_to_dict(scaled))
@@ -787,8 +783,6 @@ def write_scaled_task(task, keys: Iterable[str], scale, target) -> "object":
     if target.suffix.lower() == ".json":
         text = json.dumps(data, indent=1) + "\n"
     else:
-        import tomli_w
-
         text = f"# {note}\n" + tomli_w.dumps(data)
     target.write_text(text, encoding="utf-8")
     back = load_task(target)

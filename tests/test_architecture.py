@@ -13,7 +13,9 @@ ROOT = Path(__file__).resolve().parents[1]
 #: Modules whose function-level imports are for optional dependencies or start-up time
 #: (matplotlib, the command line), not cycles; and two kernel modules another change owns
 #: (numpy imported lazily in exactgeo.numbers; exactgeo.hulls).
-OPTIONAL = {"pathval.cli", "pathval.plot", "exactgeo.hulls", "exactgeo.numbers"}
+OPTIONAL = {"pathval.cli", "pathval.plot", "exactgeo.hulls", "exactgeo.numbers",
+            # dask.distributed is optional (pathval[dask]); the handlers of the command line
+            "pathval.parallel", "pathval.commands"}
 
 
 def _modules():
