@@ -5,7 +5,6 @@ library's exact answer differs from the oracle's, when a degenerate input does n
 or when a sign convention (left = positive, CCW > 0) is flipped.
 """
 
-import time
 from fractions import Fraction as F
 
 import pytest
@@ -342,18 +341,17 @@ def _star_polygon(n, seed):
     return vs
 
 
-def test_is_simple_polygon_1000_vertices_fast():
+def test_is_simple_polygon_1000_vertices():
     """A 1000-vertex star-shaped (hence simple) polygon, and the same with one vertex moved
     across the origin (its edges must cross the boundary). Fails if either answer is
-    wrong or the test takes more than 5 s."""
+    wrong. (Its speed is measured in bench/scaling.py, not asserted here: a wall-clock
+    bound fails on a loaded machine.)"""
     vs = _star_polygon(1000, 1)
-    t0 = time.perf_counter()
     assert is_simple_polygon(vs) is True
     bad = list(vs)
     x, y = bad[300]
     bad[300] = (-3 * x, -3 * y)
     assert is_simple_polygon(bad) is False
-    assert time.perf_counter() - t0 < 5.0
 
 
 def test_is_simple_polygon_refuses_short_input():
