@@ -32,7 +32,16 @@ from .floatintervals import *  # noqa: F401,F403
 from .hulls import *  # noqa: F401,F403
 from .intervals import *  # noqa: F401,F403
 from .numbers import *  # noqa: F401,F403
-from .polygons import point_strictly_inside, points_strictly_inside, segments_cross_properly
+from .polygons import (
+    is_simple,
+    overlapping_box_pairs,
+    point_strictly_inside,
+    points_strictly_inside,
+    segments_cross_properly,
+    segments_meet,
+    simplicity_violation,
+    simplicity_violation_under_tolerance,
+)
 from .predicates import *  # noqa: F401,F403
 from .primitives import *  # noqa: F401,F403
 from .signs import *  # noqa: F401,F403
