@@ -89,7 +89,7 @@ def nominal_overlaps(td, ch, smp, o) -> np.ndarray:
     return np.concatenate(parts, axis=1).max(axis=1, initial=-1).astype(np.int8)
 
 
-def overlap_explained(td, ch, s, o, touching) -> tuple[Truth, str | None]:
+def overlap_explained(td, ch, s, o, touching, piece=False) -> tuple[Truth, str | None]:
     """For an object that overlaps obstacle ``o`` at the nominal configuration of sample
     ``s``: can every piece of evidence of the overlap vanish through a feature pair that
     may touch (``touching``: BasicContacts with that obstacle)?
@@ -99,7 +99,15 @@ def overlap_explained(td, ch, s, o, touching) -> tuple[Truth, str | None]:
     (with the reason) when some evidence involves no pair that can touch: then every
     realization overlaps. TRUE when all of it does. UNDETERMINED when the nominal tests
     cannot be decided. Evidence is examined in order (object vertices, obstacle vertices,
-    edge pairs)."""
+    edge pairs).
+
+    ``piece``: sample ``s`` of ``ch`` is the start of a piece of path and ``touching``
+    holds every pair that may touch anywhere on the piece. Evidence that involves no such
+    pair cannot appear or vanish along the piece (it changes only through a touch), so
+    its value at the start holds on the whole piece; evidence that involves one is
+    explained wherever it appears, whatever its value at the start. So TRUE when no
+    unexplained evidence is possible at the start, FALSE when some is certain there: the
+    answer holds at every configuration of the piece."""
     n, m = td.n, int(td.m[o])
     ve = {(t.object_feature, t.obstacle_feature) for t in touching if t.kind == VERTEX_EDGE}
     ev = {(t.object_feature, t.obstacle_feature) for t in touching if t.kind == EDGE_VERTEX}
@@ -108,33 +116,45 @@ def overlap_explained(td, ch, s, o, touching) -> tuple[Truth, str | None]:
     obj_v = {i for i, _ in ve}
     for i in range(n):
         r = int(r1[0, i])
-        unsure |= r == 0
-        if r > 0 and i not in obj_v:
-            return Truth.FALSE, f"object vertex {i} is inside it and cannot reach its boundary"
+        if i not in obj_v:
+            if r > 0:
+                return Truth.FALSE, f"object vertex {i} is inside it and cannot reach its boundary"
+            unsure |= r == 0
+        else:
+            unsure |= r == 0 and not piece
     obs_v = {j for _, j in ev}
     for j in range(m):
         r = int(r2[0, j])
-        unsure |= r == 0
-        if r > 0 and j not in obs_v:
-            return Truth.FALSE, f"its vertex {j} is inside the object and cannot reach its boundary"
+        if j not in obs_v:
+            if r > 0:
+                return Truth.FALSE, f"its vertex {j} is inside the object and cannot reach its boundary"
+            unsure |= r == 0
+        else:
+            unsure |= r == 0 and not piece
     for k in range(n):
         for j in range(m):
             r = int(r3[0, k, j])
-            unsure |= r == 0
-            if r > 0 and not ((k, j) in ev or (k, (j + 1) % m) in ev or (k, j) in ve
-                              or ((k + 1) % n, j) in ve):
-                return Truth.FALSE, f"object edge {k} crosses its edge {j} and cannot stop crossing"
+            if not ((k, j) in ev or (k, (j + 1) % m) in ev or (k, j) in ve
+                    or ((k + 1) % n, j) in ve):
+                if r > 0:
+                    return Truth.FALSE, f"object edge {k} crosses its edge {j} and cannot stop crossing"
+                unsure |= r == 0
+            else:
+                unsure |= r == 0 and not piece
     return (Truth.UNDETERMINED, None) if unsure else (Truth.TRUE, None)
 
 
-def collision_status(near, touching, S, notes, overlap_of, explained_of, defer=None):
+def collision_status(near, touching, S, notes, overlap_of, explained_of, defer=None,
+                     piece=False):
     """Certified overlap status (module docstring) of one configuration.
 
     ``near``: (index, name) of the obstacles whose boxes may meet the object's;
     ``touching``: feature pairs that may touch; ``S``: the compatible ones;
     ``overlap_of(o)``: the nominal overlap (Truth); ``explained_of(o, touching_here)``:
     :func:`overlap_explained`; ``defer(o, touching_here, overlap)``: lets a filter ask
-    for None when its own enclosures cannot settle an obstacle. Appends reasons to
+    for None when its own enclosures cannot settle an obstacle. ``piece``: the
+    configuration ranges over a piece of path (an undecided nominal overlap is then
+    explained configuration by configuration, never accepted as is). Appends reasons to
     ``notes``."""
     inapplicable = [t for t in touching if t not in S]
     if inapplicable:
@@ -171,6 +191,18 @@ def collision_status(near, touching, S, notes, overlap_of, explained_of, defer=N
         elif v is Truth.UNDETERMINED and not here:
             verdicts.append(POSSIBLY_COLLIDING)
             notes.append(f"overlap with obstacle '{name}' could not be decided")
+        elif v is not Truth.FALSE and piece:
+            # a piece of path: the nominal overlap (at its start) may change along it;
+            # every configuration of the piece must be explained (overlap_explained)
+            e, why = explained_of(o, here)
+            if e is Truth.FALSE:
+                notes.append(f"every realization of the uncertainty overlaps obstacle "
+                             f"'{name}': {why}")
+                return COLLIDING
+            if e is Truth.UNDETERMINED:
+                verdicts.append(POSSIBLY_COLLIDING)
+                notes.append(f"overlap with obstacle '{name}' could not be decided along "
+                             "the piece")
     if POSSIBLY_COLLIDING in verdicts:
         return POSSIBLY_COLLIDING
     # No realization touches except through valid contacts (S), and every nominal overlap

@@ -106,7 +106,16 @@ def _frame(td, poses, params, obs, dt_body, shift):
     ox, oy = td.orx[obs], td.ory[obs]
     rx, ry = rotate(inverse(F["rot_obs"]), ((cx - ox) + dtx) - sx, ((cy - oy) + dty) - sy)
     F["trx"], F["try"] = rx + ox, ry + oy
-    F["dtx"], F["dty"] = F["trx"] - cx, F["try"] - cy
+    # Δt = trx − c, written so that the pose c enters only through the small factor
+    # (R(−φ_obs) − I) (c − origin): for a piece of path (an interval c) this is Δ against
+    # the nominal configuration of the *same* path parameter, not the piece's hull
+    # (the same value as trx − c; proofs/continuous_corrective.py)
+    co, so = F["rot_obs"]
+    ux, uy = rotate(inverse(F["rot_obs"]), dtx - sx, dty - sy)
+    ax_, ay_ = cx - ox, cy - oy
+    cm1 = co - 1
+    F["dtx"] = (ux + (cm1 * ax_ + so * ay_)).rounded(80)
+    F["dty"] = (uy + (cm1 * ay_ - so * ax_)).rounded(80)
     F["dth"] = obj_rot - obs_rot
     return F
 

@@ -66,9 +66,13 @@ class CorrectiveResult:
 
 
 def margins(td, G, v, T=1):
-    """Enclosures of E for a batch of items (one parameter box each): ``(margin, has,
-    data)``; ``has`` is False where the contact mode is not certain (then the margin
-    means nothing); ``data`` = (forms, decisions, (active indices, term scale),
+    """Enclosures of E = 2 Δ·w_R + T w_Rᵀ B⁻¹ w_R for a batch of items (one parameter box
+    each): ``(margin, has, data)``. ``T = 1``: the paper's one-step test at a sample.
+    ``T = 0``: the **continuous condition** of a piece of path, E₀ = 2 Δ·w_R <= 0, which
+    is ``b · d/dt |c_A − c|²_M`` along the motion (the deviation from the nominal path
+    does not grow; ``proofs/continuous_corrective.py``). E₀ <= E for every T >= 0, so the
+    one-step test at a configuration implies the continuous one there. ``has`` is False
+    where the contact mode is not certain (then the margin means nothing); ``data`` = (forms, decisions, (active indices, term scale),
     velocities) for the escalation test. Break gives E = 0. Certified."""
     cls = td.cls
     vx, vy, w = v
@@ -103,7 +107,10 @@ def margins(td, G, v, T=1):
         t_delta = Tt[0] * G.dtx[act] + Tt[1] * G.dty[act] + Tt[2] * G.dth[act]
         pairing = fa * n_delta + fta * t_delta
         quad = (wv[0].square() + wv[1].square()) / b + wv[2].square() / bt
-        margin[act] = (pairing * 2 + (quad if T == 1 else quad * Q(T))).rounded(80)
+        if T == 0:  # the continuous condition d/dt |c_A − c|² <= 0 (docstring)
+            margin[act] = (pairing * 2).rounded(80)
+        else:
+            margin[act] = (pairing * 2 + (quad if T == 1 else quad * Q(T))).rounded(80)
         if not cls.exact:
             scale = 2.0 * (fa.mag() * n_delta.mag() + fta.mag() * t_delta.mag()) + quad.mag()
     return margin, mode >= 0, (f, q, (act, scale), (vrx, vry, w))

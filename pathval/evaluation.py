@@ -37,6 +37,7 @@ corrective, escalation, scene).
 from __future__ import annotations
 
 import enum
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -49,6 +50,7 @@ from .contacts import BasicContact
 from .corrective import DEFAULT_CORRECTIVE_BUDGET, CorrectiveResult, corrective_batch
 from .errors import PathvalError
 from .escalation import robust_test, thin_corrective, thin_motion
+from .features import body_pose_error_bound
 from .identification import ContactIdentification, identify_block
 from .motion import DEFAULT_SPLIT_BUDGET, MotionRegion, motion_batch
 from .scene import Item, Samples, scene_data
@@ -71,6 +73,13 @@ __all__ = [
     "classify_configuration",
     "discretize_path",
     "path_class_of",
+    "Piece",
+    "PieceResult",
+    "DEFAULT_PIECE_DEPTH",
+    "object_reach",
+    "motion_bound",
+    "path_pieces",
+    "evaluate_pieces",
 ]
 
 class ConfigurationClass(enum.StrEnum):
@@ -282,6 +291,7 @@ def evaluate_samples(task, samples, *, mode: str = "certified",
                      corrective_budget: int = DEFAULT_CORRECTIVE_BUDGET,
                      chunk: int = _BLOCK,
                      stop_when: Callable[[ConfigurationResult], bool] | None = None,
+                     ends=None, T=1,
                      ) -> list[ConfigurationResult]:
     """Classify every sample ``(c, v)`` of ``samples`` (the output of
     :func:`discretize_path`; exact numbers) and return one :class:`ConfigurationResult`
@@ -293,6 +303,13 @@ def evaluate_samples(task, samples, *, mode: str = "certified",
     :func:`pathval.motion.motion_region` and :func:`pathval.corrective.error_corrective`.
     Samples are evaluated ``chunk`` at a time; with ``stop_when`` the results end at the
     first one for which ``stop_when(result)`` is true (the rest is not evaluated).
+
+    ``ends`` (one end configuration per sample, or None): sample k is the piece of path
+    from its configuration to ``ends[k]`` (:class:`pathval.scene.Samples`), and its class
+    holds for every configuration of the piece. ``T``: the time of the error-corrective
+    test (1: the paper's one-step test; 0: the continuous condition of a piece,
+    :func:`pathval.corrective.margins`). Pieces are not re-run in exact arithmetic
+    (their float answers are certified; thinness is a point-sample policy).
     """
     cls = _arithmetic(mode)
     samples = list(samples)
@@ -303,10 +320,11 @@ def evaluate_samples(task, samples, *, mode: str = "certified",
     step = max(1, int(chunk))
     for start in range(0, total, step):
         part = samples[start:start + step]
-        ch = Samples(cls, part, start)
+        ch = Samples(cls, part, start, None if ends is None else ends[start:start + step])
         done = len(out)
         out.extend(_evaluate_block(td, ch, mode == "certified", stats, motion_budget,
-                                   corrective_budget, progress, total))
+                                   corrective_budget, progress, total, T,
+                                   escalate=ends is None))
         stats.samples += len(part)
         if stop_when is not None:
             k = next((i for i in range(done, len(out)) if stop_when(out[i])), None)
@@ -342,7 +360,7 @@ def _escalate(td, ch, items, thin_test, run) -> int:
     if redo:
         smps = sorted({it.smp for it in redo})
         pos = {s: k for k, s in enumerate(smps)}
-        chx = Samples(ExactIntervals, [(ch.c_exact[s], ch.v_exact[s]) for s in smps])
+        chx = ch.subset(ExactIntervals, smps)
         fresh = [Item(pos[it.smp], it.kind, it.f_obj, it.obs, it.g) for it in redo]
         run(td.exact(), chx, fresh)
         for it, f in zip(redo, fresh):
@@ -351,7 +369,7 @@ def _escalate(td, ch, items, thin_test, run) -> int:
 
 
 def _evaluate_block(td, ch, certified, stats, motion_budget, corrective_budget, progress,
-                    total):
+                    total, T=1, escalate=True):
     filtered = certified and not td.cls.exact
     idents = identify_block(td, ch, certified=certified,
                             robust=robust_test(td) if filtered else None, stats=stats)
@@ -359,7 +377,7 @@ def _evaluate_block(td, ch, certified, stats, motion_budget, corrective_budget, 
              if idf.ident.collision != ST_COLLIDING for _, item in idf.pairs]
     stats.motion_items += len(items)
     motion_batch(td, ch, items, motion_budget)
-    if filtered:
+    if filtered and escalate:
         cand = [it for it in items
                 if it.result.label == -1 and it.result.witness is None and it.undecided]
         stats.exact_motion += _escalate(td, ch, cand, thin_motion,
@@ -370,12 +388,12 @@ def _evaluate_block(td, ch, certified, stats, motion_budget, corrective_budget, 
             it.corr = it.fresh()
             citems.append(it.corr)
     stats.corrective_items += len(citems)
-    corrective_batch(td, ch, citems, corrective_budget)
-    if filtered:
+    corrective_batch(td, ch, citems, corrective_budget, T)
+    if filtered and escalate:
         cand = [it for it in citems if it.und and not (it.saw_t and it.saw_f)]
         stats.exact_corrective += _escalate(
             td, ch, cand, thin_corrective,
-            lambda t, c, its: corrective_batch(t, c, its, corrective_budget))
+            lambda t, c, its: corrective_batch(t, c, its, corrective_budget, T))
     per = [[] for _ in range(ch.S)]
     for it in items:
         corr = it.corr.result if it.corr is not None else None
@@ -387,3 +405,162 @@ def _evaluate_block(td, ch, certified, stats, motion_budget, corrective_budget, 
         if progress is not None:
             progress(ch.start + s + 1, total)
     return out
+
+
+# =========================================================================== pieces of path
+#: Largest number of halvings of a piece of the initial subdivision (the budget of the
+#: adaptive refinement: pieces end no shorter than 2**-DEFAULT_PIECE_DEPTH of it).
+DEFAULT_PIECE_DEPTH = 6
+
+_RANK = {FREE: 0, COMPLIANT: 1, GUARDED: 2, AMBIGUOUS: 3, COLLIDING: 3}
+
+
+@dataclass(frozen=True)
+class Piece:
+    """A piece of the path: parameters ``t0 <= t1`` in [0, 1] of segment ``segment``
+    (from configuration ``segment`` to ``segment + 1``), its end configurations (exact)
+    and its command (the segment's sample command, constant along the segment)."""
+
+    segment: int
+    t0: fmpq
+    t1: fmpq
+    start: tuple
+    end: tuple
+    velocity: tuple
+    depth: int = 0
+
+    def halves(self) -> tuple[Piece, Piece]:
+        """The two halves (split at the parameter midpoint)."""
+        tm = (self.t0 + self.t1) / 2
+        mid = tuple((a + b) / 2 for a, b in zip(self.start, self.end))
+        return (Piece(self.segment, self.t0, tm, self.start, mid, self.velocity, self.depth + 1),
+                Piece(self.segment, tm, self.t1, mid, self.end, self.velocity, self.depth + 1))
+
+
+@dataclass(frozen=True)
+class PieceResult:
+    """The class of a piece of path, holding for every configuration of it and every
+    realization of the uncertainty at each (``result`` as for a sample, at the piece's
+    start, with the contacts that may occur anywhere on the piece). ``resolution``: the
+    bound on how far any point of the object moves over the piece
+    (:func:`motion_bound`)."""
+
+    piece: Piece
+    result: ConfigurationResult
+    resolution: float
+
+    @property
+    def cls(self) -> str:
+        return self.result.cls
+
+    @property
+    def start(self) -> tuple:
+        return self.piece.start
+
+    @property
+    def end(self) -> tuple:
+        return self.piece.end
+
+
+def object_reach(task) -> float:
+    """An upper bound on the distance from the reference point r to any point of the
+    object, over every realization of sources (a), (c), (d): max |vertex| + √2·tolerance
+    + |(X, Y)| (the body-frame pose error bound). Float, rounded up generously."""
+    X, Y, _ = body_pose_error_bound(task)
+    far = max(math.hypot(float(v[0]), float(v[1])) for v in task.object.vertices)
+    tol = float(task.object.tolerance)
+    return (far + math.sqrt(2.0) * tol + math.hypot(float(X), float(Y))) * (1 + 1e-9)
+
+
+def motion_bound(d, reach) -> float:
+    """How far any point of the object at distance <= ``reach`` from r can move along the
+    straight motion by ``d = (dx, dy, dθ)``: ``√(dx² + dy²) + reach·|dθ|`` (the chord of a
+    rotation by dθ at radius ρ is at most ρ|dθ|; the translation adds). Float, rounded up."""
+    return (math.hypot(float(d[0]), float(d[1])) + reach * abs(float(d[2]))) * (1 + 1e-9)
+
+
+def path_pieces(task) -> list[Piece]:
+    """The initial pieces of the path: each segment is cut into equal pieces, as many as
+    its samples (:func:`discretize_path`) times the smallest k >= 1 for which
+    :func:`motion_bound` of a piece is at most the task's ``step``; every sample is thus
+    a piece end. A path of one configuration is one piece of zero length."""
+    cs = [tuple(p) for p in task.path.configurations]
+    step = task.path.step
+    L2 = task.control.b_theta / task.control.b
+    reach = object_reach(task)
+    if len(cs) == 1:
+        z = (fmpq(0), fmpq(0), fmpq(0))
+        return [Piece(0, fmpq(0), fmpq(1), cs[0], cs[0], z)]
+    out = []
+    for si, (a, b) in enumerate(zip(cs, cs[1:])):
+        n = _segment_samples(a, b, step, L2)
+        dv = tuple((b[i] - a[i]) / n for i in range(3))
+        k = max(1, math.ceil(motion_bound(dv, reach) / float(step) - 1e-12))
+        N = n * k
+        pts = [tuple(a[i] + (b[i] - a[i]) * fmpq(j, N) for i in range(3)) for j in range(N + 1)]
+        for j in range(N):
+            out.append(Piece(si, fmpq(j, N), fmpq(j + 1, N), pts[j], pts[j + 1], dv))
+    return out
+
+
+def _unresolved(r: ConfigurationResult, resolution: float) -> ConfigurationResult:
+    why = (f"piece could not be certified at resolution {resolution:.3g} (the largest "
+           "motion of a point of the object over the piece)")
+    return ConfigurationResult(r.configuration, r.velocity, AMBIGUOUS if r.cls != GUARDED
+                               else r.cls, r.distinguishable, r.collision, r.contacts,
+                               tuple(r.reasons) + (why,), r.index)
+
+
+def evaluate_pieces(task, *, mode: str = "certified", samples=None, sample_results=None,
+                    depth: int = DEFAULT_PIECE_DEPTH, stats: EvaluationStats | None = None,
+                    progress: Callable[[int, int], None] | None = None) -> list[PieceResult]:
+    """Classify the whole path, piece by piece, in path order, covering it without gaps.
+
+    Each piece of :func:`path_pieces` is evaluated as one more interval dimension of the
+    method (:func:`evaluate_samples` with ``ends``; error-corrective: the continuous
+    condition, ``T = 0``): its class holds for every configuration of the piece. A piece
+    that is guarded or ambiguous (not colliding) while the configurations at both its ends
+    are better is halved, and the halves evaluated again, up to ``depth`` halvings; a
+    piece still ambiguous there gets the reason "piece could not be certified at
+    resolution …". ``samples``/``sample_results``: the path's samples and their results
+    (piece ends at samples reuse them; others are evaluated)."""
+    reach = object_reach(task)
+    stats = stats if stats is not None else EvaluationStats()
+    point: dict = {}
+    if samples is not None and sample_results is not None:
+        for (c, v), r in zip(samples, sample_results):
+            point.setdefault((tuple(c), tuple(v)), _RANK[r.cls])
+    pending = path_pieces(task)
+    done: list[PieceResult] = []
+    total = len(pending)
+    while pending:
+        need = []
+        for p in pending:
+            for c in (p.start, p.end):
+                key = (c, p.velocity)
+                if key not in point:
+                    point[key] = None
+                    need.append(key)
+        if need:
+            pres = evaluate_samples(task, need, mode=mode, stats=stats)
+            for key, r in zip(need, pres):
+                point[key] = _RANK[r.cls]
+        res = evaluate_samples(task, [(p.start, p.velocity) for p in pending], mode=mode,
+                               stats=stats, ends=[p.end for p in pending], T=0)
+        nxt = []
+        for p, r in zip(pending, res):
+            ends = max(point[(p.start, p.velocity)], point[(p.end, p.velocity)])
+            worse = _RANK[r.cls] > ends and r.cls in (GUARDED, AMBIGUOUS)
+            resolution = motion_bound(tuple(e - s for s, e in zip(p.start, p.end)), reach)
+            if worse and p.depth < depth and p.start != p.end:
+                nxt.extend(p.halves())
+                total += 1
+                continue
+            if worse and r.cls == AMBIGUOUS:
+                r = _unresolved(r, resolution)
+            done.append(PieceResult(p, r, resolution))
+            if progress is not None:
+                progress(len(done), total)
+        pending = nxt
+    done.sort(key=lambda pr: (pr.piece.segment, pr.piece.t0))
+    return done

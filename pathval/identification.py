@@ -212,7 +212,10 @@ def identify_block(td, ch, *, certified=True, robust=None, stats=None, keep=None
 def _nominal_overlap_table(td, ch, near, per, certified, stats):
     """Nominal overlaps {(s, o): Kleene code} where the status may need them (nothing
     inapplicable touches), in ``td``'s arithmetic; in certified float mode the undecided
-    ones again in exact arithmetic (same code)."""
+    ones again in exact arithmetic (same code). For a piece of path, at its start: the
+    status uses it as the overlap of the whole piece only where no pair can touch on the
+    piece, and then the overlap cannot change along it (connectivity in the path
+    parameter); elsewhere :func:`~pathval.collision.overlap_explained` decides."""
     need: dict = {}
     for s in range(ch.S):
         sset = {c for c, _ in per[s][2]}
@@ -222,16 +225,17 @@ def _nominal_overlap_table(td, ch, near, per, certified, stats):
             need.setdefault(int(o), []).append(s)
     table = {}
     redo: dict = {}
+    pts = ch.starts()
     for o, ss in need.items():
         ss = np.array(ss, dtype=np.int64)
-        for s, r in zip(ss, nominal_overlaps(td, ch, ss, o)):
+        for s, r in zip(ss, nominal_overlaps(td, pts, ss, o)):
             table[(int(s), o)] = int(r)
             if r == 0 and certified and not td.cls.exact:
                 redo.setdefault(o, []).append(int(s))
     for o, ss in redo.items():
         if stats is not None:
             stats.exact_overlap += len(ss)
-        chx = Samples(ExactIntervals, [(ch.c_exact[s], ch.v_exact[s]) for s in ss])
+        chx = pts.subset(ExactIntervals, ss)
         for s, r in zip(ss, nominal_overlaps(td.exact(), chx, np.arange(len(ss)), o)):
             table[(s, o)] = int(r)
     return table
@@ -260,7 +264,8 @@ def _identify_one(td, ch, s, near, per_s, overlap, items, examined, certified, s
     def explained_of(o, here):
         if o not in exact:
             tdx = td.exact()
-            exact[o] = overlap_explained(tdx, Samples(ExactIntervals, [(c, (0, 0, 0))]), 0, o, here)
+            exact[o] = overlap_explained(tdx, Samples(ExactIntervals, [(c, (0, 0, 0))]), 0, o, here,
+                                         piece=ch.is_piece(s))
         return exact[o]
 
     defer = None
@@ -269,14 +274,15 @@ def _identify_one(td, ch, s, near, per_s, overlap, items, examined, certified, s
             return touching_here and v is not Truth.FALSE and o not in robust_obs
 
     status = collision_status(near_s, touching, S, notes,
-                              lambda o: as_truth(overlap.get((s, o), 0)), explained_of, defer)
+                              lambda o: as_truth(overlap.get((s, o), 0)), explained_of, defer,
+                              piece=ch.is_piece(s))
     if status is None:
         # the status hangs on a pair that only the float enclosures may consider touching:
         # the exact arithmetic decides this configuration (same code)
         if stats is not None:
             stats.exact_identify += 1
         tdx = td.exact()
-        (ex,) = identify_block(tdx, Samples(ExactIntervals, [(c, ch.v_exact[s])]), keep=None)
+        (ex,) = identify_block(tdx, ch.subset(ExactIntervals, [s]), keep=None)
         k_of = {ct: k for ct, k in S_k}
         missing = [ct for ct in ex.ident.contacts if ct not in k_of]
         if missing:  # the float S contains the exact S: this is a bug, never an answer

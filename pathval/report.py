@@ -34,6 +34,7 @@ from .evaluation import (
     ConfigurationResult,
     discretize_path,
     evaluate_configuration,
+    evaluate_pieces,
     evaluate_samples,
     path_class_of,
 )
@@ -117,6 +118,8 @@ class PathReport:
     seconds: float
     stopped_early: bool = False
     step: fmpq | None = None
+    segments: tuple = ()
+    continuous: bool = False
 
     # ---------------------------------------------------------------- derived facts
     @property
@@ -295,7 +298,8 @@ _STOP_CHUNK = 64
 
 
 def evaluate_path(task, *, progress: Callable[[int, int], None] | None = None,
-                  stop_at_first_ambiguous: bool = False, mode: str = "certified") -> PathReport:
+                  stop_at_first_ambiguous: bool = False, mode: str = "certified",
+                  continuous: bool = True) -> PathReport:
     """Path-Evaluation of ``task``'s nominal path (paper §3.3), reporting every sample.
 
     Certified: the path class follows the §3.1 table from certified configuration
@@ -310,6 +314,13 @@ def evaluate_path(task, *, progress: Callable[[int, int], None] | None = None,
     runs the same code in exact rational interval arithmetic only (slower, same
     guarantees). ``mode="float"`` is the uncertified float arithmetic, for benchmarks
     only.
+
+    ``continuous`` (default True): also classify the whole path piece by piece
+    (:func:`pathval.evaluation.evaluate_pieces`), so that the path class holds for every
+    configuration of the continuous motion, not only at the samples; the path class is
+    the table of §3.1 over the samples and the pieces. ``continuous=False`` gives the
+    sampled verdict of the paper (it certifies the samples only). A report stopped early
+    has no pieces.
     """
     t0 = time.perf_counter()
     samples = discretize_path(task)
@@ -333,14 +344,20 @@ def evaluate_path(task, *, progress: Callable[[int, int], None] | None = None,
         stopped = len(results) < total
     else:
         results = list(evaluate_samples(task, samples, mode=mode, progress=progress))
+    segments: tuple = ()
+    if continuous and not stopped:
+        segments = tuple(evaluate_pieces(task, mode=mode, samples=samples,
+                                         sample_results=results))
     seconds = time.perf_counter() - t0
     return PathReport(
         task_name=task.name,
         source=task.source,
-        path_class=path_class_of(r.cls for r in results),
+        path_class=path_class_of([r.cls for r in results] + [p.cls for p in segments]),
         configurations=tuple(results),
         total_samples=total,
         seconds=seconds,
         stopped_early=stopped,
         step=task.path.step,
+        segments=segments,
+        continuous=continuous and not stopped,
     )

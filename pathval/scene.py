@@ -334,19 +334,51 @@ def clear_cache() -> None:
 
 class Samples:
     """A block of path samples ``(c, v)`` as arrays of one arithmetic, with their exact
-    values; ``start`` is the index of the first one in the path."""
+    values; ``start`` is the index of the first one in the path.
 
-    def __init__(self, cls, samples, start=0):
+    **Pieces.** With ``ends`` (one end configuration per sample, or None for a point),
+    sample k stands for the whole straight piece of path from ``c_exact[k]`` to
+    ``c_end[k]`` (``docs/model.md``, "The path"): its pose arrays are the hull of both
+    ends, which contains every configuration of the piece (each coordinate is linear
+    along it). Every function that takes the poses as interval arrays (identification,
+    collision status, motion regions, the error-corrective margin) then encloses its
+    quantity over every configuration of the piece at once: the path parameter is one
+    more interval dimension of the same code."""
+
+    def __init__(self, cls, samples, start=0, ends=None):
         self.start = start
+        self.cls = cls
         self.c_exact = [tuple(Q(x) for x in c) for c, _ in samples]
         self.v_exact = [tuple(Q(x) for x in v) for _, v in samples]
         self.S = S = len(samples)
+        ends = list(ends) if ends is not None else [None] * S
+        self.c_end = [None if e is None else tuple(Q(x) for x in e) for e in ends]
         flat_c = [x for c in self.c_exact for x in c]
         flat_v = [x for v in self.v_exact for x in v]
         C = cls.from_fmpq(flat_c).reshape(S, 3) if S else cls.zeros((0, 3))
+        if any(e is not None for e in self.c_end):
+            flat_e = [x for c, e in zip(self.c_exact, self.c_end) for x in (c if e is None else e)]
+            C = C.hull(cls.from_fmpq(flat_e).reshape(S, 3))
         V = cls.from_fmpq(flat_v).reshape(S, 3) if S else cls.zeros((0, 3))
         self.cx, self.cy, self.cth = C[:, 0], C[:, 1], C[:, 2]
         self.vx, self.vy, self.w = V[:, 0], V[:, 1], V[:, 2]
+
+    def is_piece(self, s) -> bool:
+        """Does sample ``s`` stand for a piece of positive length?"""
+        e = self.c_end[s]
+        return e is not None and e != self.c_exact[s]
+
+    def subset(self, cls, smps) -> Samples:
+        """Samples (or pieces) ``smps`` of this block in arithmetic ``cls`` (indices
+        renumbered from 0): the exact re-runs of the certified mode."""
+        return Samples(cls, [(self.c_exact[s], self.v_exact[s]) for s in smps],
+                       ends=[self.c_end[s] for s in smps])
+
+    def starts(self) -> Samples:
+        """The same block with every piece replaced by its start configuration."""
+        if all(e is None for e in self.c_end):
+            return self
+        return Samples(self.cls, list(zip(self.c_exact, self.v_exact)), self.start)
 
     def poses(self, smp):
         return self.cx[smp], self.cy[smp], self.cth[smp]
