@@ -316,8 +316,13 @@ class ExactIntervalArray:
     # ------------------------------------------------------------------ predicates
     def sign(self) -> np.ndarray:
         """int8: +1 / −1 / 0 (for [0, 0]) when certain, 2 otherwise."""
-        out = np.full(self.shape, _SIGN_U, dtype=np.int8)
         ok = self.ok
+        if self.pt:
+            pos, neg = self.lo > 0, self.lo < 0
+            out = pos.astype(np.int8) - neg.astype(np.int8)
+            out[~ok] = _SIGN_U
+            return out
+        out = np.full(self.shape, _SIGN_U, dtype=np.int8)
         out[ok & (self.lo > 0)] = 1
         out[ok & (self.hi < 0)] = -1
         out[ok & (self.lo == 0) & (self.hi == 0)] = 0
@@ -358,5 +363,11 @@ class ExactIntervalArray:
             c_lo.append(hit[2])
             c_hi.append(hit[3])
         sh = self.shape
-        return (self._make(_obj(s_lo, sh), _obj(s_hi, sh)),
-                self._make(_obj(c_lo, sh), _obj(c_hi, sh)))
+
+        def make(lo, hi):
+            if lo == hi:  # exact values (e.g. the angle 0): a point array
+                a = _obj(lo, sh)
+                return self._make(a, a, None, True)
+            return self._make(_obj(lo, sh), _obj(hi, sh))
+
+        return make(s_lo, s_hi), make(c_lo, c_hi)

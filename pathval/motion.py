@@ -37,8 +37,8 @@ from exactgeo import ExactIntervals, Interval, Q, Truth
 from exactgeo.floatintervals import TRUTH_FALSE, TRUTH_TRUE
 
 from .contacts import BasicContact, ContactGeometry, ParameterBox, enclosures_at, parameter_box
-from .mechanics import REGION_NAMES, contact_forms, modes_and_labels, region_label
-from .scene import BisectionTree, Item, Samples, next_level, scene_data
+from .mechanics import REGION_NAMES, Region, contact_forms, modes_and_labels, region_label
+from .scene import BisectionTree, Item, Samples, level_batch, next_level, scene_data
 from .witness import prove_occurrence
 
 __all__ = ["MotionRegion", "motion_region", "region_of_geometry", "witnessed_region",
@@ -135,31 +135,31 @@ def labels_at(td, ch, items, bounds, tolerances=True):
 
 
 def _levels(td, ch, items, budget):
-    """The level-by-level bisection, one batched evaluation per level for all items: a
-    level is refined only while at most one certain label has been seen and the whole
-    next level fits the budget (answers do not depend on box order)."""
-    active = list(items)
-    while active:
-        flat, nodes = [], []
-        for it in active:
-            flat.extend([it] * len(it.level))
-            nodes.extend(it.level)
+    """The level-by-level bisection, batched over all items: a level is refined only
+    while at most one certain label has been seen and the whole next level fits the
+    budget (answers do not depend on box order)."""
+
+    def evaluate(flat, nodes):
         bounds = [it.tree_in(td).bounds(nd) for it, nd in zip(flat, nodes)]
         comp, label, wp, _ = labels_at(td, ch, flat, bounds)
-        k = 0
+        return zip(comp.tolist(), label.tolist(), wp.tolist())
+
+    memo: dict = {}
+    active = list(items)
+    while active:
+        level_batch(td, active, memo, budget, evaluate)
         nxt = []
         for it in active:
             pending = []
             for nd in it.level:
                 it.evaluated += 1
-                if comp[k] != TRUTH_FALSE:  # else the contact cannot occur in this box
-                    lab = int(label[k])
+                comp, lab, wp = memo[(id(it), nd)]
+                if comp != TRUTH_FALSE:  # else the contact cannot occur in this box
                     if lab >= 0:
                         it.labels.setdefault(lab, nd)
                     else:
-                        it.ill = it.ill or wp[k] != TRUTH_TRUE
+                        it.ill = it.ill or wp != TRUTH_TRUE
                         pending.append(nd)
-                k += 1
             lv = next_level(td, it, pending, budget)
             if lv is None:
                 it.undecided.extend(pending)
@@ -222,14 +222,14 @@ def motion_batch(td, ch, items, budget=DEFAULT_SPLIT_BUDGET) -> None:
             it.result = witnessed_region(td.task, ch.c_exact[it.smp], td.contact_of(it),
                                          (tree.box(n1), k1), (tree.box(n2), k2), it.evaluated)
         elif it.undecided:
-            it.result = MotionRegion(-1, undecided_reason(it.ill, it.evaluated), None,
-                                     it.evaluated)
+            it.result = MotionRegion(Region.UNDETERMINED, undecided_reason(it.ill, it.evaluated),
+                                     None, it.evaluated)
         elif not it.labels:
             # no sub-box admits the contact: the caller asked about an incompatible contact
-            it.result = MotionRegion(0, NOT_OCCURRING, None, it.evaluated)
+            it.result = MotionRegion(Region.BREAK, NOT_OCCURRING, None, it.evaluated)
         else:
             (k,) = it.labels
-            it.result = MotionRegion(k, None, None, it.evaluated)
+            it.result = MotionRegion(Region(k), None, None, it.evaluated)
 
 
 def motion_region(task, c, contact: BasicContact, v, *, budget: int = DEFAULT_SPLIT_BUDGET,
@@ -293,7 +293,7 @@ def witnessed_region(task, c, contact, w1, w2, evaluated: int) -> MotionRegion:
     labels k1 != k2 (shared by every backend). The proof that the contact occurs in both
     boxes (:attr:`MotionRegion.occurs`) runs when it is first asked for."""
     (b1, k1), (b2, k2) = w1, w2
-    return MotionRegion(-1, witness_reason(k1, k2), (w1, w2), evaluated,
+    return MotionRegion(Region.UNDETERMINED, witness_reason(k1, k2), (w1, w2), evaluated,
                         _OccurrenceProof(task, c, contact, (b1, b2)))
 
 
