@@ -24,7 +24,7 @@ import enum
 
 import numpy as np
 
-from exactgeo import Truth
+from exactgeo import ExactIntervals, Truth
 
 from exactgeo.polygons import points_strictly_inside, segments_cross_properly
 
@@ -32,7 +32,8 @@ from .features import EDGE_VERTEX, VERTEX_EDGE
 from .planar import rotate, rotation
 
 __all__ = ["CollisionStatus", "FREE_OF_COLLISION", "COLLIDING", "POSSIBLY_COLLIDING",
-           "nominal_polygons", "nominal_overlaps", "overlap_explained", "collision_status"]
+           "nominal_polygons", "nominal_overlaps", "overlap_explained", "overlap_explained_on_piece",
+           "collision_status"]
 
 
 class CollisionStatus(enum.StrEnum):
@@ -91,7 +92,7 @@ def nominal_overlaps(td, ch, smp, o) -> np.ndarray:
     return np.concatenate(parts, axis=1).max(axis=1, initial=-1).astype(np.int8)
 
 
-def overlap_explained(td, ch, s, o, touching, piece=False) -> tuple[Truth, str | None]:
+def overlap_explained(td, ch, s, o, touching) -> tuple[Truth, str | None]:
     """For an object that overlaps obstacle ``o`` at the nominal configuration of sample
     ``s``: can every piece of evidence of the overlap vanish through a feature pair that
     may touch (``touching``: BasicContacts with that obstacle)?
@@ -101,15 +102,7 @@ def overlap_explained(td, ch, s, o, touching, piece=False) -> tuple[Truth, str |
     (with the reason) when some evidence involves no pair that can touch: then every
     realization overlaps. TRUE when all of it does. UNDETERMINED when the nominal tests
     cannot be decided. Evidence is examined in order (object vertices, obstacle vertices,
-    edge pairs).
-
-    ``piece``: sample ``s`` of ``ch`` is the start of a piece of path and ``touching``
-    holds every pair that may touch anywhere on the piece. Evidence that involves no such
-    pair cannot appear or vanish along the piece (it changes only through a touch), so
-    its value at the start holds on the whole piece; evidence that involves one is
-    explained wherever it appears, whatever its value at the start. So TRUE when no
-    unexplained evidence is possible at the start, FALSE when some is certain there: the
-    answer holds at every configuration of the piece."""
+    edge pairs)."""
     n, m = td.n, int(td.m[o])
     ve = {(t.object_feature, t.obstacle_feature) for t in touching if t.kind == VERTEX_EDGE}
     ev = {(t.object_feature, t.obstacle_feature) for t in touching if t.kind == EDGE_VERTEX}
@@ -118,46 +111,106 @@ def overlap_explained(td, ch, s, o, touching, piece=False) -> tuple[Truth, str |
     obj_v = {i for i, _ in ve}
     for i in range(n):
         r = int(r1[0, i])
-        if i not in obj_v:
-            if r > 0:
-                return Truth.FALSE, f"object vertex {i} is inside it and cannot reach its boundary"
-            unsure |= r == 0
-        else:
-            unsure |= r == 0 and not piece
+        unsure |= r == 0
+        if r > 0 and i not in obj_v:
+            return Truth.FALSE, f"object vertex {i} is inside it and cannot reach its boundary"
     obs_v = {j for _, j in ev}
     for j in range(m):
         r = int(r2[0, j])
-        if j not in obs_v:
-            if r > 0:
-                return Truth.FALSE, f"its vertex {j} is inside the object and cannot reach its boundary"
-            unsure |= r == 0
-        else:
-            unsure |= r == 0 and not piece
+        unsure |= r == 0
+        if r > 0 and j not in obs_v:
+            return Truth.FALSE, f"its vertex {j} is inside the object and cannot reach its boundary"
     for k in range(n):
         for j in range(m):
             r = int(r3[0, k, j])
-            if not ((k, j) in ev or (k, (j + 1) % m) in ev or (k, j) in ve
-                    or ((k + 1) % n, j) in ve):
-                if r > 0:
-                    return Truth.FALSE, f"object edge {k} crosses its edge {j} and cannot stop crossing"
-                unsure |= r == 0
-            else:
-                unsure |= r == 0 and not piece
+            unsure |= r == 0
+            if r > 0 and not ((k, j) in ev or (k, (j + 1) % m) in ev or (k, j) in ve
+                              or ((k + 1) % n, j) in ve):
+                return Truth.FALSE, f"object edge {k} crosses its edge {j} and cannot stop crossing"
     return (Truth.UNDETERMINED, None) if unsure else (Truth.TRUE, None)
 
 
+def overlap_explained_on_piece(td, ch, s, o, touching, touchable) -> tuple[Truth, str | None]:
+    """:func:`overlap_explained` for piece ``s`` of ``ch`` (a piece of path): is every
+    nominal overlap with obstacle ``o``, at every configuration of the piece, explained
+    by a pair that may touch *at that configuration*?
+
+    ``touching``: the pairs with ``o`` that may touch somewhere on the piece;
+    ``touchable``: those of them proven to be touchable at every configuration of the
+    piece (:func:`pathval.identification.touchable_on_piece`). A piece of evidence (a
+    vertex inside the other polygon, a proper crossing) is explained when one of its pairs
+    is touchable; when none of its pairs may touch, it cannot change along the piece and
+    its value at the start holds throughout (FALSE, with the reason, when it is present
+    there: every realization overlaps at every configuration); when some may touch but
+    none is touchable, it must be certainly absent on the whole piece. Otherwise
+    UNDETERMINED."""
+    n, m = td.n, int(td.m[o])
+
+    def sets(pairs):
+        return ({(t.object_feature, t.obstacle_feature) for t in pairs if t.kind == VERTEX_EDGE},
+                {(t.object_feature, t.obstacle_feature) for t in pairs if t.kind == EDGE_VERTEX})
+
+    ve, ev = sets(touching)
+    tve, tev = sets(touchable)
+    smp = np.array([s])
+    r_box = _evidence(*nominal_polygons(td, ch, smp, o))
+    # the start in exact arithmetic (a point: ties that floats leave open are decided)
+    r_start = _evidence(*nominal_polygons(td.exact(), ch.starts().subset(ExactIntervals, [s]),
+                                          np.array([0]), o))
+
+    def judge(code_start, code_box, pairs_ve, pairs_ev, what):
+        if any(p in tve for p in pairs_ve) or any(p in tev for p in pairs_ev):
+            return None
+        if any(p in ve for p in pairs_ve) or any(p in ev for p in pairs_ev):
+            return None if code_box < 0 else (Truth.UNDETERMINED, None)
+        if code_start > 0:
+            return Truth.FALSE, what
+        return None if code_start < 0 else (Truth.UNDETERMINED, None)
+
+    out = []
+    for i in range(n):
+        out.append(judge(int(r_start[0][0, i]), int(r_box[0][0, i]),
+                         [(i, j) for j in range(m)], [],
+                         f"object vertex {i} is inside it and cannot reach its boundary"))
+    for j in range(m):
+        out.append(judge(int(r_start[1][0, j]), int(r_box[1][0, j]), [],
+                         [(k, j) for k in range(n)],
+                         f"its vertex {j} is inside the object and cannot reach its boundary"))
+    for k in range(n):
+        for j in range(m):
+            out.append(judge(int(r_start[2][0, k, j]), int(r_box[2][0, k, j]),
+                             [(k, j), ((k + 1) % n, j)], [(k, j), (k, (j + 1) % m)],
+                             f"object edge {k} crosses its edge {j} and cannot stop crossing"))
+    bad = [x for x in out if x is not None]
+    for x in bad:
+        if x[0] is Truth.FALSE:
+            return x
+    return bad[0] if bad else (Truth.TRUE, None)
+
+
 def collision_status(near, touching, S, notes, overlap_of, explained_of, defer=None,
-                     piece=False):
+                     piece_overlap_of=None, piece_explained_of=None):
     """Certified overlap status (module docstring) of one configuration.
 
     ``near``: (index, name) of the obstacles whose boxes may meet the object's;
     ``touching``: feature pairs that may touch; ``S``: the compatible ones;
     ``overlap_of(o)``: the nominal overlap (Truth); ``explained_of(o, touching_here)``:
     :func:`overlap_explained`; ``defer(o, touching_here, overlap)``: lets a filter ask
-    for None when its own enclosures cannot settle an obstacle. ``piece``: the
-    configuration ranges over a piece of path (an undecided nominal overlap is then
-    explained configuration by configuration, never accepted as is). Appends reasons to
-    ``notes``."""
+    for None when its own enclosures cannot settle an obstacle. Appends reasons to
+    ``notes``.
+
+    **Pieces of path.** With ``piece_overlap_of`` the configuration is a piece of path:
+    ``touching`` holds the pairs that may touch *anywhere* on it, ``overlap_of(o)`` is
+    the nominal overlap at its start and ``piece_overlap_of(o)`` the nominal overlap over
+    the whole piece. Where no pair with obstacle ``o`` may touch, the overlap cannot change
+    along the piece (it changes only through a touch; the set of (configuration,
+    realization) pairs is connected), so the rule above applies with the start's value.
+    Where one may, the piece is free of collision with ``o`` when the nominal motion
+    certainly does not overlap ``o`` anywhere on the piece, or when
+    ``piece_explained_of(o, here)`` (:func:`overlap_explained_on_piece`) explains the
+    overlap at every configuration by pairs that touch *there*: the union of the touching
+    pairs over the piece does not show that (a part entering a thin wall touches it on
+    entry and is deep inside a moment later). Otherwise the status is "possible"."""
     inapplicable = [t for t in touching if t not in S]
     if inapplicable:
         notes.append(
@@ -173,6 +226,22 @@ def collision_status(near, touching, S, notes, overlap_of, explained_of, defer=N
         here = [t for t in touching if t.obstacle == name]
         if defer is not None and defer(o, bool(here), v):
             return None
+        if piece_overlap_of is not None and here:
+            if piece_overlap_of(o) is Truth.FALSE:
+                continue
+            e, why = piece_explained_of(o, here)
+            if e is Truth.FALSE:
+                notes.append(f"every realization of the uncertainty overlaps obstacle "
+                             f"'{name}': {why}")
+                return COLLIDING
+            if e is Truth.UNDETERMINED:
+                verdicts.append(POSSIBLY_COLLIDING)
+                notes.append(f"the nominal motion may overlap obstacle '{name}' on this piece "
+                             "where no touch explains it")
+            else:
+                notes.append(f"the nominal motion overlaps obstacle '{name}' on this piece by "
+                             "less than the uncertainty: treated as contact")
+            continue
         if v is Truth.TRUE and not here:
             notes.append(f"every realization of the uncertainty overlaps obstacle '{name}'")
             return COLLIDING
@@ -193,18 +262,6 @@ def collision_status(near, touching, S, notes, overlap_of, explained_of, defer=N
         elif v is Truth.UNDETERMINED and not here:
             verdicts.append(POSSIBLY_COLLIDING)
             notes.append(f"overlap with obstacle '{name}' could not be decided")
-        elif v is not Truth.FALSE and piece:
-            # a piece of path: the nominal overlap (at its start) may change along it;
-            # every configuration of the piece must be explained (overlap_explained)
-            e, why = explained_of(o, here)
-            if e is Truth.FALSE:
-                notes.append(f"every realization of the uncertainty overlaps obstacle "
-                             f"'{name}': {why}")
-                return COLLIDING
-            if e is Truth.UNDETERMINED:
-                verdicts.append(POSSIBLY_COLLIDING)
-                notes.append(f"overlap with obstacle '{name}' could not be decided along "
-                             "the piece")
     if POSSIBLY_COLLIDING in verdicts:
         return POSSIBLY_COLLIDING
     # No realization touches except through valid contacts (S), and every nominal overlap

@@ -35,15 +35,18 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from exactgeo import ExactIntervals, Q, Truth
+from exactgeo import ExactIntervals, Interval, Q, Truth
+from flint import fmpq
 from exactgeo.floatintervals import TRUTH_FALSE, as_truth
 
 from .collision import (COLLIDING, FREE_OF_COLLISION, POSSIBLY_COLLIDING, CollisionStatus,
-                        collision_status, nominal_overlaps, overlap_explained)
+                        collision_status, nominal_overlaps, overlap_explained,
+                        overlap_explained_on_piece)
 from .contacts import BasicContact, contact_enclosures, contact_geometry
 from .errors import CertificationError
 from .forces import force_compatible, force_domain_generators
 from .planar import rotate, rotation, with_tolerance
+from .features import in_edge_code
 from .scene import Samples, params_of, scene_data
 
 __all__ = [
@@ -212,10 +215,9 @@ def identify_block(td, ch, *, certified=True, robust=None, stats=None, keep=None
 def _nominal_overlap_table(td, ch, near, per, certified, stats):
     """Nominal overlaps {(s, o): Kleene code} where the status may need them (nothing
     inapplicable touches), in ``td``'s arithmetic; in certified float mode the undecided
-    ones again in exact arithmetic (same code). For a piece of path, at its start: the
-    status uses it as the overlap of the whole piece only where no pair can touch on the
-    piece, and then the overlap cannot change along it (connectivity in the path
-    parameter); elsewhere :func:`~pathval.collision.overlap_explained` decides."""
+    ones again in exact arithmetic (same code). For a piece of path: at its start (key ``(s, o)``)
+    and over the whole piece (key ``("piece", s, o)``), as
+    :func:`~pathval.collision.collision_status` needs them."""
     need: dict = {}
     for s in range(ch.S):
         sset = {c for c, _ in per[s][2]}
@@ -232,6 +234,11 @@ def _nominal_overlap_table(td, ch, near, per, certified, stats):
             table[(int(s), o)] = int(r)
             if r == 0 and certified and not td.cls.exact:
                 redo.setdefault(o, []).append(int(s))
+    for o, ss in need.items():  # pieces of path: the nominal overlap over the whole piece
+        pcs = np.array([s for s in ss if ch.is_piece(int(s))], dtype=np.int64)
+        if pcs.size:
+            for s, r in zip(pcs, nominal_overlaps(td, ch, pcs, o)):
+                table[("piece", int(s), o)] = int(r)
     for o, ss in redo.items():
         if stats is not None:
             stats.exact_overlap += len(ss)
@@ -264,8 +271,7 @@ def _identify_one(td, ch, s, near, per_s, overlap, items, examined, certified, s
     def explained_of(o, here):
         if o not in exact:
             tdx = td.exact()
-            exact[o] = overlap_explained(tdx, Samples(ExactIntervals, [(c, (0, 0, 0))]), 0, o, here,
-                                         piece=ch.is_piece(s))
+            exact[o] = overlap_explained(tdx, Samples(ExactIntervals, [(c, (0, 0, 0))]), 0, o, here)
         return exact[o]
 
     defer = None
@@ -273,9 +279,19 @@ def _identify_one(td, ch, s, near, per_s, overlap, items, examined, certified, s
         def defer(o, touching_here, v):
             return touching_here and v is not Truth.FALSE and o not in robust_obs
 
+    piece_overlap_of = piece_explained_of = None
+    if ch.is_piece(s):
+        def piece_overlap_of(o):
+            return as_truth(overlap.get(("piece", s, o), 0))
+
+        def piece_explained_of(o, here):
+            mine = [(ct, _item(items, k)) for ct, k in touching_k if ct.obstacle == td.names[o]]
+            ok = touchable_on_piece(td, ch, s, mine)
+            return overlap_explained_on_piece(td, ch, s, o, here, [ct for ct in here if ct in ok])
+
     status = collision_status(near_s, touching, S, notes,
                               lambda o: as_truth(overlap.get((s, o), 0)), explained_of, defer,
-                              piece=ch.is_piece(s))
+                              piece_overlap_of, piece_explained_of)
     if status is None:
         # the status hangs on a pair that only the float enclosures may consider touching:
         # the exact arithmetic decides this configuration (same code)
@@ -296,6 +312,56 @@ def _identify_one(td, ch, s, near, per_s, overlap, items, examined, certified, s
     ident = ContactIdentification(c, tuple(S), len(S) <= 1, status, tuple(touching), {},
                                   tuple(notes), examined)
     return Identified(ident, [(ct, _item(items, k)) for ct, k in S_k])
+
+
+def _push_reach(task, obstacle) -> fmpq:
+    """How far translations alone can certainly push a basic contact with ``obstacle``
+    along its normal (either sense), with every rotation error zero: the (c)+(d)
+    translation boxes give at least ``min(xc + xd, yc + yd)`` along any unit direction,
+    the placement (b) ``min(x, y)``, and the manufacturing discs of the features'
+    vertices their tolerances (each vertex moved by its tolerance along the normal).
+    Exact; every such push is a realization."""
+    gc, gd = task.uncertainty.gripper, task.uncertainty.object_in_gripper
+    pl = obstacle.placement
+    return (min(gc.x + gd.x, gc.y + gd.y) + min(pl.x, pl.y) + task.object.tolerance
+            + obstacle.tolerance)
+
+
+def touchable_on_piece(td, ch, s, pairs) -> set:
+    """The basic contacts of ``pairs`` ((contact, item) with one obstacle) that some
+    realization makes touch at *every* configuration of piece ``s`` (certified): over the
+    whole piece, the nominal contact point lies within its edge and the nominal gap is at
+    least −reach·|edge| (:func:`_push_reach`), so pushing along the normal by the
+    nominal penetration, at most the reach, closes the gap with the point still on the
+    edge (intermediate values). Used to explain nominal overlaps along a piece
+    (:func:`pathval.collision.overlap_explained_on_piece`)."""
+    if not pairs:
+        return set()
+    cls = td.cls
+    K = len(pairs)
+    arr = tuple(np.array([it[i] for _, it in pairs], dtype=np.int64) for i in range(4))
+    smp = np.full(K, s, dtype=np.int64)
+    mu = cls.bounds_of(Interval(td.task.control.mu_lo, td.task.control.mu_lo))
+    zero = cls.zeros(K)
+    params = params_of(cls, [(0, 0, 0, 0) + tuple(mu)] * K)
+    G = contact_enclosures(td, ch.poses(smp), arr, params, tolerances=False, need="ident",
+                           dt_body=(zero, zero), shift=(zero, zero))
+    within = in_edge_code(G.along, G.along_max) == 1
+    out = set()
+    for k, (ct, _) in enumerate(pairs):
+        if not within[k]:
+            continue
+        g = G.gap.interval_at(k)
+        am = G.along_max.interval_at(k)
+        if g is None or am is None:
+            continue
+        if g.lo >= 0:
+            out.add(ct)
+            continue
+        reach = _push_reach(td.task, td.obstacles[int(arr[2][k])])
+        if g.lo * g.lo <= reach * reach * am.lo:  # exact comparison of the bounds
+            out.add(ct)
+    return out
 
 
 def _item(items, k):

@@ -211,6 +211,7 @@ def _draw_path_panel(ax, report, task, *, max_outlines, max_ghosts, legend):
                        edgecolor="black", linewidths=1.0, zorder=9,
                        label=f"possible contact points ({what} configurations)")
     ax.plot(xs, ys, color="#808080", linewidth=0.8, zorder=7)
+    _draw_pieces(ax, report)
     counts = report.counts
     for cls, color in CLASS_COLORS.items():
         pts = [(x, y) for x, y, r in zip(xs, ys, results) if r.cls == cls]
@@ -233,6 +234,29 @@ def _draw_path_panel(ax, report, task, *, max_outlines, max_ghosts, legend):
     ax.grid(True, linewidth=0.3, alpha=0.5)
     if legend:
         ax.legend(loc="best", fontsize=7.5, framealpha=0.9)
+
+
+def _draw_pieces(ax, report):
+    """The pieces of path (the continuous motion) as thick strokes of their class's
+    colour; a piece that only rotates gets a ring at its position."""
+    from matplotlib.collections import LineCollection
+
+    segs = getattr(report, "segments", ())
+    if not segs:
+        return
+    seg_counts = report.segment_counts
+    for cls, color in CLASS_COLORS.items():
+        mine = [p for p in segs if p.cls == cls]
+        if not mine:
+            continue
+        lines = [(_f(p.start[:2]), _f(p.end[:2])) for p in mine]
+        ax.add_collection(LineCollection(lines, colors=color, linewidths=3.2, alpha=0.55,
+                                         zorder=6.5, capstyle="butt",
+                                         label=f"pieces {cls} ({seg_counts[cls]})"))
+        still = [a for a, b in lines if a == b]
+        if still and cls != "free":
+            ax.scatter([a[0] for a in still], [a[1] for a in still], s=90, facecolor="none",
+                       edgecolor=color, linewidths=2.0, zorder=6.5)
 
 
 def _zoom_points(report, task):

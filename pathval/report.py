@@ -43,6 +43,7 @@ __all__ = [
     "PathReport",
     "evaluate_path",
     "configuration_as_dict",
+    "segment_as_dict",
     "format_number",
     "format_tuple",
     "FEASIBLE_PATH_CLASSES",
@@ -74,6 +75,30 @@ def format_number(q, digits: int = 6) -> str:
 def format_tuple(t) -> str:
     """``(x, y, θ)`` rendered with :func:`format_number`."""
     return "(" + ", ".join(format_number(x) for x in t) + ")"
+
+
+def segment_as_dict(p) -> dict:
+    """A JSON-ready dict of one piece of path (:class:`pathval.evaluation.PieceResult`):
+    ``segment`` (index of the path segment it lies on), ``start`` and ``end`` (exact
+    strings, as ``configuration_exact``), ``t`` (its parameter interval on the segment,
+    exact strings), ``velocity_exact`` (its command), ``class``, ``collision``,
+    ``distinguishable``, ``contacts`` (as in ``configurations``: every basic contact that
+    may occur somewhere on the piece; witness proofs are not attempted), ``reasons`` and
+    ``resolution`` (how far any point of the object moves over the piece)."""
+    r = p.result
+    return {
+        "segment": p.piece.segment,
+        "start": [_exact(x) for x in p.start],
+        "end": [_exact(x) for x in p.end],
+        "t": [_exact(p.piece.t0), _exact(p.piece.t1)],
+        "velocity_exact": [_exact(x) for x in p.piece.velocity],
+        "class": r.cls,
+        "collision": r.collision,
+        "distinguishable": bool(r.distinguishable),
+        "contacts": [cr.as_dict(False) for cr in r.contacts],
+        "reasons": list(r.reasons),
+        "resolution": p.resolution,
+    }
 
 
 def configuration_as_dict(r: ConfigurationResult, prove: bool = True) -> dict:
@@ -124,8 +149,18 @@ class PathReport:
     # ---------------------------------------------------------------- derived facts
     @property
     def feasible(self) -> bool:
-        """Free, compliant or guarded, and no sample where every realization collides."""
-        return self.path_class in FEASIBLE_PATH_CLASSES and not self.colliding
+        """Free, compliant or guarded, and no sample or piece where every realization
+        collides."""
+        return (self.path_class in FEASIBLE_PATH_CLASSES and not self.colliding
+                and not any(p.result.collision == "colliding" for p in self.segments))
+
+    @property
+    def segment_counts(self) -> dict[str, int]:
+        """Number of pieces of path per class (every class present)."""
+        out = {k: 0 for k in CONFIGURATION_CLASSES}
+        for p in self.segments:
+            out[p.cls] = out.get(p.cls, 0) + 1
+        return out
 
     @property
     def counts(self) -> dict[str, int]:
@@ -202,7 +237,27 @@ class PathReport:
             },
             "configurations": [configuration_as_dict(r, r.index in prove)
                                for r in self.configurations],
+            "continuous": self.continuous,
+            "segment_counts": self.segment_counts,
+            "segments": [segment_as_dict(p) for p in self.segments],
         }
+
+    def _pieces_text(self, max_blocking: int) -> list[str]:
+        """The lines of the pieces of path: counts, then the blocking pieces (those not
+        free or compliant), the first ``max_blocking`` with their reasons."""
+        if not self.continuous:
+            return ["pieces of path: not evaluated (the verdict certifies the samples only)"]
+        counts = self.segment_counts
+        parts = [f"{k} {counts[k]}" for k in CONFIGURATION_CLASSES if counts[k] or k != COLLIDING]
+        lines = [f"pieces of path (the continuous motion between samples): {len(self.segments)}: "
+                 + ", ".join(parts)]
+        block = [p for p in self.segments if p.cls in _BLOCKING]
+        if block:
+            shown = block[:max_blocking]
+            lines.append(f"blocking pieces: {len(block)}"
+                         + (f", first {len(shown)} shown:" if len(shown) < len(block) else ":"))
+            lines.extend(_piece_line(p) for p in shown)
+        return lines
 
     def summary(self, *, max_blocking: int = 3, max_contacts: int = 6) -> str:
         """A short human-readable summary: the path class and what it means, counts per
@@ -252,9 +307,15 @@ class PathReport:
                 lines.append("  details: pathval explain "
                              f"{_shell_word(self.source)} --at {_csv(r.configuration)} "
                              f"--velocity {_csv(r.velocity)}")
+        lines.extend(self._pieces_text(max_blocking))
         lines.append(f"time: {self.seconds:.2f} s ({_rate(self.configurations_per_second)} "
                      "configurations/s)")
         return "\n".join(lines)
+
+
+def _piece_line(p) -> str:
+    return (f"  segment {p.piece.segment}, {format_tuple(p.start)} -> {format_tuple(p.end)}: "
+            f"{p.cls}: {_main_reason(p.result)}")
 
 
 def _csv(t) -> str:
