@@ -25,8 +25,9 @@ Usage::
     python tools/check_continuous.py [--tasks 2000] [--seed 1] [--break MODE]
 
 ``--break starts`` evaluates every piece at its start configuration only (the bug of a
-checker that looks at the samples); ``--break corrective`` drops the piece rule of the
-collision status. Both must make the check fail. Exit status 0 when no violation is found.
+checker that looks at the samples); ``--break union`` explains a nominal overlap on a
+piece by every pair that may touch somewhere on it (a bug this check found). Both must make
+the check fail. Exit status 0 when no violation is found.
 """
 
 from __future__ import annotations
@@ -366,22 +367,13 @@ def _break(mode):
             self.c_end = [None] * self.S
 
         scene.Samples.__init__ = init
-    elif mode == "corrective":
-        orig_status = collision.collision_status
-
-        def status(*a, **k):
-            k["piece"] = False
-            return orig_status(*a, **k)
-
+    elif mode == "union":
         import pathval.identification as ident
-        ident.collision_status = status
-        orig_ex = collision.overlap_explained
 
-        def explained(*a, **k):
-            k["piece"] = False
-            return orig_ex(*a, **k)
+        def touchable(td, ch, s, pairs):
+            return {ct for ct, _ in pairs}  # the union over the piece (the bug)
 
-        ident.overlap_explained = explained
+        ident.touchable_on_piece = touchable
 
 
 def run(n_tasks, seed, dense=33, quiet=False):
@@ -441,7 +433,7 @@ def main(argv=None):
     ap.add_argument("--tasks", type=int, default=2000)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--dense", type=int, default=33)
-    ap.add_argument("--break", dest="brk", choices=("none", "starts", "corrective"),
+    ap.add_argument("--break", dest="brk", choices=("none", "starts", "union"),
                     default="none")
     a = ap.parse_args(argv)
     if a.brk != "none":
