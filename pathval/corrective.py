@@ -38,6 +38,7 @@ import numpy as np
 
 from exactgeo import ExactIntervals, Interval, Q, Truth
 from exactgeo.floatintervals import TRUTH_FALSE
+from flint import fmpq
 
 from .contacts import BasicContact, ParameterBox, enclosures_at, parameter_box
 from .mechanics import MODES, STICK, SLIDE_POS, SLIDE_NEG, contact_forms, modes_and_labels
@@ -45,7 +46,7 @@ from .planar import inverse, rotate
 from .scene import BisectionTree, Item, Samples, level_batch, next_level, scene_data
 
 __all__ = ["CorrectiveResult", "error_corrective", "corrective_verdict", "corrective_batch",
-           "margins", "margins_at", "DEFAULT_CORRECTIVE_BUDGET"]
+           "margin_formula", "margins", "margins_at", "DEFAULT_CORRECTIVE_BUDGET"]
 
 DEFAULT_CORRECTIVE_BUDGET = 16
 
@@ -63,6 +64,19 @@ class CorrectiveResult:
 
     def as_json(self):
         return None if self.value is Truth.UNDETERMINED else bool(self.value)
+
+
+def margin_formula(pairing, quad, T):
+    """The error-corrective margin from ``pairing = Δ·w_R`` and ``quad = w_Rᵀ B⁻¹ w_R``:
+    ``E = 2·pairing + T·quad`` (any arithmetic, sympy too). ``T = 1``: the paper's
+    one-step test (``(b/T)(|Δ + T B⁻¹w|²_M − |Δ|²_M)``); ``T = 0``: the continuous
+    condition ``b·d/dt |Δ|²_M`` along the motion. ``proofs/continuous_corrective.py``
+    derives both from this function."""
+    if T == 0:
+        return pairing * 2
+    if T == 1:
+        return pairing * 2 + quad
+    return pairing * 2 + quad * (Q(T) if isinstance(T, (int, fmpq)) else T)
 
 
 def margins(td, G, v, T=1):
@@ -107,10 +121,7 @@ def margins(td, G, v, T=1):
         t_delta = Tt[0] * G.dtx[act] + Tt[1] * G.dty[act] + Tt[2] * G.dth[act]
         pairing = fa * n_delta + fta * t_delta
         quad = (wv[0].square() + wv[1].square()) / b + wv[2].square() / bt
-        if T == 0:  # the continuous condition d/dt |c_A − c|² <= 0 (docstring)
-            margin[act] = (pairing * 2).rounded(80)
-        else:
-            margin[act] = (pairing * 2 + (quad if T == 1 else quad * Q(T))).rounded(80)
+        margin[act] = margin_formula(pairing, quad, T).rounded(80)
         if not cls.exact:
             scale = 2.0 * (fa.mag() * n_delta.mag() + fta.mag() * t_delta.mag()) + quad.mag()
     return margin, mode >= 0, (f, q, (act, scale), (vrx, vry, w))
