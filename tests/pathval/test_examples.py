@@ -149,7 +149,7 @@ def test_fast_path_and_exact_path_agree_on_every_sample(name):
     every sample the same class and the same contacts (fails if the fast path decided
     anything the exact path does not, or missed a contact)."""
     task, fast = _report(name)
-    exact = evaluate_path(task, mode="exact")
+    exact = evaluate_path(task, mode="exact", continuous=False)
     assert [r.cls for r in fast.configurations] == [r.cls for r in exact.configurations]
     assert [tuple(c.contact for c in r.contacts) for r in fast.configurations] == \
         [tuple(c.contact for c in r.contacts) for r in exact.configurations]

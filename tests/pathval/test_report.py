@@ -92,7 +92,7 @@ def scripted(monkeypatch):
             return _fake_result(c, v, classes[index], index)
 
         monkeypatch.setattr(report_mod, "evaluate_configuration", fake_eval)
-        return evaluate_path(task, mode="exact", **kw), calls
+        return evaluate_path(task, mode="exact", continuous=False, **kw), calls
 
     return run
 
@@ -108,7 +108,7 @@ def test_report_counts_and_class(classes):
         mp.setattr(report_mod, "discretize_path", lambda t: samples)
         mp.setattr(report_mod, "evaluate_configuration",
                    lambda t, c, v, *, index=None: _fake_result(c, v, classes[index], index))
-        rep = evaluate_path(task, mode="exact")
+        rep = evaluate_path(task, mode="exact", continuous=False)
     finally:
         mp.undo()
     expected = table_oracle(classes)
@@ -240,9 +240,9 @@ def test_stop_at_first_ambiguous_skips_the_rest_on_the_fast_path(monkeypatch):
     seen = []
     real = evaluation._evaluate_block
 
-    def counting(td, ch, *a):
+    def counting(td, ch, *a, **k):
         seen.append(len(ch.c_exact))
-        return real(td, ch, *a)
+        return real(td, ch, *a, **k)
 
     monkeypatch.setattr(evaluation, "_evaluate_block", counting)
     rep = evaluate_path(task, stop_at_first_ambiguous=True)
