@@ -7,6 +7,10 @@ timings (best of R interleaved repeats: each round runs every variant once) and 
   rounded outward, certified sin/cos, undecided thin items re-run exactly, same code);
 * float: the same algorithm in plain round-to-nearest float64, numpy sin/cos, no fallback
   (``mode="float"``; uncertified, the speed of light of this implementation);
+* continuous: the certified verdict of the whole path, samples *and* pieces of path
+  (``evaluate_samples`` then ``pathval.evaluation.evaluate_pieces`` reusing the sample
+  results; what ``evaluate_path`` runs by default); ``cont/cert`` is its time over the
+  sampled certified time;
 * exact: ``pathval.evaluation.evaluate_configuration`` per sample, timed on M samples
   spread evenly over the path and scaled to the whole path per configuration (stated in
   the output as "exact~").
@@ -31,7 +35,7 @@ sys.path.insert(0, str(ROOT))
 from pathval import scene
 from pathval.errors import PathvalError
 from pathval.evaluation import (EvaluationStats, discretize_path, evaluate_configuration,
-                                evaluate_samples)
+                                evaluate_pieces, evaluate_samples)
 from pathval.task import load_task, parse_task
 
 PLACE = {"x": "0.05", "y": "0.05", "theta": "0.001"}
@@ -104,14 +108,20 @@ def measure(task, repeats, exact_sample, run_exact=True):
     m = min(exact_sample, n)
     idx = sorted({round(i * (n - 1) / max(1, m - 1)) for i in range(m)})  # spread over the path
     sub = [samples[i] for i in idx]
-    fns = [lambda: evaluate_samples(task, samples), lambda: evaluate_samples(task, samples, mode="float")]
+    def continuous():
+        res = evaluate_samples(task, samples)
+        return evaluate_pieces(task, samples=samples, sample_results=res)
+
+    fns = [lambda: evaluate_samples(task, samples), lambda: evaluate_samples(task, samples, mode="float"),
+           continuous]
     if run_exact:
         fns.append(lambda: [evaluate_configuration(task, c, v) for c, v in sub])
     t = best_times(fns, repeats)
-    cert, flt = t[0], t[1]
-    exact = t[2] / len(sub) * n if run_exact else float("nan")
+    cert, flt, cont = t[0], t[1], t[2]
+    exact = t[3] / len(sub) * n if run_exact else float("nan")
+    pieces = len(continuous())
     return {"n": n, "cert": cert, "float": flt, "exact": exact, "pre": max(0.0, cold - cert),
-            "cold": cold, "stats": stats, "sub": len(sub)}
+            "cold": cold, "stats": stats, "sub": len(sub), "cont": cont, "pieces": pieces}
 
 
 def row(name, m):
@@ -119,12 +129,14 @@ def row(name, m):
     fps = m["n"] / m["float"]
     st = m["stats"]
     fb = st.exact_motion + st.exact_corrective + st.exact_overlap + st.exact_identify
-    return (f"{name:34s} {m['n']:6d} {m['cert'] * 1e3:9.1f} {m['float'] * 1e3:8.1f} "
+    return (f"{name:34s} {m['n']:6d} {m['cert'] * 1e3:9.1f} {m['pieces']:6d} "
+            f"{m['cont'] * 1e3:8.1f} {m['cont'] / m['cert']:9.2f} {m['float'] * 1e3:8.1f} "
             f"{cps:9.0f} {fps:9.0f} {m['cert'] / m['float']:6.2f} "
             f"{m['exact'] * 1e3:10.0f} {m['exact'] / m['cert']:8.0f} {m['pre'] * 1e3:7.0f} {fb:5d}")
 
 
-HEAD = (f"{'scene':34s} {'samples':>6s} {'cert ms':>9s} {'float ms':>8s} {'cert c/s':>9s} "
+HEAD = (f"{'scene':34s} {'samples':>6s} {'cert ms':>9s} {'pieces':>6s} {'cont ms':>8s} "
+        f"{'cont/cert':>9s} {'float ms':>8s} {'cert c/s':>9s} "
         f"{'float c/s':>9s} {'c/f':>6s} {'exact~ ms':>10s} {'ex/cert':>8s} {'pre ms':>7s} "
         f"{'fallb':>5s}")
 
@@ -134,6 +146,8 @@ def main(argv=None):
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--exact-sample", type=int, default=40,
                     help="samples timed with the exact path (scaled per configuration)")
+    ap.add_argument("--bundled-only", action="store_true",
+                    help="only the bundled task files (skip the generated scenes)")
     args = ap.parse_args(argv)
     R, M = args.repeats, args.exact_sample
     print(f"best of {R} interleaved repeats; exact~ = exact path timed on {M} evenly spread "
@@ -152,6 +166,8 @@ def main(argv=None):
             print(f"{f.relative_to(ROOT)}: skipped ({e})")
             continue
         print(row(str(f.relative_to(ROOT)), measure(task, R, M)))
+    if args.bundled_only:
+        return
     print()
     print("generated chamfered peg-in-hole: far-away obstacle edges (time vs number of edges)")
     print(HEAD)

@@ -503,6 +503,21 @@ def path_pieces(task) -> list[Piece]:
     return out
 
 
+def _sample_keys(task):
+    """(segment, t as (p, q)) of every sample of :func:`discretize_path`, in order; the
+    final configuration is t = 1 of the last segment."""
+    cs = [tuple(p) for p in task.path.configurations]
+    if len(cs) == 1:
+        return [(0, 0, 1)]
+    L2 = task.control.b_theta / task.control.b
+    keys = []
+    for si, (a, b) in enumerate(zip(cs, cs[1:])):
+        n = _segment_samples(a, b, task.path.step, L2)
+        keys.extend((si, int(fmpq(k, n).p), int(fmpq(k, n).q)) for k in range(n))
+    keys.append((len(cs) - 2, 1, 1))
+    return keys
+
+
 def _unresolved(r: ConfigurationResult, resolution: float) -> ConfigurationResult:
     why = (f"piece could not be certified at resolution {resolution:.3g} (the largest "
            "motion of a point of the object over the piece)")
@@ -526,31 +541,39 @@ def evaluate_pieces(task, *, mode: str = "certified", samples=None, sample_resul
     (piece ends at samples reuse them; others are evaluated)."""
     reach = object_reach(task)
     stats = stats if stats is not None else EvaluationStats()
-    point: dict = {}
+    point: dict = {}  # (segment, t as (p, q)) -> rank of the class at that configuration
     if samples is not None and sample_results is not None:
-        for (c, v), r in zip(samples, sample_results):
-            point.setdefault((tuple(c), tuple(v)), _RANK[r.cls])
+        for key, r in zip(_sample_keys(task), sample_results):
+            point.setdefault(key, _RANK[r.cls])
+            if key[1] == 0 and key[0] > 0:  # t = 0 of a segment is t = 1 of the one
+                # before (a hint for the refinement only: the command differs)
+                point.setdefault((key[0] - 1, 1, 1), _RANK[r.cls])
     pending = path_pieces(task)
     done: list[PieceResult] = []
     total = len(pending)
     while pending:
-        need = []
-        for p in pending:
-            for c in (p.start, p.end):
-                key = (c, p.velocity)
-                if key not in point:
-                    point[key] = None
-                    need.append(key)
-        if need:
-            pres = evaluate_samples(task, need, mode=mode, stats=stats)
-            for key, r in zip(need, pres):
-                point[key] = _RANK[r.cls]
         res = evaluate_samples(task, [(p.start, p.velocity) for p in pending], mode=mode,
                                stats=stats, ends=[p.end for p in pending], T=0)
+        # the configurations at the ends of the pieces that may be split (lazily: a
+        # free, compliant or colliding piece is kept whatever its ends)
+        need: dict = {}
+        for p, r in zip(pending, res):
+            if r.cls in (GUARDED, AMBIGUOUS):
+                for t, c in ((p.t0, p.start), (p.t1, p.end)):
+                    key = (p.segment, int(t.p), int(t.q))
+                    if key not in point and key not in need:
+                        need[key] = (c, p.velocity)
+        if need:
+            pres = evaluate_samples(task, list(need.values()), mode=mode, stats=stats)
+            for key, r in zip(need, pres):
+                point[key] = _RANK[r.cls]
         nxt = []
         for p, r in zip(pending, res):
-            ends = max(point[(p.start, p.velocity)], point[(p.end, p.velocity)])
-            worse = _RANK[r.cls] > ends and r.cls in (GUARDED, AMBIGUOUS)
+            worse = False
+            if r.cls in (GUARDED, AMBIGUOUS):
+                ends = max(point[(p.segment, int(p.t0.p), int(p.t0.q))],
+                           point[(p.segment, int(p.t1.p), int(p.t1.q))])
+                worse = _RANK[r.cls] > ends
             resolution = motion_bound(tuple(e - s for s, e in zip(p.start, p.end)), reach)
             if worse and p.depth < depth and p.start != p.end:
                 nxt.extend(p.halves())

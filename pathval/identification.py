@@ -234,8 +234,11 @@ def _nominal_overlap_table(td, ch, near, per, certified, stats):
             table[(int(s), o)] = int(r)
             if r == 0 and certified and not td.cls.exact:
                 redo.setdefault(o, []).append(int(s))
-    for o, ss in need.items():  # pieces of path: the nominal overlap over the whole piece
-        pcs = np.array([s for s in ss if ch.is_piece(int(s))], dtype=np.int64)
+    for o, ss in need.items():  # pieces of path: the nominal overlap over the whole piece,
+        # where a pair with the obstacle may touch (collision_status asks only there)
+        name = td.names[o]
+        pcs = np.array([s for s in ss if ch.is_piece(int(s))
+                        and any(c.obstacle == name for c, _ in per[int(s)][0])], dtype=np.int64)
         if pcs.size:
             for s, r in zip(pcs, nominal_overlaps(td, ch, pcs, o)):
                 table[("piece", int(s), o)] = int(r)

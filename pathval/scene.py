@@ -413,6 +413,7 @@ class Samples:
         flat_c = [x for c in self.c_exact for x in c]
         flat_v = [x for v in self.v_exact for x in v]
         C = cls.from_fmpq(flat_c).reshape(S, 3) if S else cls.zeros((0, 3))
+        self._c0 = C
         if any(e is not None for e in self.c_end):
             flat_e = [x for c, e in zip(self.c_exact, self.c_end) for x in (c if e is None else e)]
             C = C.hull(cls.from_fmpq(flat_e).reshape(S, 3))
@@ -435,7 +436,12 @@ class Samples:
         """The same block with every piece replaced by its start configuration."""
         if all(e is None for e in self.c_end):
             return self
-        return Samples(self.cls, list(zip(self.c_exact, self.v_exact)), self.start)
+        pts = object.__new__(Samples)
+        pts.__dict__.update(self.__dict__)
+        pts.c_end = [None] * self.S
+        C = self._c0
+        pts.cx, pts.cy, pts.cth = C[:, 0], C[:, 1], C[:, 2]
+        return pts
 
     def poses(self, smp):
         return self.cx[smp], self.cy[smp], self.cth[smp]

@@ -16,9 +16,10 @@ separation below 1e-6 is always re-checked in mpmath).
 A FREE piece promises (``docs/model.md``) that at every configuration of it, for every
 realization, the object is clear of every obstacle *or* touches only through basic
 contacts that the report lists for the piece with region 0 (the command breaks them: the
-paper's rule). So a touch is a violation unless each vertex of the overlap (an object
-vertex inside the obstacle with the obstacle's nearest edge, an obstacle vertex inside the
-object with the object's nearest edge) is such a listed broken contact.
+paper's rule). So a touch is a violation unless every vertex the overlap pushes inside the
+other body (an object vertex inside the obstacle, an obstacle vertex inside the object) is
+the vertex of such a listed broken contact (an edge crossing without a vertex inside is
+always a violation).
 
 Usage::
 
@@ -295,18 +296,25 @@ def _nearest_edge(P, q):
 
 
 def touching_pairs(A, B, name):
-    """The basic contacts that explain an overlap of the realized object A and obstacle
-    B (float): each object vertex inside B with B's nearest edge (vertex-edge), each
-    obstacle vertex inside A with A's nearest edge (edge-vertex). None when the overlap
-    has no vertex inside (edges crossing only)."""
+    """The vertices that an overlap of the realized object A and obstacle B (float)
+    pushes inside the other body: ("object", i) for object vertex i inside B,
+    ("obstacle", name, j) for obstacle vertex j inside A. None when the overlap has no
+    vertex inside (edges crossing only)."""
     out = set()
     for i, q in enumerate(A):
         if _inside(B, q):
-            out.add(("vertex-edge", i, name, _nearest_edge(B, q)))
+            out.add(("object", i))
     for j, q in enumerate(B):
         if _inside(A, q):
-            out.add(("edge-vertex", _nearest_edge(A, q), name, j))
+            out.add(("obstacle", name, j))
     return out or None
+
+
+def contact_vertex(c):
+    """The vertex of a basic contact as :func:`touching_pairs` names it."""
+    if c.kind == "vertex-edge":
+        return ("object", c.object_feature)
+    return ("obstacle", c.obstacle, c.obstacle_feature)
 
 
 def check_piece(orc, p, rng, dense=33):
@@ -402,9 +410,8 @@ def run(n_tasks, seed, dense=33, quiet=False):
             if p.cls != "free":
                 continue
             stats["free"] += 1
-            broken = {(c.contact.kind, c.contact.object_feature, c.contact.obstacle,
-                        c.contact.obstacle_feature) for c in p.result.contacts
-                       if c.region.label == 0}
+            broken = {contact_vertex(c.contact) for c in p.result.contacts
+                      if c.region.label == 0}
             stats["free_broken"] += bool(broken)
             sep, q, pairs = check_piece(orc, p.piece, rng, dense)
             if sep < 1:
