@@ -482,7 +482,7 @@ def motion_bound(d, reach) -> float:
 def path_pieces(task) -> list[Piece]:
     """The initial pieces of the path: each segment is cut into equal pieces, as many as
     its samples (:func:`discretize_path`) times the smallest k >= 1 for which
-    :func:`motion_bound` of a piece is at most the task's ``step``; every sample is thus
+    :func:`motion_bound` of a piece is at most the task's ``step`` (up to a relative 1e-6); every sample is thus
     a piece end. A path of one configuration is one piece of zero length."""
     cs = [tuple(p) for p in task.path.configurations]
     step = task.path.step
@@ -495,7 +495,9 @@ def path_pieces(task) -> list[Piece]:
     for si, (a, b) in enumerate(zip(cs, cs[1:])):
         n = _segment_samples(a, b, step, L2)
         dv = tuple((b[i] - a[i]) / n for i in range(3))
-        k = max(1, math.ceil(motion_bound(dv, reach) / float(step) - 1e-12))
+        # (a relative slack of 1e-6 absorbs the float rounding of the bound: the pieces
+        # only steer the refinement, the enclosures certify)
+        k = max(1, math.ceil(motion_bound(dv, reach) / float(step) - 1e-6))
         N = n * k
         pts = [tuple(a[i] + (b[i] - a[i]) * fmpq(j, N) for i in range(3)) for j in range(N + 1)]
         for j in range(N):

@@ -130,7 +130,7 @@ def test_initial_pieces_respect_the_step_as_a_motion_bound():
     reach = object_reach(task)
     pieces = path_pieces(task)
     assert all(motion_bound(tuple(e - s for s, e in zip(p.start, p.end)), reach)
-               <= float(task.path.step) * (1 + 1e-9) for p in pieces)
+               <= float(task.path.step) * (1 + 1e-6) for p in pieces)
     ends = {p.start for p in pieces} | {pieces[-1].end}
     assert all(tuple(c) in ends for c, _ in discretize_path(task))
     # a point at distance 200 moves 200·|dθ|: the bound is at least that
