@@ -206,7 +206,12 @@ def identify_block(td, ch, *, certified=True, robust=None, stats=None, keep=None
     counts = np.bincount(smp, minlength=ch.S) if smp.size else np.zeros(ch.S, dtype=np.int64)
     overlap = _nominal_overlap_table(td, ch, near, per, certified, stats)
     out = []
+    anything_near = near.any(axis=1) if near.size else np.zeros(ch.S, dtype=bool)
     for s in range(ch.S):
+        if not anything_near[s]:  # no obstacle box meets the object's: free, nothing else
+            out.append(Identified(ContactIdentification(ch.c_exact[s], (), True,
+                                                        FREE_OF_COLLISION, (), {}, (), 0), []))
+            continue
         out.append(_identify_one(td, ch, s, near, per[s], overlap, items, int(counts[s]),
                                  certified, stats, keep))
     return out
@@ -226,14 +231,17 @@ def _nominal_overlap_table(td, ch, near, per, certified, stats):
         for o in np.flatnonzero(near[s]):
             need.setdefault(int(o), []).append(s)
     table = {}
-    redo: dict = {}
+    refine = None
+    if certified and not td.cls.exact:
+        def refine(s):  # a point: the sample, or the start of a piece
+            if stats is not None:
+                stats.exact_overlap += 1
+            return td.exact(), Samples(ExactIntervals, [(ch.c_exact[s], ch.v_exact[s])]), 0
     pts = ch.starts()
     for o, ss in need.items():
         ss = np.array(ss, dtype=np.int64)
-        for s, r in zip(ss, nominal_overlaps(td, pts, ss, o)):
+        for s, r in zip(ss, nominal_overlaps(td, pts, ss, o, refine)):
             table[(int(s), o)] = int(r)
-            if r == 0 and certified and not td.cls.exact:
-                redo.setdefault(o, []).append(int(s))
     for o, ss in need.items():  # pieces of path: the nominal overlap over the whole piece,
         # where a pair with the obstacle may touch (collision_status asks only there)
         name = td.names[o]
@@ -242,12 +250,6 @@ def _nominal_overlap_table(td, ch, near, per, certified, stats):
         if pcs.size:
             for s, r in zip(pcs, nominal_overlaps(td, ch, pcs, o)):
                 table[("piece", int(s), o)] = int(r)
-    for o, ss in redo.items():
-        if stats is not None:
-            stats.exact_overlap += len(ss)
-        chx = pts.subset(ExactIntervals, ss)
-        for s, r in zip(ss, nominal_overlaps(td.exact(), chx, np.arange(len(ss)), o)):
-            table[(s, o)] = int(r)
     return table
 
 

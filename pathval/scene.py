@@ -27,7 +27,7 @@ from .features import (EDGE_VERTEX, VERTEX_EDGE, BasicContact, ParameterBox,
 from .planar import cross, rotate, rotation, with_tolerance
 
 __all__ = ["SceneData", "scene_data", "clear_cache", "BisectionTree", "Samples", "Item",
-           "item_arrays", "next_level", "level_batch", "convexity_code", "box_bounds", "params_of"]
+           "item_arrays", "next_level", "level_batch", "LevelData", "convexity_code", "box_bounds", "params_of"]
 
 
 class BisectionTree:
@@ -83,11 +83,6 @@ def params_of(cls, bounds) -> tuple:
     return tuple(cls.from_bounds(cols[2 * k], cols[2 * k + 1]) for k in range(3))
 
 
-def _mid(p, q):
-    """The exact midpoint (task coordinates are exact rationals)."""
-    return ((p[0] + q[0]) / 2, (p[1] + q[1]) / 2)
-
-
 def convexity_code(cls, vx, vy, prev, cur, nxt, box2, zero) -> np.ndarray:
     """Can vertex ``cur`` of a CCW polygon be convex (interior angle <= 180°) when every
     vertex moves within its tolerance box (``box2`` = twice the tolerance)? Kleene int8:
@@ -118,9 +113,8 @@ class SceneData:
         self.b = cls.from_fmpq(ctl.b)
         self.bt = cls.from_fmpq(ctl.b_theta)
         self.inv_L2 = cls.from_fmpq(ctl.b / ctl.b_theta)
-        om = [_mid(obj.vertices[k], obj.vertices[(k + 1) % n]) for k in range(n)]
-        self.omx = cls.from_fmpq([p[0] for p in om])  # midpoints of the object's edges
-        self.omy = cls.from_fmpq([p[1] for p in om])
+        nx = (np.arange(n) + 1) % n  # midpoints of the object's edges
+        self.omx, self.omy = (self.ovx + self.ovx[nx]) * 0.5, (self.ovy + self.ovy[nx]) * 0.5
         obs = task.obstacles
         self.obstacles = obs
         self.names = [ob.name for ob in obs]
@@ -150,10 +144,9 @@ class SceneData:
     def _features(self):
         cls, obs = self.cls, self.obstacles
         allv = [v for ob in obs for v in ob.vertices]
-        allm = [_mid(ob.vertices[j], ob.vertices[(j + 1) % len(ob.vertices)])
-                for ob in obs for j in range(len(ob.vertices))]
-        return (cls.from_fmpq([v[0] for v in allv]), cls.from_fmpq([v[1] for v in allv]),
-                cls.from_fmpq([p[0] for p in allm]), cls.from_fmpq([p[1] for p in allm]))
+        gvx, gvy = cls.from_fmpq([v[0] for v in allv]), cls.from_fmpq([v[1] for v in allv])
+        nx = self.g_next  # edge midpoints, in this arithmetic (exact in exact intervals)
+        return gvx, gvy, (gvx + gvx[nx]) * 0.5, (gvy + gvy[nx]) * 0.5
 
     @property
     def gvx(self):
@@ -251,11 +244,9 @@ class SceneData:
         vbx, vby = self.vertex_boxes
         if self.M == 0:
             return tuple(np.zeros(0) for _ in range(4))
-        out = []
-        for a, low in ((vbx.lo, True), (vbx.hi, False), (vby.lo, True), (vby.hi, False)):
-            parts = np.split(a, self.off[1:])
-            out.append(np.array([p.min() if low else p.max() for p in parts], dtype=a.dtype))
-        return tuple(out)
+        return tuple((np.minimum if low else np.maximum).reduceat(a, self.off)
+                     for a, low in ((vbx.lo, True), (vbx.hi, False), (vby.lo, True),
+                                    (vby.hi, False)))
 
     # ---------------------------------------------------------------- convexity, edges
     @cached_property
@@ -455,7 +446,8 @@ class Item:
     of :mod:`pathval.motion` and :mod:`pathval.corrective`."""
 
     __slots__ = ("smp", "kind", "f_obj", "obs", "g", "level", "labels", "undecided",
-                 "evaluated", "ill", "total", "saw_t", "saw_f", "und", "result", "corr", "tree")
+                 "evaluated", "ill", "total", "saw_t", "saw_f", "und", "result", "corr", "tree",
+                 "leaves")
 
     def __init__(self, smp, kind, f_obj, obs, g, tree=None):
         self.smp, self.kind, self.f_obj, self.obs, self.g = smp, kind, f_obj, obs, g
@@ -469,6 +461,7 @@ class Item:
         self.saw_t = self.saw_f = self.und = False
         self.result = None
         self.corr = None
+        self.leaves: list = []  # (LevelData, index) of each undecided box
 
     def fresh(self) -> Item:
         """A new item for the same (sample, contact), to be run again from the root."""
@@ -494,6 +487,17 @@ def next_level(td: SceneData, it: Item, pending, budget):
     if any(k is None for k in kids) or it.evaluated + 2 * len(pending) > budget:
         return None
     return [h for pair in kids for h in pair]
+
+
+class LevelData:
+    """The data of one batched evaluation (enclosures, forms, ...), kept for the
+    escalation test of the boxes left undecided; ``cache`` holds what that test derives."""
+
+    __slots__ = ("data", "cache")
+
+    def __init__(self, data):
+        self.data = data
+        self.cache: dict = {}
 
 
 def level_batch(td, active, memo, budget, evaluate):
