@@ -23,7 +23,11 @@ always a violation).
 
 Usage::
 
-    python tools/check_continuous.py [--tasks 2000] [--seed 1] [--break MODE]
+    python tools/check_continuous.py [--tasks 2000] [--seed 1] [--first 0] [--break MODE]
+
+Task i is generated from the seed pair (seed, i), so runs over disjoint index ranges
+(``--first``) add up; tasks the loader refuses (a generated polygon it cannot prove
+simple under its tolerance) are skipped and not counted.
 
 ``--break starts`` evaluates every piece at its start configuration only (the bug of a
 checker that looks at the samples); ``--break union`` explains a nominal overlap on a
@@ -384,14 +388,14 @@ def _break(mode):
         ident.touchable_on_piece = touchable
 
 
-def run(n_tasks, seed, dense=33, quiet=False):
+def run(n_tasks, seed, dense=33, quiet=False, first=0):
     rng = np.random.default_rng(seed)
     stats = {k: 0 for k in ("tasks", "pieces", "free", "free_broken", "near", "touch_broken",
                             "violations", "samples_free", "hidden")}
     per_kind = {k: 0 for k in KINDS}
     violations = []
     t0 = time.time()
-    for i in range(n_tasks):
+    for i in range(first, first + n_tasks):
         kind = KINDS[i % len(KINDS)]
         d = generate(np.random.default_rng([seed, i]), kind)
         try:
@@ -429,7 +433,7 @@ def run(n_tasks, seed, dense=33, quiet=False):
                     print(f"VIOLATION task {i} ({kind}): free piece {p.piece.start} -> "
                           f"{p.piece.end} touches at {q}: separation {mpmath.nstr(sep, 8)}",
                           flush=True)
-        if not quiet and (i + 1) % 100 == 0:
+        if not quiet and (i + 1 - first) % 100 == 0:
             print(f"{i + 1} tasks, {time.time() - t0:.0f} s: {stats}", flush=True)
     stats["seconds"] = round(time.time() - t0, 1)
     return stats, per_kind, violations
@@ -440,12 +444,13 @@ def main(argv=None):
     ap.add_argument("--tasks", type=int, default=2000)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--dense", type=int, default=33)
+    ap.add_argument("--first", type=int, default=0, help="index of the first generated task")
     ap.add_argument("--break", dest="brk", choices=("none", "starts", "union"),
                     default="none")
     a = ap.parse_args(argv)
     if a.brk != "none":
         _break(a.brk)
-    stats, per_kind, violations = run(a.tasks, a.seed, a.dense)
+    stats, per_kind, violations = run(a.tasks, a.seed, a.dense, first=a.first)
     print("tasks per kind:", per_kind)
     print("result:", stats)
     return 1 if violations else 0
