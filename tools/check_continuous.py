@@ -19,7 +19,9 @@ contacts that the report lists for the piece with region 0 (the command breaks t
 paper's rule). So a touch is a violation unless every vertex the overlap pushes inside the
 other body (an object vertex inside the obstacle, an obstacle vertex inside the object) is
 the vertex of such a listed broken contact (an edge crossing without a vertex inside is
-always a violation).
+always a violation), and a configuration where even the realization pushed away from the
+obstacle overlaps it (every realization overlaps there, as far as the oracle can tell) is a
+violation whatever contacts are listed.
 
 Usage::
 
@@ -195,7 +197,7 @@ class Oracle:
         u_obs = math.hypot(px, py) + r_obs * pth + eO
         return sep > 1.5 * (move + u_obj + u_obs) + 1e-3
 
-    def realizations(self, q, k, rng, n_random=4):
+    def realizations(self, q, k, rng, n_random=4, away=False):
         """Realizations as tuples (δc, δd, object vertex displacements, obstacle placement,
         obstacle vertex displacements) for configuration q and obstacle k: adversarial ones
         (everything pushed toward the other body, rotation errors at their extremes or 0)
@@ -207,6 +209,11 @@ class Oracle:
         u = V.mean(axis=0) - cen_o
         nu = np.linalg.norm(u)
         u = u / nu if nu > 0 else np.array([1.0, 0.0])
+        if away:
+            # against the axis of least overlap of the nominal bodies (separating-axis)
+            zero = ((0, 0, 0), (0, 0, 0), np.zeros_like(self.obj), (0, 0, 0), np.zeros_like(V))
+            _, dir_a = separation(*self.polygons(q, k, zero), axis=True)
+            u = np.array(dir_a, dtype=float)  # the object moves along u
         ub = R.T @ u
         out = []
         for sc in (-1, 0, 1):
@@ -263,12 +270,13 @@ def _disc(rng, n, r):
     return np.stack([rr * np.cos(a), rr * np.sin(a)], axis=1)
 
 
-def separation(A, B, mp=False):
+def separation(A, B, mp=False, axis=False):
     """Separating-axis separation of two convex CCW polygons: > 0 apart (a lower bound on
-    their distance), <= 0 touching or overlapping."""
+    their distance), <= 0 touching or overlapping. ``axis``: also the unit direction in
+    which moving A increases the separation fastest along the best axis."""
     sq = mpmath.sqrt if mp else math.sqrt
-    best = None
-    for P, Q in ((A, B), (B, A)):
+    best, best_dir = None, None
+    for sgn, (P, Q) in ((-1, (A, B)), (1, (B, A))):
         n = len(P)
         for i in range(n):
             ax, ay = P[i]
@@ -277,8 +285,9 @@ def separation(A, B, mp=False):
             ln = sq(nx * nx + ny * ny)
             nx, ny = nx / ln, ny / ln
             d = min((qx - ax) * nx + (qy - ay) * ny for qx, qy in Q)
-            best = d if best is None or d > best else best
-    return best
+            if best is None or d > best:
+                best, best_dir = d, (sgn * nx, sgn * ny)
+    return (best, best_dir) if axis else best
 
 
 def _inside(P, q):
@@ -319,6 +328,32 @@ def contact_vertex(c):
     if c.kind == "vertex-edge":
         return ("object", c.object_feature)
     return ("obstacle", c.obstacle, c.obstacle_feature)
+
+
+def overlapped_everywhere(orc, p, dense=33):
+    """Is there a configuration of piece ``p`` where even the realization pushed *away*
+    from an obstacle (every translation, tolerance and placement error against the
+    direction to it; rotation errors at both extremes and zero) overlaps it, in 50-digit
+    arithmetic? Then, as far as the oracle can tell, every realization overlaps there:
+    the configuration is colliding, whatever contacts the report lists. Returns the
+    configuration and the separation, or None."""
+    s0, s1 = np.array([_f(v) for v in p.start]), np.array([_f(v) for v in p.end])
+    for k in range(len(orc.obs)):
+        if orc.far(tuple(s0), tuple(s1), k):
+            continue
+        for ti in np.linspace(0, 1, dense):
+            q = tuple(s0 + (s1 - s0) * ti)
+            best = max(separation(*orc.polygons(q, k, real))
+                       for real in orc.realizations(q, k, None, n_random=0, away=True))
+            if best < -1e-9:
+                t = mpmath.mpf(ti)
+                qm = tuple(_m(a) + (_m(b) - _m(a)) * t for a, b in zip(p.start, p.end))
+                real = max(orc.realizations(q, k, None, n_random=0, away=True),
+                           key=lambda r: separation(*orc.polygons(q, k, r)))
+                d = separation(*orc.polygons(qm, k, real, mp=True), mp=True)
+                if d < 0:
+                    return qm, d
+    return None
 
 
 def check_piece(orc, p, rng, dense=33):
@@ -421,6 +456,15 @@ def run(n_tasks, seed, dense=33, quiet=False, first=0):
             if sep < 1:
                 stats["near"] += 1
             touches = sep <= mpmath.mpf("1e-40")
+            inside = overlapped_everywhere(orc, p.piece, dense) if touches else None
+            if inside is not None:
+                stats["violations"] += 1
+                violations.append((i, kind, p.piece, inside[0], inside[1], d))
+                if not quiet:
+                    print(f"VIOLATION task {i} ({kind}): free piece {p.piece.start} -> "
+                          f"{p.piece.end}: every realization tried overlaps at {inside[0]}",
+                          flush=True)
+                continue
             if touches and broken and pairs is not None and pairs <= broken:
                 # the paper's rule: a configuration whose only contacts are broken by the
                 # command is free; the touch is one of them (reported, region 0)
