@@ -5,15 +5,20 @@ summary or one JSON object; ``pathval explain TASK --at X,Y,THETA --velocity VX,
 shows, for one configuration and command, the compatible contacts, distinguishability,
 and per contact the motion region and error-corrective answer with the reasons.
 
-Exit codes (the same for both commands): 0 when the path (``verify``) or the configuration
-(``explain``) is feasible -- free, compliant or guarded; 1 when it is not (ambiguous or
-colliding); 2 for bad input or usage, including input beyond a documented limit
-(:mod:`pathval.limits`); 3 for an internal failure, a defect of pathval
-(:mod:`pathval.failures`). Bad input never gives a traceback: one line
-``pathval: error: <message>`` on stderr. An internal failure gives one line
-``pathval: internal error ...`` naming the task and configuration and how to report it;
-the traceback follows only with ``--debug``. Task files are only read; a plot is never
-written over the task file.
+``pathval verify A.toml B.toml DIR ...`` verifies several tasks in parallel
+(:mod:`pathval.commands`, :mod:`pathval.batch`); ``pathval margin TASK`` finds how far the
+uncertainty bounds can be scaled before the path fails (:mod:`pathval.margin`).
+
+Exit codes: ``verify`` 0 when the path is feasible (free, compliant or guarded), 1 when
+not (ambiguous or colliding), with several tasks the worst of the tasks (3 internal
+failure > 2 > 1 > 0); ``explain`` 0 when the configuration is feasible, 1 when not;
+``margin`` the code ``verify`` gives the task as given; 2 for bad input or usage,
+including input beyond a documented limit (:mod:`pathval.limits`); 3 for an internal
+failure, a defect of pathval (:mod:`pathval.failures`). Bad input never gives a
+traceback: one line ``pathval: error: <message>`` on stderr. An internal failure gives
+one line ``pathval: internal error ...`` naming the task and configuration and how to
+report it; the traceback follows only with ``--debug``. Task files are only read; a plot
+is never written over the task file.
 """
 
 from __future__ import annotations
@@ -132,7 +137,10 @@ def _build_parser() -> argparse.ArgumentParser:
                     "when the path is feasible (free, compliant or guarded), 1 when not, 2 "
                     "on bad input, 3 on an internal failure (a defect of pathval).",
     )
-    v.add_argument("task", nargs="?", metavar="TASK", help="task file (default: bundled example)")
+    v.add_argument("task", nargs="*", metavar="TASK",
+                   help="task file (default: bundled example); several files, a directory "
+                        "(its *.toml and *.json files) or a quoted glob pattern verify every "
+                        "task in parallel, with a summary table (exit code: the worst)")
     v.add_argument("--format", choices=("text", "json"), default="text",
                    help="output: a short summary (text, default) or one JSON object")
     v.add_argument("--plot", metavar="FILE.png",
@@ -148,6 +156,41 @@ def _build_parser() -> argparse.ArgumentParser:
                    default=limits.MAX_SAMPLES, metavar="N",
                    help="refuse a path that needs more than N samples at its step, counted "
                         f"exactly before sampling (default {limits.MAX_SAMPLES})")
+    _add_parallel_options(v, "; used only with several tasks")
+
+    m = sub.add_parser(
+        "margin",
+        help="how far can the uncertainty bounds grow before the path fails?",
+        description="Find a scale factor s such that TASK with every bound of the "
+                    "uncertainty sources (a)-(e) multiplied by s is feasible and with s "
+                    "times (1 + precision) is not, both verified (certified evaluations; "
+                    "see docs/model.md, 'Tolerance margins'). Exit code: as 'pathval "
+                    "verify TASK' (0 feasible as given, 1 not), 2 on bad input.",
+    )
+    m.add_argument("task", metavar="TASK", help="task file")
+    m.add_argument("--precision", default="0.01", metavar="P",
+                   help="relative precision of s: the scale above is at most s*(1+P) "
+                        "(exact number, default 0.01)")
+    m.add_argument("--max-scale", default="100", metavar="S",
+                   help="largest scale tried (default 100)")
+    m.add_argument("--probes-per-round", type=int, default=2, metavar="K",
+                   help="scales verified at once in each round (k-section; default 2); the "
+                        "result depends on K but not on --jobs")
+    m.add_argument("--friction", action="store_true",
+                   help="also scale the width of the friction interval (about its midpoint)")
+    m.add_argument("--per-source", action="store_true",
+                   help="also the margin of each source alone, the others at their bounds")
+    m.add_argument("--write-scaled", metavar="FILE.toml",
+                   help="write the task with the bounds scaled by s to this new file "
+                        "(.toml or .json; never the task file)")
+    m.add_argument("--plot", metavar="FILE.png", help="draw the class against the scale")
+    m.add_argument("--plot-points", type=int, default=21, metavar="N",
+                   help="with --plot: also verify N evenly spaced scales (default 21)")
+    m.add_argument("--format", choices=("text", "json"), default="text")
+    m.add_argument("-q", "--quiet", action="store_true", help="print only s; no progress line")
+    m.add_argument("--progress", action="store_true",
+                   help="show a progress line on stderr even when it is not a terminal")
+    _add_parallel_options(m)
 
     e = sub.add_parser(
         "explain",
@@ -170,6 +213,15 @@ def _build_parser() -> argparse.ArgumentParser:
     e.add_argument("--contact", type=_int_option("--contact", 0), default=0, metavar="N",
                    help="index of the contact to draw with --plot (default 0)")
     return p
+
+
+def _add_parallel_options(p, note: str = "") -> None:
+    p.add_argument("--jobs", type=int, default=None, metavar="N",
+                   help="worker processes of the local Dask cluster (default: the number "
+                        f"of cores; 1: no cluster, in this process){note}")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="run on the existing Dask cluster at ADDRESS (tcp://host:port)"
+                        f"{note}")
 
 
 def _glue_value_options(argv: list[str]) -> list[str]:
@@ -266,7 +318,15 @@ def _isatty(stream) -> bool:
 
 
 def _cmd_verify(args, out, err, ctx) -> int:
+    from .batch import is_batch
     from .report import evaluate_path
+
+    if is_batch(args.task):
+        from .commands import cmd_verify_many
+
+        return cmd_verify_many(args, out, err)
+    args.task = args.task[0] if args.task else None
+    ctx["task"] = args.task
 
     bundled = args.task is None
     with contextlib.ExitStack() as stack:
@@ -447,13 +507,17 @@ def main(argv: list[str] | None = None) -> int:
         return int(e.code) if isinstance(e.code, int) else EXIT_USAGE
     debug = debug or args.debug
     if args.command is None:
-        err.write("pathval: error: a command is required (verify or explain; see "
+        err.write("pathval: error: a command is required (verify, margin or explain; see "
                   "'pathval --help')\n")
         return EXIT_USAGE
     ctx: dict = {"task": getattr(args, "task", None)}
     try:
         if args.command == "verify":
             return _cmd_verify(args, out, err, ctx)
+        if args.command == "margin":
+            from .commands import cmd_margin
+
+            return cmd_margin(args, out, err)
         return _cmd_explain(args, out, err, ctx)
     except BrokenPipeError:
         # the reader of our output went away (e.g. `pathval verify --format json | head`)

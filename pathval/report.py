@@ -38,6 +38,7 @@ from .evaluation import (
     ConfigurationResult,
     discretize_path,
     evaluate_configuration,
+    evaluate_pieces,
     evaluate_samples,
     path_class_of,
 )
@@ -46,6 +47,7 @@ __all__ = [
     "PathReport",
     "evaluate_path",
     "configuration_as_dict",
+    "segment_as_dict",
     "format_number",
     "format_tuple",
     "FEASIBLE_PATH_CLASSES",
@@ -111,6 +113,30 @@ def format_tuple(t) -> str:
     return "(" + ", ".join(format_number(x) for x in t) + ")"
 
 
+def segment_as_dict(p) -> dict:
+    """A JSON-ready dict of one piece of path (:class:`pathval.evaluation.PieceResult`):
+    ``segment`` (index of the path segment it lies on), ``start`` and ``end`` (exact
+    strings, as ``configuration_exact``), ``t`` (its parameter interval on the segment,
+    exact strings), ``velocity_exact`` (its command), ``class``, ``collision``,
+    ``distinguishable``, ``contacts`` (as in ``configurations``: every basic contact that
+    may occur somewhere on the piece; witness proofs are not attempted), ``reasons`` and
+    ``resolution`` (how far any point of the object moves over the piece)."""
+    r = p.result
+    return {
+        "segment": p.piece.segment,
+        "start": [_exact(x) for x in p.start],
+        "end": [_exact(x) for x in p.end],
+        "t": [_exact(p.piece.t0), _exact(p.piece.t1)],
+        "velocity_exact": [_exact(x) for x in p.piece.velocity],
+        "class": r.cls,
+        "collision": r.collision,
+        "distinguishable": bool(r.distinguishable),
+        "contacts": [cr.as_dict(False) for cr in r.contacts],
+        "reasons": list(r.reasons),
+        "resolution": p.resolution,
+    }
+
+
 def configuration_as_dict(r: ConfigurationResult, prove: bool = True) -> dict:
     """A JSON-ready dict of one configuration result: ``index``, ``configuration`` (floats)
     and ``configuration_exact`` (exact strings), the same for ``velocity``, ``class``,
@@ -153,12 +179,24 @@ class PathReport:
     seconds: float
     stopped_early: bool = False
     step: fmpq | None = None
+    segments: tuple = ()
+    continuous: bool = False
 
     # ---------------------------------------------------------------- derived facts
     @property
     def feasible(self) -> bool:
-        """Free, compliant or guarded, and no sample where every realization collides."""
-        return self.path_class in FEASIBLE_PATH_CLASSES and not self.colliding
+        """Free, compliant or guarded, and no sample or piece where every realization
+        collides."""
+        return (self.path_class in FEASIBLE_PATH_CLASSES and not self.colliding
+                and not any(p.result.collision == "colliding" for p in self.segments))
+
+    @property
+    def segment_counts(self) -> dict[str, int]:
+        """Number of pieces of path per class (every class present)."""
+        out = {k: 0 for k in CONFIGURATION_CLASSES}
+        for p in self.segments:
+            out[p.cls] = out.get(p.cls, 0) + 1
+        return out
 
     @property
     def counts(self) -> dict[str, int]:
@@ -235,7 +273,27 @@ class PathReport:
             },
             "configurations": [configuration_as_dict(r, r.index in prove)
                                for r in self.configurations],
+            "continuous": self.continuous,
+            "segment_counts": self.segment_counts,
+            "segments": [segment_as_dict(p) for p in self.segments],
         }
+
+    def _pieces_text(self, max_blocking: int) -> list[str]:
+        """The lines of the pieces of path: counts, then the blocking pieces (those not
+        free or compliant), the first ``max_blocking`` with their reasons."""
+        if not self.continuous:
+            return ["pieces of path: not evaluated (the verdict certifies the samples only)"]
+        counts = self.segment_counts
+        parts = [f"{k} {counts[k]}" for k in CONFIGURATION_CLASSES if counts[k] or k != COLLIDING]
+        lines = [f"pieces of path (the continuous motion between samples): {len(self.segments)}: "
+                 + ", ".join(parts)]
+        block = [p for p in self.segments if p.cls in _BLOCKING]
+        if block:
+            shown = block[:max_blocking]
+            lines.append(f"blocking pieces: {len(block)}"
+                         + (f", first {len(shown)} shown:" if len(shown) < len(block) else ":"))
+            lines.extend(_piece_line(p) for p in shown)
+        return lines
 
     def summary(self, *, max_blocking: int = 3, max_contacts: int = 6) -> str:
         """A short human-readable summary: the path class and what it means, counts per
@@ -285,9 +343,15 @@ class PathReport:
                 lines.append("  details: pathval explain "
                              f"{_shell_word(self.source)} --at {_csv(r.configuration)} "
                              f"--velocity {_csv(r.velocity)}")
+        lines.extend(self._pieces_text(max_blocking))
         lines.append(f"time: {self.seconds:.2f} s ({_rate(self.configurations_per_second)} "
                      "configurations/s)")
         return "\n".join(lines)
+
+
+def _piece_line(p) -> str:
+    return (f"  segment {p.piece.segment}, {format_tuple(p.start)} -> {format_tuple(p.end)}: "
+            f"{p.cls}: {_main_reason(p.result)}")
 
 
 def _csv(t) -> str:
@@ -330,6 +394,7 @@ _STOP_CHUNK = 64
 
 def evaluate_path(task, *, progress: Callable[[int, int], None] | None = None,
                   stop_at_first_ambiguous: bool = False, mode: str = "certified",
+                  continuous: bool = True,
                   max_samples: int = limits.MAX_SAMPLES) -> PathReport:
     """Path-Evaluation of ``task``'s nominal path (paper §3.3), reporting every sample.
 
@@ -346,6 +411,13 @@ def evaluate_path(task, *, progress: Callable[[int, int], None] | None = None,
     evaluated in exact rational intervals only. ``mode="exact"`` runs the same code in
     exact rational interval arithmetic only (slower, same guarantees). ``mode="float"`` is
     the uncertified float arithmetic, for benchmarks only.
+
+    ``continuous`` (default True): also classify the whole path piece by piece
+    (:func:`pathval.evaluation.evaluate_pieces`), so that the path class holds for every
+    configuration of the continuous motion, not only at the samples; the path class is
+    the table of §3.1 over the samples and the pieces. ``continuous=False`` gives the
+    sampled verdict of the paper (it certifies the samples only). A report stopped early
+    has no pieces.
     """
     t0 = time.perf_counter()
     if mode == "certified" and not fits_float_path(task):
@@ -371,14 +443,20 @@ def evaluate_path(task, *, progress: Callable[[int, int], None] | None = None,
         stopped = len(results) < total
     else:
         results = list(evaluate_samples(task, samples, mode=mode, progress=progress))
+    segments: tuple = ()
+    if continuous and not stopped:
+        segments = tuple(evaluate_pieces(task, mode=mode, samples=samples,
+                                         sample_results=results))
     seconds = time.perf_counter() - t0
     return PathReport(
         task_name=task.name,
         source=task.source,
-        path_class=path_class_of(r.cls for r in results),
+        path_class=path_class_of([r.cls for r in results] + [p.cls for p in segments]),
         configurations=tuple(results),
         total_samples=total,
         seconds=seconds,
         stopped_early=stopped,
         step=task.path.step,
+        segments=segments,
+        continuous=continuous and not stopped,
     )
