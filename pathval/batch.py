@@ -24,9 +24,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Sequence
 
-from exactgeo.errors import ExactGeoError
-
-from .errors import PathvalError, TaskError
+from .errors import InputError
 from .report import evaluate_path
 from .task import load_task
 
@@ -55,8 +53,10 @@ TASK_SUFFIXES = (".toml", ".json")
 
 _RANK = {EXIT_OK: 0, EXIT_NOT_FEASIBLE: 1, EXIT_BAD_INPUT: 2}
 
-#: What the command line reports as bad input (exit code 2), as ``pathval verify`` does.
-BAD_INPUT_ERRORS = (PathvalError, TaskError, ExactGeoError, OSError)
+#: What the command line reports as bad input (exit code 2), as ``pathval verify`` does
+#: (:func:`pathval.failures.classify_failure`: only InputError; OSError for a task file
+#: that cannot be read). Anything else is a defect of pathval (exit code 3).
+BAD_INPUT_ERRORS = (InputError, OSError)
 
 
 def worst_exit_code(codes) -> int:

@@ -58,7 +58,7 @@ from exactgeo.errors import InvalidNumberError
 from flint import fmpq
 
 from .batch import BAD_INPUT_ERRORS, EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_NOT_FEASIBLE, EXIT_OK
-from .errors import CertificationError, PathvalError, TaskError
+from .errors import CertificationError, InputError, PathvalError, TaskError
 from .parallel import SerialRunner
 from .report import evaluate_path
 from .task import load_task, parse_task, task_to_dict
@@ -109,7 +109,7 @@ _MAX_ROUNDS = 200
 FEASIBLE, INFEASIBLE, INVALID, ERROR = "feasible", "infeasible", "invalid", "error"
 
 
-class MarginError(PathvalError):
+class MarginError(InputError):
     """A margin option is malformed (one line; exit code 2 from the command line)."""
 
 

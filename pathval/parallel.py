@@ -35,7 +35,7 @@ import tempfile
 import time
 from typing import Any, Callable, Iterator, Sequence
 
-from .errors import PathvalError
+from .errors import InputError
 
 __all__ = [
     "ClusterError",
@@ -53,7 +53,7 @@ DASK_MESSAGE = "parallel runs need dask.distributed: pip install 'pathval[dask]'
 CONNECT_TIMEOUT = 20
 
 
-class ClusterError(PathvalError):
+class ClusterError(InputError):
     """The Dask cluster cannot be started or reached, or lost the work (one line)."""
 
 
