@@ -55,6 +55,14 @@ def _pad(x):
     return x._make(np.maximum(x.lo - w, -1.0), np.minimum(x.hi + w, 1.0))
 
 
+def _nearest(q) -> float:
+    """The float nearest to the exact number ``q``; ±inf beyond the float range."""
+    try:
+        return int(q.p) / int(q.q)
+    except OverflowError:
+        return math.inf if q > 0 else -math.inf
+
+
 class ExactIntervals(ExactIntervalArray):
     """Exact rational interval arrays (certified, the reference arithmetic)."""
 
@@ -76,7 +84,7 @@ class NearestFloats(FloatIntervalArray):
 
     @staticmethod
     def bounds_of(iv):
-        return float(iv.lo), float(iv.hi)
+        return _nearest(Q(iv.lo)), _nearest(Q(iv.hi))
 
     @classmethod
     def from_fmpq(cls, x):
@@ -84,8 +92,7 @@ class NearestFloats(FloatIntervalArray):
         out = np.empty(arr.shape, dtype=np.float64)
         flat = out.reshape(-1)
         for k, v in enumerate(arr.reshape(-1)):
-            q = Q(v)
-            flat[k] = int(q.p) / int(q.q)
+            flat[k] = _nearest(Q(v))
         return cls._make(out, out.copy())
 
     def trig(self):

@@ -545,7 +545,7 @@ class FloatIntervalArray:
     def reciprocal(self):
         """``1/x`` over each entry; ``[-inf, inf]`` where the entry contains 0 (or is NaN)."""
         ok = (self.lo > 0) | (self.hi < 0)
-        with np.errstate(divide="ignore", invalid="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             lo = np.where(ok, self._dn(1.0 / self.hi), -_INF)
             hi = np.where(ok, self._upr(1.0 / self.lo), _INF)
         return self._make(lo, hi)

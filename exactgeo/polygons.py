@@ -20,10 +20,13 @@ vertex moves within a tolerance. Exact (``orient2d``).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from flint import fmpq
 
 from .exactarrays import ExactIntervalArray
+from .floatintervals import fmpq_to_float_down, fmpq_to_float_up
 from .predicates import orient2d
 from .signs import Truth
 
@@ -158,11 +161,72 @@ def overlapping_box_pairs(boxes):
             yield min(i, j), max(i, j)
 
 
+class _BoxPartners:
+    """For closed boxes ``(x0, x1, y0, y1)`` (exact), the boxes that may overlap box a,
+    found on outward-rounded float copies (a superset of the exact overlaps: a box left out
+    certainly does not overlap). :meth:`after` gives those with index > a, ascending, so
+    that a caller walking a = 0, 1, ... meets the pairs in lexicographic order and can stop
+    at the first bad one.
+
+    Cost: a sort, then per box a window of the x-sorted boxes no wider than the widest
+    "short" box (numpy comparisons); boxes much wider than the median ("long" ones) are
+    compared with all boxes once. Near-linear for polygons whose edges have comparable
+    sizes; the worst case (many long edges) is quadratic in vectorised comparisons (the
+    loader bounds the vertex count: ``pathval.limits.MAX_POLYGON_VERTICES``).
+    """
+
+    def __init__(self, boxes):
+        n = len(boxes)
+        self.x0 = np.array([fmpq_to_float_down(b[0]) for b in boxes], dtype=np.float64)
+        self.x1 = np.array([fmpq_to_float_up(b[1]) for b in boxes], dtype=np.float64)
+        self.y0 = np.array([fmpq_to_float_down(b[2]) for b in boxes], dtype=np.float64)
+        self.y1 = np.array([fmpq_to_float_up(b[3]) for b in boxes], dtype=np.float64)
+        with np.errstate(invalid="ignore", over="ignore"):
+            w = self.x1 - self.x0
+        med = float(np.median(w)) if n else 0.0
+        thr = 4.0 * med if math.isfinite(med) and med > 0 else math.inf
+        self.long = ~(w <= thr)  # NaN/inf widths count as long
+        self.order = np.argsort(self.x0, kind="stable")
+        self.sx0 = self.x0[self.order]
+        short_w = w[~self.long]
+        # padded: w is a rounded float difference; the window must not lose a box to it
+        self.w_short = float(short_w.max()) * (1 + 2.0**-40) + 1e-300 if short_w.size else 0.0
+        self.long_partners: dict[int, object] = {}
+        self.long_of: dict[int, list[int]] = {}
+        for lg in np.flatnonzero(self.long):
+            lg = int(lg)
+            js = np.flatnonzero(self._overlaps(lg, slice(None)))
+            self.long_partners[lg] = js
+            for j in js:
+                self.long_of.setdefault(int(j), []).append(lg)
+
+    def _overlaps(self, a, idx):
+        return ((self.x0[idx] <= self.x1[a]) & (self.x1[idx] >= self.x0[a])
+                & (self.y0[idx] <= self.y1[a]) & (self.y1[idx] >= self.y0[a]))
+
+    def after(self, a: int) -> list[int]:
+        if self.long[a]:
+            js = self.long_partners[a]
+        else:
+            key = float(self.x0[a]) - self.w_short
+            key -= abs(key) * 2.0**-40 + 1e-300  # rounded down, with room to spare
+            lo = int(np.searchsorted(self.sx0, key, side="left"))
+            hi = int(np.searchsorted(self.sx0, self.x1[a], side="right"))
+            cand = self.order[lo:hi]
+            cand = cand[~self.long[cand]]
+            js = cand[self._overlaps(a, cand)]
+            extra = self.long_of.get(a)
+            if extra:
+                js = np.concatenate([js, np.array(extra, dtype=js.dtype)])
+        js = np.unique(js[js > a])
+        return js.tolist()
+
+
 def simplicity_violation(pts) -> tuple[int, int, str] | None:
     """The lexicographically first pair of edges (i < j) that violates simplicity, with how
-    they meet, or None when the polygon is simple. Exact (orient2d), O(n^2) worst case with
-    bounding-box pruning (edges sorted by their left end). Assumes >= 3 pairwise distinct
-    vertices.
+    they meet, or None when the polygon is simple. Exact (orient2d) on the candidate pairs
+    whose bounding boxes may overlap (:class:`_BoxPartners`), walked in lexicographic order
+    so that the first bad pair ends the search. Assumes >= 3 pairwise distinct vertices.
 
     Adjacent edges (sharing vertex s) may only meet at s: they violate simplicity exactly
     when collinear and pointing the same way from s ("overlaps"). Other edge pairs must be
@@ -173,23 +237,24 @@ def simplicity_violation(pts) -> tuple[int, int, str] | None:
     boxes = [
         (min(p[0], q[0]), max(p[0], q[0]), min(p[1], q[1]), max(p[1], q[1])) for p, q in edges
     ]
-    found: list[tuple[int, int, str]] = []
-    for a, b in overlapping_box_pairs(boxes):
-        if b == a + 1 or (a == 0 and b == n - 1):
-            # adjacent: shared vertex s, other ends u (of one edge) and w (of the other)
-            if b == a + 1:
-                s, u, w = pts[b], pts[a], pts[(b + 1) % n]
-            else:  # edges n-1 and 0 share vertex 0
-                s, u, w = pts[0], pts[n - 1], pts[1]
-            if _o(u, s, w) == 0:
-                dot = (u[0] - s[0]) * (w[0] - s[0]) + (u[1] - s[1]) * (w[1] - s[1])
-                if dot > 0:
-                    found.append((a, b, "overlaps"))
-            continue
-        how = segments_meet(*edges[a], *edges[b])
-        if how is not None:
-            found.append((a, b, how))
-    return min(found) if found else None
+    partners = _BoxPartners(boxes)
+    for a in range(n):
+        for b in partners.after(a):
+            if b == a + 1 or (a == 0 and b == n - 1):
+                # adjacent: shared vertex s, other ends u (of one edge) and w (of the other)
+                if b == a + 1:
+                    s, u, w = pts[b], pts[a], pts[(b + 1) % n]
+                else:  # edges n-1 and 0 share vertex 0
+                    s, u, w = pts[0], pts[n - 1], pts[1]
+                if _o(u, s, w) == 0:
+                    dot = (u[0] - s[0]) * (w[0] - s[0]) + (u[1] - s[1]) * (w[1] - s[1])
+                    if dot > 0:
+                        return (a, b, "overlaps")
+                continue
+            how = segments_meet(*edges[a], *edges[b])
+            if how is not None:
+                return (a, b, how)
+    return None
 
 
 def _seg_dist2(p, q, r) -> fmpq:
@@ -215,15 +280,22 @@ def simplicity_violation_under_tolerance(pts, tol) -> tuple[int, int, str] | Non
       2·tol·(|A| + |B|) + 4·tol² <= 2·tol·sqrt(2(|A|² + |B|²)) + 4·tol²; excluded when
       |cross(A, B)| or −dot(A, B) exceeds that bound (compared squared, exactly;
       ``proofs/tolerance_simplicity.py``).
+
+    Also refused (reported as the pair of the edge with its neighbour): an edge whose
+    extents in x and in y are both <= 2·tol, which the contact enclosures could not tell
+    from a point.
+
+    The pairs are walked in lexicographic order (:class:`_BoxPartners` on the boxes grown
+    by tol), so that the first bad pair ends the search.
     """
     if tol == 0:
         return None
     n = len(pts)
     edges = [(pts[j], pts[(j + 1) % n]) for j in range(n)]
     lim = 4 * tol * tol
-    found: list[tuple[int, int, str]] = []
     boxes = [(min(p[0], q[0]) - tol, max(p[0], q[0]) + tol, min(p[1], q[1]) - tol,
               max(p[1], q[1]) + tol) for p, q in edges]
+    two_tol = 2 * tol
 
     def clear(x, aa, bb):
         # x > 2 tol (|A| + |B|) + 4 tol^2 follows from x - 4 tol^2 > 0 and
@@ -231,26 +303,38 @@ def simplicity_violation_under_tolerance(pts, tol) -> tuple[int, int, str] | Non
         m = x - 4 * tol * tol
         return m > 0 and m * m > 8 * tol * tol * (aa + bb)
 
-    for s_i in range(n):  # adjacent pairs: edge s_i-1 (u -> s) and edge s_i (s -> w)
+    def corner_bad(s_i) -> bool:  # edge s_i-1 (u -> s) and edge s_i (s -> w)
         s, u, w = pts[s_i], pts[s_i - 1], pts[(s_i + 1) % n]
         A = (u[0] - s[0], u[1] - s[1])
         B = (w[0] - s[0], w[1] - s[1])
         cross = A[0] * B[1] - A[1] * B[0]
         dot = A[0] * B[0] + A[1] * B[1]
         aa, bb = A[0] * A[0] + A[1] * A[1], B[0] * B[0] + B[1] * B[1]
-        if not (clear(abs(cross), aa, bb) or clear(-dot, aa, bb)):
-            i, j = sorted(((s_i - 1) % n, s_i))
-            found.append((i, j, "meet at a corner too sharp for it (they may fold onto each "
-                                "other)"))
-    for a, b in overlapping_box_pairs(boxes):
-        if b == a + 1 or (a == 0 and b == n - 1):
-            continue
-        (p, q), (r, t) = edges[a], edges[b]
-        d2 = min(_seg_dist2(p, q, r), _seg_dist2(p, q, t), _seg_dist2(r, t, p),
-                 _seg_dist2(r, t, q))
-        if d2 <= lim:
-            found.append((a, b, "come within twice the tolerance of each other"))
-    return min(found) if found else None
+        return not (clear(abs(cross), aa, bb) or clear(-dot, aa, bb))
+
+    def too_short(j) -> bool:
+        p, q = edges[j]
+        return abs(q[0] - p[0]) <= two_tol and abs(q[1] - p[1]) <= two_tol
+
+    corner_msg = "meet at a corner too sharp for it (they may fold onto each other)"
+    short_msg = "meet at an edge too short for it (edge {} may shrink to a point)"
+    partners = _BoxPartners(boxes)
+    for a in range(n):
+        for b in partners.after(a):
+            if b == a + 1 or (a == 0 and b == n - 1):
+                s_i = b if b == a + 1 else 0
+                if corner_bad(s_i):
+                    return (a, b, corner_msg)
+                short = a if too_short(a) else (b if too_short(b) else None)
+                if short is not None:
+                    return (a, b, short_msg.format(short))
+                continue
+            (p, q), (r, t) = edges[a], edges[b]
+            d2 = min(_seg_dist2(p, q, r), _seg_dist2(p, q, t), _seg_dist2(r, t, p),
+                     _seg_dist2(r, t, q))
+            if d2 <= lim:
+                return (a, b, "come within twice the tolerance of each other")
+    return None
 
 
 def is_simple(pts) -> bool:

@@ -44,7 +44,7 @@ from .features import (
     parameter_box,
     touch_code,
 )
-from .planar import cross, dot, inverse, rotate, rotation, with_tolerance
+from .planar import cross, dot, inverse, norm2, rotate, rotation, with_tolerance
 from .scene import Samples, box_bounds, convexity_code, item_arrays, params_of, scene_data
 
 __all__ = [
@@ -174,7 +174,7 @@ def _vertex_edge(td, G, F, poses, items, I, tolerances, want):
     relx, rely = (F["trx"][I] + px) - Mx, (F["try"][I] + py) - My
     G.gap[I] = -cross(ax, ay, relx, rely)
     G.along[I] = dot(relx, rely, ax, ay)
-    G.along_max[I] = dot(ax, ay, ax, ay)
+    G.along_max[I] = norm2(ax, ay)
     nox, noy = ay, -ax  # outward normal of the obstacle edge (obstacle frame)
     app = np.full(I.size, TRUTH_TRUE, dtype=np.int8)
     for kk in ((i + 1) % n, (i - 1) % n):
@@ -218,7 +218,7 @@ def _edge_vertex(td, G, F, poses, items, I, tolerances, want):
     relx, rely = wx - Mx, wy - My
     G.gap[I] = -cross(ax, ay, relx, rely)
     along = dot(relx, rely, ax, ay)
-    along_max = dot(ax, ay, ax, ay)
+    along_max = norm2(ax, ay)
     G.along[I], G.along_max[I] = along, along_max
     mx, my = ay, -ax  # outward normal of the object edge (body frame)
     app = np.full(I.size, TRUTH_TRUE, dtype=np.int8)
@@ -232,7 +232,9 @@ def _edge_vertex(td, G, F, poses, items, I, tolerances, want):
     G.a_x[I], G.a_y[I], G.rel_x[I], G.rel_y[I] = ax, ay, relx, rely
     if len(want) == 1:
         return
-    # contact point on the object edge: M' + λ a, λ in [-1/2, 1/2] ∩ along/along_max
+    # contact point on the object edge: M' + λ a, λ in [-1/2, 1/2] ∩ along/along_max (an
+    # along_max enclosure containing 0 gives an unbounded quotient, clipped to [-1/2, 1/2]:
+    # the true λ lies there either way)
     lam = (along / along_max).clip(-0.5, 0.5).rounded(80)
     pbx, pby = Mx + ax * lam, My + ay * lam
     if "motion" in want:

@@ -46,7 +46,8 @@ from .planar import inverse, rotate
 from .scene import BisectionTree, Item, LevelData, Samples, level_batch, next_level, scene_data
 
 __all__ = ["CorrectiveResult", "error_corrective", "corrective_verdict", "corrective_batch",
-           "margin_formula", "margins", "margins_at", "DEFAULT_CORRECTIVE_BUDGET"]
+           "margin_formula", "margins", "margins_at", "stick_determinant",
+           "DEFAULT_CORRECTIVE_BUDGET"]
 
 DEFAULT_CORRECTIVE_BUDGET = 16
 
@@ -64,6 +65,25 @@ class CorrectiveResult:
 
     def as_json(self):
         return None if self.value is Truth.UNDETERMINED else bool(self.value)
+
+
+def stick_determinant(f, b, b_theta):
+    """The Gram determinant ``a γ − β²`` of the stick solve, in the form
+    ``|ν|² (|ν|² + (N₃² + T₃²) b / b_θ)`` (the same polynomial: the ``N₃² T₃²`` terms
+    cancel), whose enclosure is > 0 whenever that of ``|ν|²`` is;
+    ``a γ − β²`` evaluated as written can contain 0 near the ill-posed border through the
+    dependency of its terms. Works on exact numbers, on :class:`~exactgeo.Interval` and on
+    interval arrays (any arithmetic)."""
+    return _stick_det(f.N[0], f.N[1], f.N[2], f.T[2], b / b_theta)
+
+
+def _sq(x):
+    return x.square() if hasattr(x, "square") else x * x
+
+
+def _stick_det(nx, ny, N3, T3, inv_L2):
+    nn = _sq(nx) + _sq(ny)
+    return nn * (nn + (_sq(N3) + _sq(T3)) * inv_L2)
 
 
 def margin_formula(pairing, quad, T):
@@ -99,7 +119,9 @@ def margins(td, G, v, T=1):
     margin, fn, ft = cls.zeros(K), cls.zeros(K), cls.zeros(K)
     st = np.flatnonzero(mode == _STICK)
     if st.size:
-        det = f.a[st] * f.gamma[st] - f.beta[st] * f.beta[st]
+        # a divisor entry whose enclosure contains 0 gives an unbounded quotient in both
+        # arithmetics (never an exception): that box stays undecided, never certain
+        det = _stick_det(f.N[0][st], f.N[1][st], f.N[2][st], f.T[2][st], td.inv_L2)
         fn[st] = b * f.P[st] / det
         ft[st] = -(b * f.Q[st]) / det
     for code, sigma in ((_SP, 1), (_SM, -1)):

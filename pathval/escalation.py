@@ -25,6 +25,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from exactgeo.floatintervals import fmpq_to_float_up
+
 from .features import body_pose_error_bound
 from .mechanics import contact_forms, decisions
 
@@ -86,13 +88,20 @@ def thin(x, scale) -> np.ndarray:
 _SCALES: dict = {}
 
 
+def _float_up(x) -> float:
+    """A float >= x (a float, or an exact number beyond the float range: +inf)."""
+    if isinstance(x, (float, np.floating)):
+        return float(x)
+    return fmpq_to_float_up(x)
+
+
 def _length_scale(td) -> float:
     """Twice the largest coordinate of the scene (at least 1)."""
     hit = _SCALES.get(id(td))
     if hit is not None and hit[0] is td:
         return hit[1]
     arrays = [td.ovx, td.ovy] + ([td.gvx, td.gvy, td.orx, td.ory] if td.M else [])
-    L = 2.0 * max([1.0] + [float(a.mag().max()) for a in arrays])
+    L = 2.0 * max([1.0] + [_float_up(a.mag().max()) for a in arrays])
     if len(_SCALES) > 32:
         _SCALES.clear()
     _SCALES[id(td)] = (td, L)
@@ -177,7 +186,7 @@ def robust_test(td):
     """``(margin, touch_robust)`` for :func:`pathval.identification.identify_block`: box
     overlaps and touching pairs with a margin that exceeds any float-vs-exact discrepancy
     (rounding, the sine/cosine widening), so that the exact arithmetic finds them too."""
-    reach = _length_scale(td) + float(sum(body_pose_error_bound(td.task)[:2])) + 1.0
+    reach = _length_scale(td) + _float_up(sum(body_pose_error_bound(td.task)[:2])) + 1.0
     d_box, d2 = 1e-7 * reach, 1e-7 * reach * reach
 
     def touch_robust(td_, G):

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["rotate", "inverse", "cross", "dot", "with_tolerance", "rotation"]
+__all__ = ["rotate", "inverse", "cross", "dot", "norm2", "with_tolerance", "rotation"]
 
 _BITS = 80
 
@@ -42,6 +42,13 @@ def cross(ax, ay, bx, by):
 
 def dot(ax, ay, bx, by):
     return (ax * bx + ay * by).rounded(_BITS)
+
+
+def norm2(ax, ay):
+    """``ax² + ay²`` with squares (not products of the enclosure with itself), so that the
+    enclosure is > 0 unless both components may be 0 (an edge vector's squared length:
+    the divisor of the position along the edge)."""
+    return (ax.square() + ay.square()).rounded(_BITS)
 
 
 def with_tolerance(cls, p, box, zero):

@@ -23,8 +23,11 @@ import time
 from dataclasses import dataclass
 from typing import Callable
 
+from exactgeo.numbers import format_number as _format_exact
+from exactgeo.numbers import to_float_or_none
 from flint import fmpq
 
+from . import limits
 from .evaluation import (
     AMBIGUOUS,
     COLLIDING,
@@ -48,16 +51,51 @@ __all__ = [
     "format_number",
     "format_tuple",
     "FEASIBLE_PATH_CLASSES",
+    "FEASIBLE_CONFIGURATION_CLASSES",
+    "fits_float_path",
 ]
 
 #: Path classes that the paper calls feasible (§3.1).
 FEASIBLE_PATH_CLASSES = (FREE, COMPLIANT, GUARDED)
+#: Configuration classes for which ``pathval explain`` exits 0 (the same as a path's).
+FEASIBLE_CONFIGURATION_CLASSES = (FREE, COMPLIANT, GUARDED)
 
 _BLOCKING = (GUARDED, AMBIGUOUS, COLLIDING)
 
 
-def _num(q) -> float:
-    return float(q)
+#: Largest magnitude of a task number for which the float fast path is used (products of
+#: two such numbers stay finite in float64); beyond it the evaluation is exact throughout.
+FLOAT_PATH_MAGNITUDE = 10**150
+
+
+def _task_numbers(task):
+    yield from (x for p in task.object.vertices for x in p)
+    yield task.object.tolerance
+    for ob in task.obstacles:
+        yield from (x for p in ob.vertices for x in p)
+        yield from ob.origin
+        yield ob.tolerance
+        yield from (ob.placement.x, ob.placement.y, ob.placement.theta)
+    u = task.uncertainty
+    for pb in (u.gripper, u.object_in_gripper):
+        yield from (pb.x, pb.y, pb.theta)
+    yield from (u.force_sensor.force, u.force_sensor.torque)
+    c = task.control
+    yield from (c.b, c.b_theta, c.mu_lo, c.mu_hi, 1 / c.b, 1 / c.b_theta)
+    yield from (x for p in task.path.configurations for x in p)
+    yield task.path.step
+
+
+def fits_float_path(task) -> bool:
+    """Are all of ``task``'s numbers within :data:`FLOAT_PATH_MAGNITUDE` in magnitude
+    (then :func:`evaluate_path` may use the float fast path; else it evaluates exactly)?"""
+    return all(abs(x) <= FLOAT_PATH_MAGNITUDE for x in _task_numbers(task))
+
+
+def _num(q) -> float | None:
+    """The nearest float, or None (JSON null) for a value outside the float range; the
+    ``*_exact`` fields always hold the exact value."""
+    return to_float_or_none(q)
 
 
 def _exact(q) -> str:
@@ -67,10 +105,7 @@ def _exact(q) -> str:
 def format_number(q, digits: int = 6) -> str:
     """A short human rendering of an exact rational: the exact form when short, otherwise
     a decimal with ``digits`` significant digits prefixed by ``~``."""
-    s = str(q)
-    if len(s) <= 10:
-        return s
-    return f"~{float(q):.{digits}g}"
+    return _format_exact(q, digits=digits, exact_up_to=10)
 
 
 def format_tuple(t) -> str:
@@ -230,7 +265,7 @@ class PathReport:
             "samples": self.total_samples,
             "evaluated": len(self.configurations),
             "stopped_early": self.stopped_early,
-            "step": None if self.step is None else float(self.step),
+            "step": None if self.step is None else _num(self.step),
             "step_exact": None if self.step is None else str(self.step),
             "timing": {
                 "seconds": self.seconds,
@@ -359,7 +394,8 @@ _STOP_CHUNK = 64
 
 def evaluate_path(task, *, progress: Callable[[int, int], None] | None = None,
                   stop_at_first_ambiguous: bool = False, mode: str = "certified",
-                  continuous: bool = True) -> PathReport:
+                  continuous: bool = True,
+                  max_samples: int = limits.MAX_SAMPLES) -> PathReport:
     """Path-Evaluation of ``task``'s nominal path (paper §3.3), reporting every sample.
 
     Certified: the path class follows the §3.1 table from certified configuration
@@ -370,10 +406,11 @@ def evaluate_path(task, *, progress: Callable[[int, int], None] | None = None,
 
     ``mode="certified"`` (default) evaluates blocks of samples at once in float interval
     arithmetic and re-runs, through the same code, in exact rational intervals what the
-    floats cannot settle (:func:`pathval.evaluation.evaluate_samples`); ``mode="exact"``
-    runs the same code in exact rational interval arithmetic only (slower, same
-    guarantees). ``mode="float"`` is the uncertified float arithmetic, for benchmarks
-    only.
+    floats cannot settle (:func:`pathval.evaluation.evaluate_samples`); a task with a
+    number beyond :data:`FLOAT_PATH_MAGNITUDE`, outside what floats can hold, is
+    evaluated in exact rational intervals only. ``mode="exact"`` runs the same code in
+    exact rational interval arithmetic only (slower, same guarantees). ``mode="float"`` is
+    the uncertified float arithmetic, for benchmarks only.
 
     ``continuous`` (default True): also classify the whole path piece by piece
     (:func:`pathval.evaluation.evaluate_pieces`), so that the path class holds for every
@@ -383,7 +420,9 @@ def evaluate_path(task, *, progress: Callable[[int, int], None] | None = None,
     has no pieces.
     """
     t0 = time.perf_counter()
-    samples = discretize_path(task)
+    if mode == "certified" and not fits_float_path(task):
+        mode = "exact"  # the float fast path cannot hold these numbers: exact throughout
+    samples = discretize_path(task, max_samples=max_samples)
     total = len(samples)
     results: list[ConfigurationResult] = []
     stopped = False

@@ -28,6 +28,8 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import math
+import os
 import tomllib
 from dataclasses import dataclass, field
 from os import PathLike
@@ -37,8 +39,10 @@ from typing import Any, Iterator
 from exactgeo import Interval, Q, signed_area2
 from exactgeo.polygons import simplicity_violation, simplicity_violation_under_tolerance
 from exactgeo.errors import InvalidNumberError
+from exactgeo.numbers import format_number
 from flint import fmpq
 
+from . import limits
 from .errors import TaskError, TaskFileNotFound, UnsupportedTaskError
 
 __all__ = [
@@ -328,28 +332,39 @@ class Task:
 
 
 def _kind(value: Any) -> str:
+    """What a value is, in the words of a task file (TOML/JSON), never a Python type."""
+    if value is None:
+        return "null"
     if isinstance(value, dict):
         return "a table"
     if isinstance(value, (list, tuple)):
-        return f"a list of {len(value)}"
+        return f"an array of {len(value)}"
     if isinstance(value, bool):
-        return f"a bool ({value!r})"
+        return "true" if value else "false"
     if isinstance(value, str):
         return f"a string {_short(value)}"
-    if isinstance(value, (int, float)):
-        return f"the number {value!r}"
-    return f"a {type(value).__name__} ({_short(value)})"
+    if isinstance(value, float):
+        return f"the number {value!r}" if value == value and abs(value) != float("inf") \
+            else f"the non-finite number {value!r}"
+    if isinstance(value, int):
+        return f"the number {format_number(value, exact_up_to=24)}"
+    name = type(value).__name__
+    if name in ("datetime", "date", "time"):
+        return f"a {'date-time' if name == 'datetime' else name} ({value})"
+    return f"a value that is not a number, string, array or table ({_short(value)})"
 
 
 def _short(value: Any, limit: int = 60) -> str:
+    if isinstance(value, str) and len(value) > 4 * limit:
+        value = value[: 2 * limit]  # repr of the head only: no copy of a huge string
     r = repr(value)
     return r if len(r) <= limit else r[: limit - 3] + "..."
 
 
 def _fmt(q: fmpq) -> str:
-    """A readable rendering of an exact number for messages."""
-    s = str(q)
-    return s if len(s) <= 24 else f"~{float(q):.17g}"
+    """A readable rendering of an exact number for messages (any size: exact when short,
+    else scientific text; never a float overflow)."""
+    return format_number(q, digits=17, exact_up_to=24)
 
 
 def _fmt_point(p: Point) -> str:
@@ -390,12 +405,24 @@ class _Checker:
         return list(value)
 
     def number(self, value, fld: str) -> fmpq:
-        if isinstance(value, (dict, list, tuple)):
+        """The exact value of a number field: an integer, a float (its binary value) or a
+        string in the grammar of :func:`exactgeo.Q` (the one parser of numbers for TOML,
+        JSON and the command line)."""
+        if value is None or isinstance(value, (bool, dict, list, tuple)) or \
+                type(value).__name__ in ("datetime", "date", "time"):
             self.fail(fld, f"expected a number, got {_kind(value)}")
+        if isinstance(value, float) and not math.isfinite(value):
+            self.fail(fld, f"expected a finite number, got {_kind(value)} (a literal beyond "
+                           "the float range becomes infinite: write it as a string such as "
+                           "\"1e400\")")
         try:
-            return Q(value)
+            q = Q(value)
         except InvalidNumberError as e:
             self.fail(fld, f"invalid number: {e}")
+        if abs(q) > limits.MAX_MAGNITUDE and not fld.startswith("path.configurations"):
+            self.fail(fld, f"the number {_fmt(q)} is larger in magnitude than the limit of "
+                           f"10^{limits.MAX_MAGNITUDE_EXPONENT}")
+        return q
 
     def nonneg(self, value, fld: str, what: str = "bound") -> fmpq:
         q = self.number(value, fld)
@@ -414,18 +441,29 @@ class _Checker:
             self.fail(fld, f"expected a string, got {_kind(value)}")
         if not value.strip():
             self.fail(fld, "expected a non-empty name")
+        try:
+            value.encode("utf-8")
+        except UnicodeEncodeError as e:
+            self.fail(fld, f"the name is not valid Unicode text: it holds a lone surrogate "
+                           f"{value[e.start]!a} at character {e.start}")
+        if len(value) > limits.MAX_NAME_CHARS:
+            self.fail(fld, f"the name has {len(value)} characters, more than the limit of "
+                           f"{limits.MAX_NAME_CHARS}")
         return value
 
     def point(self, value, fld: str) -> Point:
         v = self.seq(value, fld, "a point [x, y]")
         if len(v) != 2:
-            self.fail(fld, f"expected a point [x, y] of 2 numbers, got a list of {len(v)}")
+            self.fail(fld, f"expected a point [x, y] of 2 numbers, got an array of {len(v)}")
         return (self.number(v[0], f"{fld}[0]"), self.number(v[1], f"{fld}[1]"))
 
     def polygon(self, value, fld: str) -> tuple[Point, ...]:
-        v = self.seq(value, fld, "a list of vertices [[x, y], ...]")
+        v = self.seq(value, fld, "an array of vertices [[x, y], ...]")
         if len(v) < 3:
             self.fail(fld, f"a polygon needs at least 3 vertices, got {len(v)}")
+        if len(v) > limits.MAX_POLYGON_VERTICES:
+            self.fail(fld, f"the polygon has {len(v)} vertices, more than the limit of "
+                           f"{limits.MAX_POLYGON_VERTICES}")
         pts = tuple(self.point(p, f"{fld}[{i}]") for i, p in enumerate(v))
         self.check_polygon(pts, fld)
         return pts
@@ -474,6 +512,10 @@ class _Checker:
             self.nonneg(t["y"], f"{fld}.y"),
             self.nonneg(t["theta"], f"{fld}.theta"),
         )
+        if pb.theta > limits.MAX_ROTATION_BOUND:
+            self.fail(f"{fld}.theta", f"a rotation error bound of {_fmt(pb.theta)} rad is more "
+                                      f"than the limit of {limits.MAX_ROTATION_BOUND} rad (pi, "
+                                      "rounded up): every orientation is possible")
         return pb, t
 
 
@@ -514,8 +556,8 @@ def parse_task(data: dict, source: str = "<dict>", *, default_name: str = "task"
     if "obstacle" in top:
         raw_obs = top["obstacle"]
         if isinstance(raw_obs, dict):
-            c.fail("obstacle", "expected a list of tables ([[obstacle]] in TOML), got a single table")
-        raw_obs = c.seq(raw_obs, "obstacle", "a list of tables ([[obstacle]] in TOML)")
+            c.fail("obstacle", "expected an array of tables ([[obstacle]] in TOML), got a single table")
+        raw_obs = c.seq(raw_obs, "obstacle", "an array of tables ([[obstacle]] in TOML)")
         for i, rob in enumerate(raw_obs):
             f = f"obstacle[{i}]"
             t = c.table(rob, f, ("name", "vertices", "tolerance", "placement"), ("name", "vertices"))
@@ -578,7 +620,7 @@ def parse_task(data: dict, source: str = "<dict>", *, default_name: str = "task"
     fr = ct["friction"]
     if isinstance(fr, (list, tuple)):
         if len(fr) != 2:
-            c.fail("control.friction", f"expected a number or an interval [lo, hi], got a list of {len(fr)}")
+            c.fail("control.friction", f"expected a number or an interval [lo, hi], got an array of {len(fr)}")
         mu_lo = c.nonneg(fr[0], "control.friction[0]", "friction coefficient")
         mu_hi = c.nonneg(fr[1], "control.friction[1]", "friction coefficient")
         if mu_lo > mu_hi:
@@ -589,15 +631,18 @@ def parse_task(data: dict, source: str = "<dict>", *, default_name: str = "task"
 
     # path -----------------------------------------------------------------------------
     pt = c.table(top["path"], "path", ("configurations", "step"), ("configurations", "step"))
-    raw_cfg = c.seq(pt["configurations"], "path.configurations", "a list of configurations [x, y, theta]")
+    raw_cfg = c.seq(pt["configurations"], "path.configurations", "an array of configurations [x, y, theta]")
     if not raw_cfg:
         c.fail("path.configurations", "at least one configuration is required, got none")
+    if len(raw_cfg) > limits.MAX_CONFIGURATIONS:
+        c.fail("path.configurations", f"the path has {len(raw_cfg)} configurations, more than "
+                                      f"the limit of {limits.MAX_CONFIGURATIONS}")
     cfgs = []
     for i, rc in enumerate(raw_cfg):
         f = f"path.configurations[{i}]"
         v = c.seq(rc, f, "a configuration [x, y, theta]")
         if len(v) != 3:
-            c.fail(f, f"expected a configuration [x, y, theta] of 3 numbers, got a list of {len(v)}")
+            c.fail(f, f"expected a configuration [x, y, theta] of 3 numbers, got an array of {len(v)}")
         cfgs.append(Pose(*(c.number(v[k], f"{f}[{k}]") for k in range(3))))
     step = c.positive(pt["step"], "path.step", "step")
 
@@ -625,24 +670,48 @@ def _no_duplicates(pairs):
     return out
 
 
-def _parse_toml(text: str) -> dict:
-    return tomllib.loads(text)
+class _ParseFailure(Exception):
+    """A parser refused the text (message ready for TaskError)."""
 
 
-def _parse_json(text: str):
-    return json.loads(text, object_pairs_hook=_no_duplicates)
+def _parse_toml(text: str, source: str) -> dict:
+    limits.scan_text(text, "toml", source)
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise _ParseFailure(f"malformed TOML: {e}") from None
+    except (RecursionError, MemoryError):  # scan_text should have refused it first
+        raise _ParseFailure("malformed TOML: nested too deeply to parse") from None
+    except ValueError as e:  # int() of a literal (scan_text bounds their length)
+        raise _ParseFailure(f"malformed TOML: {' '.join(str(e).split())}") from None
 
 
-def _toml_error(e: tomllib.TOMLDecodeError) -> str:
-    return f"malformed TOML: {e}"
+def _parse_json(text: str, source: str):
+    limits.scan_text(text, "json", source)
+    try:
+        return json.loads(text, object_pairs_hook=_no_duplicates)
+    except _DuplicateKey as e:
+        raise _ParseFailure(f"malformed JSON: duplicate key {_short(e.args[0])}") from None
+    except json.JSONDecodeError as e:
+        raise _ParseFailure(f"malformed JSON: {e.msg} (at line {e.lineno}, column {e.colno})") from None
+    except (RecursionError, MemoryError):
+        raise _ParseFailure("malformed JSON: nested too deeply to parse") from None
+    except ValueError as e:
+        raise _ParseFailure(f"malformed JSON: {' '.join(str(e).split())}") from None
 
 
-def _json_error(e: Exception) -> str:
-    if isinstance(e, _DuplicateKey):
-        return f"malformed JSON: duplicate key {e.args[0]!r}"
-    if isinstance(e, json.JSONDecodeError):
-        return f"malformed JSON: {e.msg} (at line {e.lineno}, column {e.colno})"
-    return f"malformed JSON: {e}"
+def _read_limited(p: Path, src: str) -> bytes:
+    """The file's bytes, refusing a file larger than :data:`pathval.limits.MAX_FILE_BYTES`
+    before reading it (and never reading more than the limit + 1 bytes)."""
+    with open(p, "rb") as fh:
+        try:
+            size = os.fstat(fh.fileno()).st_size
+        except OSError:
+            size = 0
+        limits.check_file_size(size, src)
+        raw = fh.read(limits.MAX_FILE_BYTES + 1)
+    limits.check_file_size(len(raw), src)  # a file that grew, or a pipe
+    return raw
 
 
 def load_task(path: str | PathLike) -> Task:
@@ -650,12 +719,13 @@ def load_task(path: str | PathLike) -> Task:
     TOML, ``.json`` as JSON; any other suffix is tried as TOML, then as JSON. The file is
     only read, never written. The task's ``name`` defaults to the file's stem. Raises
     :class:`TaskFileNotFound` for a missing file and :class:`TaskError` for every other
-    problem (one line: file, field, reason).
+    problem (one line: file, field, reason), including a file, a nesting depth or a token
+    beyond the limits of :mod:`pathval.limits` (checked before parsing).
     """
     src = str(path)
     p = Path(path)
     try:
-        raw = p.read_bytes()
+        raw = _read_limited(p, src)
     except FileNotFoundError:
         raise TaskFileNotFound(src, "(file)", "no such file") from None
     except IsADirectoryError:
@@ -668,37 +738,34 @@ def load_task(path: str | PathLike) -> Task:
         raise TaskError(src, "(file)", f"not UTF-8 text (invalid byte at offset {e.start})") from None
 
     suffix = p.suffix.lower()
-    if suffix == ".toml":
-        try:
-            data = _parse_toml(text)
-        except tomllib.TOMLDecodeError as e:
-            raise TaskError(src, "(file)", _toml_error(e)) from None
-    elif suffix == ".json":
-        try:
-            data = _parse_json(text)
-        except (json.JSONDecodeError, _DuplicateKey) as e:
-            raise TaskError(src, "(file)", _json_error(e)) from None
-    else:
-        try:
-            data = _parse_toml(text)
-        except tomllib.TOMLDecodeError as te:
+    try:
+        if suffix == ".toml":
+            data = _parse_toml(text, src)
+        elif suffix == ".json":
+            data = _parse_json(text, src)
+        else:
             try:
-                data = _parse_json(text)
-            except (json.JSONDecodeError, _DuplicateKey) as je:
-                raise TaskError(
-                    src,
-                    "(file)",
-                    f"neither valid TOML ({_toml_error(te)}) nor valid JSON ({_json_error(je)})",
-                ) from None
+                data = _parse_toml(text, src)
+            except (_ParseFailure, TaskError) as te:
+                try:
+                    data = _parse_json(text, src)
+                except (_ParseFailure, TaskError) as je:
+                    tmsg = te.reason if isinstance(te, TaskError) else str(te)
+                    jmsg = je.reason if isinstance(je, TaskError) else str(je)
+                    raise _ParseFailure(f"neither valid TOML ({tmsg}) nor valid JSON ({jmsg})") from None
+    except _ParseFailure as e:
+        raise TaskError(src, "(file)", str(e)) from None
     return parse_task(data, src, default_name=p.stem or "task")
 
 
 def task_from_toml_string(text: str, source: str = "<string>") -> Task:
     """Parse and validate a task given as TOML text (see :func:`parse_task`)."""
+    if len(text) > limits.MAX_FILE_BYTES:
+        limits.check_file_size(len(text.encode("utf-8", "surrogatepass")), source)
     try:
-        data = _parse_toml(text)
-    except tomllib.TOMLDecodeError as e:
-        raise TaskError(source, "(file)", _toml_error(e)) from None
+        data = _parse_toml(text, source)
+    except _ParseFailure as e:
+        raise TaskError(source, "(file)", str(e)) from None
     return parse_task(data, source)
 
 
