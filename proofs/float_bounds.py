@@ -44,7 +44,12 @@ import random
 import sys
 from fractions import Fraction
 
+import os
+
 import sympy as sp
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from exactgeo import predicates as code  # noqa: E402  (the constants under proof)
 
 u = sp.Symbol("u", positive=True)
 U_VAL = sp.Rational(1, 2**53)
@@ -156,12 +161,15 @@ def orient2d() -> None:
     const = (2 * hL * ETA + cL * (1 + u) / E * (ETA - (1 + u) * TINY)).subs(u, U_VAL)
     claim("orient2d: underflow terms absorbed by TINY = 2^-1000 (const <= 0)", const <= 0)
     # Shewchuk's constant without the TINY step needs one factor (1+u) fewer: also fine.
-    E_f = (3.0 + 16.0 * 2.0**-53) * 2.0**-53
+    claim("the code's unit roundoff exactgeo.predicates.UNIT_ROUNDOFF is 2^-53",
+          float_exact(code.UNIT_ROUNDOFF, U_VAL))
     claim(
-        "orient2d: the float constant (3.0 + 16.0*2**-53)*2**-53 equals (3+16u)u exactly",
-        float_exact(E_f, E.subs(u, U_VAL)),
+        "orient2d: the code's ORIENT2D_ERRBOUND_A equals the proven (3+16u)u exactly",
+        float_exact(code.ORIENT2D_ERRBOUND_A, E.subs(u, U_VAL)),
+        f"code: {code.ORIENT2D_ERRBOUND_A!r}",
     )
-    claim("TINY = 2.0**-1000 is exact and normal", float_exact(2.0**-1000, TINY) and TINY >= MIN_NORMAL)
+    claim("the code's FLOAT_STAGE_TINY is the proven TINY = 2^-1000 (exact, normal)",
+          float_exact(code.FLOAT_STAGE_TINY, TINY) and TINY >= MIN_NORMAL)
     # Safe range (documentation): computed differences 0 or in [2^-495, 2^510]
     lo, hi = sp.Rational(1, 2**495), sp.Integer(2) ** 510
     # nonzero products lie in [lo^2, hi^2] (powers of two are floats, M3), S <= fl(2 hi^2)
@@ -196,8 +204,9 @@ def side_of_line() -> None:
     )
     const = (2 * ETA + c2 * (1 + u) ** 2 / E * (ETA - (1 + u) * TINY)).subs(u, U_VAL)
     claim("side_of_line: underflow terms absorbed by TINY (const <= 0)", const <= 0)
-    E_f = (2.0 + 12.0 * 2.0**-53) * 2.0**-53
-    claim("side_of_line: the float constant equals (2+12u)u exactly", float_exact(E_f, E.subs(u, U_VAL)))
+    claim("side_of_line: the code's SIDE_OF_LINE_ERRBOUND_A equals the proven (2+12u)u exactly",
+          float_exact(code.SIDE_OF_LINE_ERRBOUND_A, E.subs(u, U_VAL)),
+          f"code: {code.SIDE_OF_LINE_ERRBOUND_A!r}")
     # the smaller constant (2 + 8u)u would not be provable by this analysis:
     weaker = sp.expand(errbound_const(2, 8) * (1 - u) - c2 * (1 + u) ** 4)
     claim(
@@ -240,11 +249,13 @@ def det3() -> None:
         positive_for_small_u(margin),
         f"E(1-u) - K3(1+u)^5 = {sp.Poly(margin, u).as_expr()}",
     )
-    E_f = (4.0 + 32.0 * 2.0**-53) * 2.0**-53
-    claim("det3: the float constant equals (4+32u)u exactly", float_exact(E_f, E.subs(u, U_VAL)))
+    claim("det3: the code's DET3_ERRBOUND_A equals the proven (4+32u)u exactly",
+          float_exact(code.DET3_ERRBOUND_A, E.subs(u, U_VAL)), f"code: {code.DET3_ERRBOUND_A!r}")
 
     # Range: every entry 0 or |m| in [2^-300, 2^300].
     lo, hi = sp.Rational(1, 2**300), sp.Integer(2) ** 300
+    claim("det3: the code's DET3_ENTRY_RANGE is the proven [2^-300, 2^300]",
+          tuple(code.DET3_ENTRY_RANGE) == (2.0**-300, 2.0**300), f"code: {code.DET3_ENTRY_RANGE!r}")
     Ev = E.subs(u, U_VAL)
     ok = True
     notes = []
@@ -307,28 +318,37 @@ def ieee_facts() -> None:
 
 # --------------------------------------------------------------------------- sanity sweep
 def empirical_sweep() -> None:
-    """Not part of the proof: the float tests against exact Fractions on near-degenerate input."""
+    """Not part of the proof: the code's own float stages (exactgeo.predicates) against
+    exact Fractions on near-degenerate input."""
     rnd = random.Random(12345)
-    E2 = (3.0 + 16.0 * 2.0**-53) * 2.0**-53
+    F = Fraction
     bad = decided = 0
+    bad_sol = decided_sol = 0
     for _ in range(3000):
         qx, qy = rnd.uniform(-20, 20), rnd.uniform(-20, 20)
         rx, ry = qx * rnd.uniform(1.5, 3), qy * rnd.uniform(1.5, 3)
         t = rnd.random()
         px = qx + t * (rx - qx) + rnd.randint(-8, 8) * 2.0**-52
         py = qy + t * (ry - qy) + rnd.randint(-8, 8) * 2.0**-52
-        a, b, c, d = qx - px, ry - py, qy - py, rx - px
-        L, R = a * b, c * d
-        D = L - R
-        T = E2 * (abs(L) + abs(R)) + 2.0**-1000
-        if abs(D) > T:
+        sgn, _ = code._o2d_float(px, py, qx, qy, rx, ry)
+        if sgn is not None:
             decided += 1
-            F = Fraction
             ex = (F(qx) - F(px)) * (F(ry) - F(py)) - (F(qy) - F(py)) * (F(rx) - F(px))
-            if (ex > 0) != (D > 0) or ex == 0:
+            if sgn != (ex > 0) - (ex < 0):
                 bad += 1
-    claim("sanity: orient2d float test never wrong on 3000 near-degenerate cases", bad == 0,
-          f"{decided} decided by the float test")
+        # side_of_line on the line through q, r (a x + b y + c with float coefficients)
+        a, b = ry - qy, qx - rx
+        c = -(a * qx + b * qy)
+        sgn, _ = code._sol_float(a, b, c, px, py)
+        if sgn is not None:
+            decided_sol += 1
+            ex = F(a) * F(px) + F(b) * F(py) + F(c)
+            if sgn != (ex > 0) - (ex < 0):
+                bad_sol += 1
+    claim("sanity: the code's orient2d float stage never wrong on 3000 near-degenerate cases",
+          bad == 0 and decided > 100, f"{decided} decided by the float test")
+    claim("sanity: the code's side_of_line float stage never wrong on 3000 near-degenerate cases",
+          bad_sol == 0 and decided_sol > 100, f"{decided_sol} decided by the float test")
 
 
 def main() -> int:
