@@ -16,10 +16,14 @@ Claims checked here:
  3. The frame: e_r = B t_r, N, e_p = (b A N) × t_r are pairwise A-orthogonal; in isotropic
     coordinates t̂_p = n̂ × t̂_r (a positive multiple), det[t̂_r, t̂_p, n̂] > 0
     (right-handed), and T · t_p > 0 (t_p = A e_p): S⁺ means sliding along +t̂.
- 4. Closed forms: the stick 2×2 solve, f_n = b P / (aγ − β²), f_t = −b Q / (aγ − β²)
+ 4. The code: pathval.mechanics.contact_forms, run on sympy symbols, returns exactly the
+    a, β, γ, n_c, t_c, P, Q, r, N, T derived here. Closed forms: the stick 2×2 solve, f_n = b P / (aγ − β²), f_t = −b Q / (aγ − β²)
     with pathval.mechanics' a, β, γ, n_c, t_c, P, Q; the Gram determinant aγ − β² > 0;
     the slide formulas f_n = −b n_c / (a − σμβ), σ T·v = (σQ − μP)/(a − σμβ).
-    Hence the polynomial criteria of pathval/mechanics.py equal the closed forms.
+    Hence the polynomial criteria of pathval/mechanics.py equal the closed forms; this is
+    also checked on the code itself: pathval.mechanics.mode_validity on an exact rational
+    grid gives, for every mode, exactly the physical validity of the solved damping law
+    (stick: f_n >= 0, |f_t| <= μ f_n; slide σ: f_n >= 0 and σ T·v_o > 0; break: N·v >= 0).
  5. Uniqueness under well-posedness μ|β| < a: for n_c < 0 exactly one of stick, slide+,
     slide− holds; for n_c > 0 only break. (Identity aP − βQ = −(aγ − β²) n_c plus a
     short argument, each step checked; and an exhaustive exact check on a rational grid.)
@@ -30,12 +34,19 @@ Claims checked here:
 """
 
 import itertools
+import os
+import sys
 from fractions import Fraction as Fr
 
 import sympy as sp
 
 from _check import claim, finish, vzero, zero
 
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from flint import fmpq  # noqa: E402
+
+from exactgeo import Truth  # noqa: E402
+from pathval import mechanics  # noqa: E402  (the formulas under proof)
 
 
 
@@ -135,6 +146,14 @@ n_c = N.dot(v)
 t_c = T.dot(v)
 P = -ga * n_c + be * t_c
 Q = a_ * t_c - be * n_c
+cf = mechanics.contact_forms((dx, dy), (nx, ny), (vx, vy, w), b, bt)
+r_torque = b * (vx * dy - vy * dx) + bt * w
+claim("the code's contact_forms (pathval.mechanics) returns these a, beta, gamma, n_c, t_c, P, Q, "
+      "r, N, T exactly (run on symbols)",
+      all(zero(got - want) for got, want in [
+          (cf.a, a_), (cf.beta, be), (cf.gamma, ga), (cf.n_c, n_c), (cf.t_c, t_c), (cf.P, P),
+          (cf.Q, Q), (cf.r, r_torque)])
+      and vzero(sp.Matrix(cf.N) - N) and vzero(sp.Matrix(cf.T) - T))
 claim("Gram entries: b <N,N> = a, b <N,T> = beta, b <T,T> = gamma",
       zero(b * inner(N, N) - a_) and zero(b * inner(N, T) - be) and zero(b * inner(T, T) - ga))
 claim("N.A.g_A = n_c = N.v_c and T.A.g_A = t_c (so break iff n_c >= 0)",
@@ -156,8 +175,35 @@ claim("slide: N.A.D = (a - sigma mu beta)/b and f_n = -b n_c/(a - sigma mu beta)
 v_sl = A * (gA + fn_s * D)
 claim("slide: sigma T.v_o = (sigma Q - mu P)/(a - sigma mu beta) for sigma = +-1",
       all(zero((s * T.dot(v_sl) - (s * Q - mu * P) / (a_ - s * mu * be)).subs(sig, s)) for s in (1, -1)))
-claim("so pathval.mechanics' criteria (stick: P >= 0, |Q| <= mu P; slide: -n_c/(a - sigma mu beta) "
-      ">= 0, (sigma Q - mu P)/(a - sigma mu beta) > 0) are the closed forms (b > 0, gram > 0)", True)
+# The physical validity of each mode, from the solves above (not from the criteria), is
+# compared with the code's mode_validity on an exact grid (claim below, after 5).
+_args = (dx, dy, nx, ny, vx, vy, w, b, bt, mu)
+_phys = {
+    "stick_fn": sol[fn], "stick_ft": sol[ft], "nc": n_c,
+    **{f"slide{s_}_fn": fn_s.subs(sig, s_) for s_ in (1, -1)},
+    **{f"slide{s_}_Tv": T.dot(v_sl).subs(sig, s_) for s_ in (1, -1)},
+}
+for _k, _e in _phys.items():  # integer coefficients only: exact on Fractions
+    assert all(r_.q == 1 for r_ in sp.together(_e).atoms(sp.Rational)), _k
+PHYS = {k: sp.lambdify(_args, e, modules=[{}]) for k, e in _phys.items()}
+
+
+def physical_modes(d, nu, mu_, b_, bt_, vv):
+    """Which modes the damping law admits at an exact point (Fractions): the reaction of
+    each mode from the solved equations, checked against its own physical conditions."""
+    a = (d[0], d[1], nu[0], nu[1], vv[0], vv[1], vv[2], b_, bt_, mu_)
+    out = {"break": PHYS["nc"](*a) >= 0}
+    fn0, ft0 = PHYS["stick_fn"](*a), PHYS["stick_ft"](*a)
+    out["stick"] = fn0 >= 0 and abs(ft0) <= mu_ * fn0
+    for s_, name in ((1, "slide+"), (-1, "slide-")):
+        try:
+            fn1, tv = PHYS[f"slide{s_}_fn"](*a), PHYS[f"slide{s_}_Tv"](*a)
+        except ZeroDivisionError:  # a - sigma mu beta = 0: no sliding solution
+            out[name] = False
+            continue
+        out[name] = fn1 >= 0 and s_ * tv > 0
+    return out
+
 
 # 5 ------------------------------------------------------------------------------------
 claim("identity a P - beta Q = -(a gamma - beta^2) n_c",
@@ -191,37 +237,33 @@ claim("(n_c > 0) with P >= 0, a = mu|beta| + g: a P - mu|beta| P = g P >= 0",
       e_n == sp.expand(gap_wp * Pnn) and e_n.is_nonnegative is True)
 
 
-def modes_exact(d, nu, mu_, L2, vv):
-    """Mode validity from pathval.mechanics' polynomial criteria, exact (Fractions)."""
-    (dx_, dy_), (nx_, ny_) = d, nu
-    tx_, ty_ = ny_, -nx_
-    N3_ = dx_ * ny_ - dy_ * nx_
-    T3_ = dx_ * ty_ - dy_ * tx_
-    nn_ = nx_ * nx_ + ny_ * ny_
-    a0 = nn_ + N3_ * N3_ / L2
-    b0 = N3_ * T3_ / L2
-    g0 = nn_ + T3_ * T3_ / L2
-    nc = nx_ * vv[0] + ny_ * vv[1] + N3_ * vv[2]
-    tc = tx_ * vv[0] + ty_ * vv[1] + T3_ * vv[2]
-    P0 = -g0 * nc + b0 * tc
-    Q0 = a0 * tc - b0 * nc
-    out = {"break": nc >= 0, "stick": P0 >= 0 and abs(Q0) <= mu_ * P0}
-    for s, name in ((1, "slide+"), (-1, "slide-")):
-        den = a0 - s * mu_ * b0
-        out[name] = den != 0 and -nc / den >= 0 and (s * Q0 - mu_ * P0) / den > 0
-    return out, mu_ * abs(b0) < a0, nc
+def code_modes(d, nu, mu_, L2, vv):
+    """pathval.mechanics.mode_validity and well_posed on exact input (b = 1, b_θ = L²)."""
+    q = lambda x: fmpq(x.numerator, x.denominator)  # noqa: E731
+    f = mechanics.contact_forms((q(d[0]), q(d[1])), (q(nu[0]), q(nu[1])),
+                                tuple(q(x) for x in vv), fmpq(1), q(L2))
+    valid = mechanics.mode_validity(f, q(mu_))
+    return ({m: t is Truth.TRUE for m, t in valid.items()},
+            mechanics.well_posed(f, q(mu_)) is Truth.TRUE, f.n_c)
 
 
 vals = [Fr(-2), Fr(-1, 2), Fr(1, 3), Fr(2)]
 nus = [(Fr(0), Fr(1)), (Fr(3), Fr(4)), (Fr(2), Fr(-1, 2))]
 cmds = [Fr(-1), Fr(-1, 3), Fr(0), Fr(1)]
 bad = checked = 0
+mismatch = []
+every = 0
 for dd in itertools.product(vals, vals):
     for nu_ in nus:
         for mu_ in (Fr(0), Fr(1, 3), Fr(1)):
             for L2 in (Fr(1, 4), Fr(1), Fr(9)):
                 for vv in itertools.product(cmds, cmds, (Fr(-1), Fr(0), Fr(1, 2))):
-                    md, wp, nc = modes_exact(dd, nu_, mu_, L2, vv)
+                    md, wp, nc = code_modes(dd, nu_, mu_, L2, vv)
+                    every += 1
+                    if every % 11 == 0:  # an eleventh of the grid against the physics
+                        ph = physical_modes(dd, nu_, mu_, Fr(1), L2, vv)
+                        if ph != md:
+                            mismatch.append((dd, nu_, mu_, L2, vv, md, ph))
                     if not wp:
                         continue
                     checked += 1
@@ -230,8 +272,12 @@ for dd in itertools.product(vals, vals):
                         bad += 1
                     if nc > 0 and (k != 0 or not md["break"]):
                         bad += 1
-claim(f"exhaustive exact grid ({checked} well-posed cases): n_c < 0 gives exactly one of "
-      "stick/slide+/slide-, n_c > 0 only break", bad == 0 and checked > 5000)
+if mismatch:
+    print("first mismatch (d, nu, mu, L2, v, code, physics):", mismatch[0])
+claim(f"the code's mode_validity equals the physical validity of every mode (solved damping "
+      f"law) at {every // 11} exact grid points, well-posed or not", not mismatch and every > 20000)
+claim(f"exhaustive exact grid ({checked} well-posed cases), the code's mode_validity: n_c < 0 "
+      "gives exactly one of stick/slide+/slide-, n_c > 0 only break", bad == 0 and checked > 5000)
 
 # 6 ------------------------------------------------------------------------------------
 u_, dt_, dn_ = sp.symbols("u d_t d_n", real=True)

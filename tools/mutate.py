@@ -13,7 +13,9 @@ and the test files (or node ids) that should kill it. The runner
 
 1. runs each distinct test selection once on the unmodified code (it must pass, or the
    results would mean nothing);
-2. for each mutation: writes the mutated file, deletes its cached bytecode, runs
+2. for each mutation: writes the mutated file (in a scratch copy of the repository, made
+   at the start and deleted at the end, so the working tree is never touched and other
+   work can go on in it; ``--in-place`` mutates the working tree itself), deletes its cached bytecode, runs
    ``pytest -x`` on the selection (a fresh interpreter), and restores the file in a
    ``finally`` block. SIGINT and SIGTERM restore too; a copy of the original is kept in
    ``<file>.mutate-orig`` while a mutant is live, and a later run restores any such copy
@@ -38,16 +40,27 @@ import shutil
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 import tomllib
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
+SOURCE = ROOT  # the tree the spec's paths refer to; ROOT becomes the scratch copy
 SPEC = ROOT / "tools" / "mutations.toml"
 BACKUP_SUFFIX = ".mutate-orig"
 
 
 class MutationError(Exception):
     """A mutation that cannot be applied as written (text not found, or not unique)."""
+
+
+def scratch_copy() -> pathlib.Path:
+    """A copy of the repository (sources, tests, proofs, examples; no .git, no caches)."""
+    dest = pathlib.Path(tempfile.mkdtemp(prefix="pathval-mutate-")) / "repo"
+    shutil.copytree(SOURCE, dest, ignore=shutil.ignore_patterns(
+        ".git", "__pycache__", ".hypothesis", ".pytest_cache", "mutants", "*" + BACKUP_SUFFIX,
+        "*.egg-info", "build", "dist"))
+    return dest
 
 
 def recover_backups() -> list[str]:
@@ -199,10 +212,24 @@ def main(argv=None) -> int:
     ap.add_argument("--no-baseline", action="store_true",
                     help="skip the unmutated runs (only when you just ran them)")
     ap.add_argument("--report", help="also write the markdown table to this file")
+    ap.add_argument("--in-place", action="store_true",
+                    help="mutate the working tree itself instead of a scratch copy")
     args = ap.parse_args(argv)
     restored = recover_backups()
     if restored:
         print(f"restored files left mutated by an interrupted run: {restored}")
+    global ROOT
+    scratch = None
+    if not args.in_place and not args.list:
+        scratch = ROOT = scratch_copy()
+    try:
+        return _run(args)
+    finally:
+        if scratch is not None:
+            shutil.rmtree(scratch.parent, ignore_errors=True)
+
+
+def _run(args) -> int:
     muts, _ = load(args.spec)
     if args.only:
         unknown = set(args.only) - {m["id"] for m in muts}
@@ -244,7 +271,7 @@ def main(argv=None) -> int:
     print()
     print(text)
     if args.report:
-        pathlib.Path(args.report).write_text(text)
+        pathlib.Path(args.report).write_text(text)  # relative to the current directory
     return 0 if killed == len(rows) else 3
 
 

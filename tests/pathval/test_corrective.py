@@ -16,6 +16,7 @@ import zlib
 from fractions import Fraction as F
 
 import pytest
+from flint import arb, ctx, fmpq
 
 from exactgeo import Q, Truth
 from pathval.contacts import BasicContact
@@ -148,3 +149,150 @@ def test_region_of_tip_on_slope():
     assert {k for (_, k) in m.witness} == {3, 4}
     m2 = motion_region(task, c, TIP, (0, Q("-0.5"), Q("0.01")))
     assert m2.label == 3, m2
+
+
+# ------------------------------------------------------------------ the hard cases
+# Rotation error of the object and of the obstacle's placement, obstacle translation
+# error, friction up to 0.9 (an interval in one task), commands that stick, slide either
+# way and rotate, and measured configurations from clearly outside the slope to inside,
+# through the band where E changes sign. Every realization is exact: rotations by
+# rational points of the unit circle, so only the orientation error Δθ = 2 atan t is
+# irrational, and the sign of E = 2Δ·w + wᵀB⁻¹w (T = 1) is decided with an arb ball.
+
+DOWN, NORMAL, DOWNHILL, UPHILL, TURNING = (
+    (F(0), F(-1, 2), F(0)),            # straight down: slides downhill (S-), sticks at high mu
+    (F(1, 8), F(-1, 2), F(0)),         # along the inward normal of the slope: sticks
+    (F(-1, 2), F(-1, 5), F(0)),        # downhill, shallow: slides S-
+    (F(3, 5), F(-1, 10), F(0)),        # uphill, shallow: slides S+
+    (F(-3, 10), F(-2, 5), F(1, 100)),  # with rotation
+)
+# name: (friction, object rotation error, obstacle rotation error, commands)
+HARD_TASKS = {
+    "mu0.1": ("0.1", "0.01", "0.004", [DOWN, DOWNHILL, UPHILL, TURNING]),
+    "mu0.8": ("0.8", "0.01", "0.004", [DOWN, NORMAL, UPHILL]),
+    "mu0.5-0.9": (["0.5", "0.9"], "0.006", "0", [DOWN, NORMAL]),
+}
+HARD_HEIGHTS = ["-3.45", "-3.55", "-3.65", "-3.8", "-3.9", "-4.0", "-4.2", "-4.4"]
+HARD_X = ["-0.4", "0.3"]
+HARD_TIP_TOL, HARD_OBS_TOL, HARD_XY, HARD_OBS_XY = F(1, 50), F(1, 50), F(1, 2), F(1, 20)
+
+
+def hard_spec(mu, th, obs_th):
+    return {
+        "object": {"vertices": [[0, -6], [3, 0], [-3, 0]], "tolerance": "0.02"},
+        "obstacle": [{"name": "slope", "vertices": [[-20, -30], [20, -30], [20, -5], [-20, -15]],
+                      "tolerance": "0.02",
+                      "placement": {"x": "0.05", "y": "0.05", "theta": obs_th}}],
+        "uncertainty": {"gripper": {"x": "0.5", "y": "0.5", "theta": th}},
+        "control": {"damping": {"b": "1", "b_theta": "50"}, "friction": mu},
+        "path": {"configurations": [[0, 0, 0]], "step": "1"},
+    }
+
+
+def _rational_rotation(rng, bound):
+    """An exact rotation (cos, sin, t) by the angle 2 atan t, |2 atan t| <= 2|t| <= bound."""
+    t = F(rng.randint(-1000, 1000), 1000) * F(bound) / 2
+    return (1 - t * t) / (1 + t * t), 2 * t / (1 + t * t), t
+
+
+def _disc(rng, r):
+    while True:
+        e = (F(rng.randint(-1000, 1000), 1000) * r, F(rng.randint(-1000, 1000), 1000) * r)
+        if e[0] ** 2 + e[1] ** 2 <= r * r:
+            return e
+
+
+def hard_contact_samples(c, th, obs_th, rng, n):
+    """Exact contact configurations of the tip on the realized slope edge at measured
+    c = (x, y, 0): tip, edge ends within their discs; obstacle rotated about the origin by
+    at most obs_th and shifted within 0.05; object rotated by at most th, its translation
+    error within 0.5 (solved from the contact, rejected when outside)."""
+    out = []
+    tries = 0
+    while len(out) < n and tries < 60 * n:
+        tries += 1
+        eP, eA, eB = _disc(rng, HARD_TIP_TOL), _disc(rng, HARD_OBS_TOL), _disc(rng, HARD_OBS_TOL)
+        oc, os_, _ = _rational_rotation(rng, obs_th)
+        sh = (F(rng.randint(-1000, 1000), 1000) * HARD_OBS_XY, F(rng.randint(-1000, 1000), 1000) * HARD_OBS_XY)
+
+        def place(p):
+            return (oc * p[0] - os_ * p[1] + sh[0], os_ * p[0] + oc * p[1] + sh[1])
+
+        A = place((F(20) + eA[0], F(-5) + eA[1]))
+        B = place((F(-20) + eB[0], F(-15) + eB[1]))
+        co, si, tq = _rational_rotation(rng, th)
+        Pb = (eP[0], F(-6) + eP[1])
+        d = (co * Pb[0] - si * Pb[1], si * Pb[0] + co * Pb[1])  # p - r, world
+        # contact point: x within the reach of the translation error, on the edge
+        x = c[0] + d[0] + F(rng.randint(-1000, 1000), 1000) * HARD_XY
+        lam = (x - A[0]) / (B[0] - A[0])
+        if not 0 <= lam <= 1:
+            continue
+        target = (x, A[1] + lam * (B[1] - A[1]))
+        pos = (target[0] - d[0], target[1] - d[1])
+        dt = (pos[0] - c[0], pos[1] - c[1])
+        if abs(dt[0]) <= HARD_XY and abs(dt[1]) <= HARD_XY:
+            a = (B[0] - A[0], B[1] - A[1])
+            out.append(dict(d=d, nu=(a[1], -a[0]), dxy=dt, t=tq))
+    return out
+
+
+def hard_outcomes(samples, v, mu_values, b=F(1), bt=F(50)):
+    """For each sample and friction value: (mode, E <= 0) decided exactly (arb ball for
+    the term in Δθ = 2 atan t); a sample whose ball straddles 0 is left out."""
+    out = []
+    with ctx.workprec(200):
+        for s in samples:
+            for mu in mu_values:
+                mode, w = oracle_reaction(s["d"], s["nu"], v, mu, b, bt)
+                rational = 2 * (s["dxy"][0] * w[0] + s["dxy"][1] * w[1]) + \
+                    (w[0] ** 2 + w[1] ** 2) / b + w[2] ** 2 / bt
+                dtheta = 2 * arb(fmpq(s["t"].numerator, s["t"].denominator)).atan()
+                E = arb(fmpq(rational.numerator, rational.denominator)) + \
+                    2 * dtheta * arb(fmpq(w[2].numerator, w[2].denominator))
+                if E < 0 or E == 0:
+                    out.append((mode, True))
+                elif E > 0:
+                    out.append((mode, False))
+    return out
+
+
+def _hard_cases():
+    for name, (mu, th, oth, commands) in HARD_TASKS.items():
+        mus = [F(m) for m in mu] if isinstance(mu, list) else [F(mu)]
+        yield name, hard_spec(mu, th, oth), mus, F(th), F(oth), commands
+
+
+def test_error_corrective_hard_cases_hold_on_exact_contact_realizations():
+    """Every TRUE must give E <= 0 (the distance to the nominal path does not grow) at
+    every sampled exact contact configuration and friction value, every FALSE E > 0 at
+    every one. The grid must give many certain answers of both kinds, with sticking and
+    sliding among the TRUE ones, and samples at most of them. A sign slip in the
+    tangential pairing, the stick or slide reaction, the remainder bound or the frame
+    rotation shows as a TRUE (or FALSE) contradicted by a sample."""
+    counts = {Truth.TRUE: 0, Truth.FALSE: 0, Truth.UNDETERMINED: 0}
+    checked = {True: 0, False: 0}
+    modes_true = set()
+    for name, spec, mus, th, oth, commands in _hard_cases():
+        task = parse_task(spec)
+        for v in commands:
+            for cx in HARD_X:
+                for cy in HARD_HEIGHTS:
+                    c = (F(cx), F(cy))
+                    res = error_corrective(task, (Q(cx), Q(cy), 0), TIP, tuple(Q(x) for x in v))
+                    counts[res.value] += 1
+                    if res.value is Truth.UNDETERMINED:
+                        continue
+                    key = f"{name},{v},{cx},{cy}"
+                    samples = hard_contact_samples(c, th, oth, random.Random(zlib.crc32(key.encode())), 12)
+                    outs = hard_outcomes(samples, v, mus)
+                    if res.value is Truth.TRUE:
+                        assert all(ok for _, ok in outs), (key, outs)
+                        modes_true |= {m for m, _ in outs}
+                    else:
+                        assert not any(ok for _, ok in outs), (key, outs)
+                    if outs:
+                        checked[res.value is Truth.TRUE] += 1
+    assert counts[Truth.TRUE] >= 20 and counts[Truth.FALSE] >= 20, counts
+    assert checked[True] >= 15 and checked[False] >= 15, (checked, counts)
+    assert {"stick", "slide"} <= modes_true, modes_true
