@@ -364,3 +364,57 @@ def _quiet_overflow():
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
         yield
+
+
+# --------------------------------------------------------------------------- closed zero ends
+def test_predicates_on_intervals_closed_at_zero():
+    """[-1, 0] holds 0 and negatives, [0, 0] only 0: sign undetermined / zero,
+    is_nonnegative undetermined / TRUE, is_positive FALSE for both (exact bounds, so the
+    answers must be the exact interval's)."""
+    x = F(np.array([-1.0, 0.0, -0.5]), np.array([0.0, 0.0, 0.0]))
+    ivs = [Interval(-1, 0), Interval(0, 0), Interval("-1/2", 0)]
+    for k, iv in enumerate(ivs):
+        assert int(x.sign()[k]) == (SIGN_UNDETERMINED if iv.sign() is UNDETERMINED_SIGN else int(iv.sign()))
+        assert as_truth(x.is_nonnegative()[k]) is iv.is_nonnegative()
+        assert as_truth(x.is_positive()[k]) is iv.is_positive()
+
+
+UNDETERMINED_SIGN = Interval(-1, 1).sign()
+
+
+@pytest.mark.parametrize("f", [-2.0, -0.1, -1e-300, 3.0, 0.1, -1.0, 1.0])
+@pytest.mark.parametrize("shape", ["scalar", "small", "large"])
+def test_scaling_by_a_float_encloses_the_exact_product(f, shape):
+    """x * f and x / f for a Python float f (the _scale / exact-float division shortcut),
+    negative and positive, on 0-d, small and large arrays: the exact product of each
+    interval with f lies in the result."""
+    ivs = [Interval(-3, "1/7"), Interval("1/3", "5/2"), Interval("-7/3", "-1/9"), Interval(0)]
+    n = {"scalar": 1, "small": 4, "large": 4 * 120}[shape]
+    use = (ivs * 120)[:n]
+    X = F.from_interval(use[0]) if shape == "scalar" else F.from_interval(use)
+    for res, scale in ((X * f, Q(f)), (f * X, Q(f)), (X / f, 1 / Q(f))):
+        for k, iv in enumerate(use):
+            r = res if shape == "scalar" else res[k]
+            assert encloses(r, iv * Interval(scale)), (f, shape, k)
+
+
+@pytest.mark.parametrize("op", ["mul", "add", "sub", "square"])
+def test_subnormal_results_on_zero_dimensional_intervals(op):
+    """0-d intervals take the scalar rounding path (|x|·2^-52 + 2^-1074): results in the
+    subnormal range, where |x|·2^-52 underflows to 0, must still be rounded outward."""
+    tiny = [Interval(Q(3 * 2.0**-1074)), Interval(Q(2.0**-1074), Q(5 * 2.0**-1074)),
+            Interval(Q(-7 * 2.0**-1074), Q(2.0**-1073))]
+    others = [Interval(Q(0.5)), Interval(Q(0.75)), Interval(Q(-0.625), Q(0.375)), Interval(Q(2.0**-1070))]
+    for a in tiny:
+        for b in others:
+            A, B = F.from_interval(a), F.from_interval(b)
+            assert A.shape == ()
+            if op == "mul":
+                fr, ex = A * B, a * b
+            elif op == "add":
+                fr, ex = A + B * 2.0**-1060, a + b * Q(2.0**-1060)
+            elif op == "sub":
+                fr, ex = A - B * 2.0**-1060, a - b * Q(2.0**-1060)
+            else:
+                fr, ex = (A * B).square(), (a * b).square()
+            assert encloses(fr, ex), (op, a, b)

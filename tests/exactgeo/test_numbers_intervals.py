@@ -144,6 +144,42 @@ def test_sign_and_truths():
         Interval(2, 1)
 
 
+EDGE_INTERVALS = [(-2, -1), (-1, 0), (0, 0), (0, 1), (1, 2), (-1, 1), ("-1/2", "1/3"),
+                  ("-1/2", "-1/4"), ("1/4", "1/2")]
+
+
+@pytest.mark.parametrize("lo,hi", EDGE_INTERVALS)
+def test_sign_predicates_are_sound_and_tight_at_the_endpoints(lo, hi):
+    """Oracle: a monotone predicate (x > 0, x >= 0) holds on every point of [lo, hi] iff it
+    holds at both ends. TRUE/FALSE must hold at every point (sound), and UNDETERMINED
+    only when the two ends differ (tight: the interval arithmetic is exact here)."""
+    iv = Interval(lo, hi)
+    ends = (iv.lo, iv.hi)
+    for method, pred in (("is_positive", lambda x: x > 0), ("is_nonnegative", lambda x: x >= 0)):
+        got = getattr(iv, method)()
+        want = [pred(x) for x in ends]
+        expected = Truth.TRUE if all(want) else Truth.FALSE if not any(want) else Truth.UNDETERMINED
+        assert got is expected, (method, lo, hi)
+    signs = {(x > 0) - (x < 0) for x in ends} | ({0} if iv.lo < 0 < iv.hi else set())
+    want_sign = {1: Sign.POSITIVE, -1: Sign.NEGATIVE, 0: Sign.ZERO}[signs.pop()] if len(signs) == 1 else UNDETERMINED
+    assert iv.sign() == want_sign, (lo, hi)
+
+
+@given(intervals(), intervals())
+def test_overlaps_and_intersection_match_a_common_point(a, b):
+    """Oracle: two closed intervals overlap iff max(lo) <= min(hi) (then that is a common
+    point of both)."""
+    common = max(a.lo, b.lo) <= min(a.hi, b.hi)
+    assert a.overlaps(b) is common and b.overlaps(a) is common
+    if common:
+        x = max(a.lo, b.lo)
+        assert a.contains(x) and b.contains(x)
+        assert a.intersection(b) == Interval(max(a.lo, b.lo), min(a.hi, b.hi))
+    else:
+        with pytest.raises(DegenerateError):
+            a.intersection(b)
+
+
 # -- trigonometric enclosures --------------------------------------------------------------
 
 mpmath.mp.prec = 200
