@@ -228,6 +228,74 @@ def test_det3_float_stage_never_wrong(m):
         assert int(s) == det3_oracle(m)
 
 
+def _near_line_cases(rng, n):
+    """Lines through two random points and points within a few ulps of them: the float
+    residual D is then of the order of the rounding errors, where a too small error
+    bound decides and the proven one refuses."""
+    out = []
+    for _ in range(n):
+        q = rng.uniform(-50, 50, 2)
+        r = q + rng.uniform(-50, 50, 2)
+        a, b = float(r[1] - q[1]), float(q[0] - r[0])
+        c = float(-(a * q[0] + b * q[1])) * float(rng.choice([1.0, 1.0 + 2.0**-40]))
+        t = rng.uniform(-2, 3)
+        x, y = float(q[0] + t * (r[0] - q[0])), float(q[1] + t * (r[1] - q[1]))
+        out.append((a, b, c, x, y))
+    return out
+
+
+def test_side_of_line_float_stage_decides_exactly_by_the_proven_rule():
+    """The filter rule proven in proofs/float_bounds.py, recomputed here from its statement
+    (exactgeo/predicates.py, SIDE_OF_LINE_ERRBOUND_A): D = fl(fl(fl(a x) + fl(b y)) + c),
+    S = fl(fl(|ax| + |by|) + |c|); the stage answers iff |D| > fl(fl(E S) + TINY). A stage
+    that decides where this rule refuses is using a bound nobody proved."""
+    from exactgeo.predicates import SIDE_OF_LINE_ERRBOUND_A as E
+
+    rng = np.random.default_rng(11)
+    decided = refused = 0
+    for a, b, c, x, y in _near_line_cases(rng, 2500):
+        P1, P2 = a * x, b * y
+        D = (P1 + P2) + c
+        S = (abs(P1) + abs(P2)) + abs(c)
+        rule = abs(D) > E * S + FLOAT_STAGE_TINY
+        got = side_of_line_float_stage((a, b, c), (x, y))
+        assert (got is not UNDETERMINED) == rule, (a, b, c, x, y)
+        if rule:
+            assert int(got) == side_oracle((a, b, c), (x, y))
+        decided += rule
+        refused += not rule
+    assert decided > 200 and refused > 200, (decided, refused)
+
+
+def test_det3_float_stage_decides_exactly_by_the_proven_rule():
+    """Likewise for det3 (DET3_ERRBOUND_A): D the cofactor expansion along the first row,
+    S = fl(fl(w1 + w2) + w3) with w_i = |m0i| (|p| + |p'|) over the two products of the
+    i-th 2x2 minor; the stage answers iff |D| > fl(E S) (or S == 0: det = 0)."""
+    from exactgeo.predicates import DET3_ERRBOUND_A as E
+
+    rng = np.random.default_rng(12)
+    decided = refused = 0
+    for _ in range(2000):
+        r0, r1 = rng.uniform(-100, 100, 3), rng.uniform(-100, 100, 3)
+        s_, t_ = rng.uniform(-3, 3, 2)
+        r2 = (s_ * r0 + t_ * r1) * (1 + rng.uniform(-1, 1, 3) * 10.0 ** rng.uniform(-16, -13))
+        rows = [list(map(float, r)) for r in (r0, r1, r2)]
+        rng.shuffle(rows)
+        (m00, m01, m02), (m10, m11, m12), (m20, m21, m22) = rows
+        p1, p2, p3, p4, p5, p6 = m11 * m22, m12 * m21, m10 * m22, m12 * m20, m10 * m21, m11 * m20
+        D = (m00 * (p1 - p2) - m01 * (p3 - p4)) + m02 * (p5 - p6)
+        S = (abs(m00) * (abs(p1) + abs(p2)) + abs(m01) * (abs(p3) + abs(p4))) + \
+            abs(m02) * (abs(p5) + abs(p6))
+        rule = abs(D) > E * S or S == 0.0
+        got = det3_float_stage(rows)
+        assert (got is not UNDETERMINED) == rule, rows
+        if rule:
+            assert int(got) == det3_oracle(rows)
+        decided += rule
+        refused += not rule
+    assert decided > 200 and refused > 200, (decided, refused)
+
+
 def test_float_stages_are_useful_on_ordinary_input():
     """On well-separated random floats the float stage decides every row (fails if the
     bound or the range check were so conservative that the filter never answers)."""
