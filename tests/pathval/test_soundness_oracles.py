@@ -372,3 +372,74 @@ def test_undecidable_overlap_through_a_valid_contact_is_free():
     r = identify_contacts(task, (0, 0, TH))
     assert r.contacts == (BasicContact("vertex-edge", 1, "o", 3),)
     assert r.collision == "free", r.notes
+
+
+U_SHAPE = {"name": "U", "vertices": [[-20, -10], [20, -10], [20, 10], [10, 10], [10, 0],
+                                     [-10, 0], [-10, 10], [-20, 10]]}
+
+
+def test_bar_through_an_arm_is_colliding():
+    """A bar passes right through the left arm of a U (both its ends outside the arm, so
+    the only evidence of the overlap is edges crossing) while its right end is 0.05 from
+    the right arm's inner face (a valid contact that may touch). The crossings involve no
+    feature pair that can touch, so every realization overlaps: 'colliding' (sampled
+    realizations confirm). 'free' would call a bar stuck through a wall a contact."""
+    bar = [[-25, 4], [9.95, 4], [9.95, 6], [-25, 6]]
+    spec = _task(bar, [U_SHAPE], grip={"x": "0.1", "y": "0.1", "theta": "0"})
+    task = parse_task(spec)
+    r = identify_contacts(task, (0, 0, 0))
+    assert r.touching, "the right end may touch the right arm"
+    assert r.collision == "colliding", r.notes
+    samples = sampled_overlaps(spec, (F(0), F(0), F(0)), random.Random(3), 20)
+    assert len(samples) >= 10 and all(samples)
+
+
+# ----------------------------------------------------------------- the certain contact mode
+
+
+def test_certain_mode_holds_at_every_point_of_the_enclosure():
+    """pathval.corrective picks the reaction of the one mode certain over an enclosure of
+    the contact forms. Oracle: sample each form independently inside its interval (the
+    certified functions treat them as independent, so their guarantee covers every such
+    point) and the friction in its interval, and decide the modes exactly there with
+    pathval.mechanics.mode_validity on exact numbers (proven equal to the solved damping
+    law in proofs/contact_modes.py). A returned mode must be valid at every sample (that
+    it is then the only one is the uniqueness theorem of proofs/contact_modes.py, which
+    needs consistent forms, not independent samples). The random enclosures must produce
+    every mode and None."""
+    from flint import fmpq
+
+    from pathval.corrective import _certain_mode
+    from pathval.mechanics import ContactForms, mode_validity
+
+    rng = random.Random(88)
+    seen = set()
+
+    def iv(center, width):
+        return Interval(Q(center) - Q(width) * Q(rng.random()), Q(center) + Q(width) * Q(rng.random()))
+
+    def pick(i):
+        return i.lo + (i.hi - i.lo) * fmpq(rng.randint(0, 1000), 1000)
+
+    for _ in range(700):
+        w = rng.choice([0, 0.01, 0.1, 0.5])
+        a = iv(rng.uniform(0.5, 3), w)
+        gamma = iv(rng.uniform(0.5, 3), w)
+        fields = dict(a=a, beta=iv(rng.uniform(-1, 1), w), gamma=gamma,
+                      n_c=iv(rng.uniform(-1, 0.5), w), t_c=iv(rng.uniform(-1, 1), w),
+                      P=iv(rng.uniform(-1, 1), w), Q=iv(rng.uniform(-1.5, 1.5), w),
+                      r=iv(0, 1), N=(iv(0, 1), iv(0, 1), iv(0, 1)), T=(iv(0, 1), iv(0, 1), iv(0, 1)))
+        mu = iv(rng.uniform(0, 1), rng.choice([0, 0.05, 0.3]))
+        mu = Interval(max(mu.lo, 0), max(mu.hi, 0))
+        f = ContactForms(**fields)
+        m = _certain_mode(f, mu)
+        seen.add(m)
+        if m is None:
+            continue
+        for _ in range(10):
+            pt = ContactForms(**{k: (tuple(pick(x) for x in v) if isinstance(v, tuple) else pick(v))
+                                 for k, v in fields.items()})
+            mu_pt = pick(mu)
+            valid = mode_validity(pt, mu_pt)
+            assert valid[m] is Truth.TRUE, (m, fields, mu)
+    assert seen >= {None, "break", "stick", "slide+", "slide-"}, seen
