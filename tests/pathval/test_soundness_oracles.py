@@ -443,3 +443,49 @@ def test_certain_mode_holds_at_every_point_of_the_enclosure():
             valid = mode_validity(pt, mu_pt)
             assert valid[m] is Truth.TRUE, (m, fields, mu)
     assert seen >= {None, "break", "stick", "slide+", "slide-"}, seen
+
+
+# ----------------------------------------------------------------- nominal overlap predicates
+
+
+def _crossing_oracle(a0, a1, b0, b1):
+    """Exact: do the open segments a0a1 and b0b1 cross at one point interior to both?"""
+    s = [_orient(a0, a1, b0), _orient(a0, a1, b1), _orient(b0, b1, a0), _orient(b0, b1, a1)]
+    return s[0] * s[1] < 0 and s[2] * s[3] < 0
+
+
+def test_proper_crossing_and_strict_inside_match_exact_oracles():
+    """The certified building blocks of the nominal overlap test, on exact point boxes
+    (their answers must then be decided and exact): a proper crossing excludes touching
+    (an endpoint on the other segment, a T-junction) and collinear overlap; strictly
+    inside excludes the boundary. Points are on a small integer grid, so touching and
+    collinear cases are frequent."""
+    from pathval import geometry as gm
+    from pathval.identification import _point_strictly_inside, _proper_crossing
+
+    rng = random.Random(5)
+    kinds = {True: 0, False: 0}
+    touching = 0
+    for _ in range(1500):
+        pts = [(F(rng.randint(-3, 3)), F(rng.randint(-3, 3))) for _ in range(4)]
+        if pts[0] == pts[1] or pts[2] == pts[3]:
+            continue
+        want = _crossing_oracle(*pts)
+        got = _proper_crossing(*(gm.box(p) for p in pts))
+        assert got is Truth.of(want), pts
+        kinds[want] += 1
+        touching += (not want) and _touches(*pts)
+    assert kinds[True] > 100 and touching > 100, (kinds, touching)
+    polys = [[(0, 0), (4, 0), (4, 3), (0, 3)], [(0, 0), (4, 0), (2, 1), (4, 4), (0, 4)],
+             [(-2, -2), (2, -2), (0, 2)]]
+    for poly in polys:
+        P = [(F(x), F(y)) for x, y in poly]
+        for x in range(-3, 6):
+            for y in range(-3, 6):
+                pt = (F(x, 2), F(y, 2))
+                try:
+                    want = _strictly_inside(pt, P)
+                except Degenerate:
+                    want = False  # on the boundary: not strictly inside
+                got = _point_strictly_inside(gm.box(pt), [gm.box(p) for p in P])
+                assert got is Truth.of(want), (poly, pt)
