@@ -489,3 +489,41 @@ def test_proper_crossing_and_strict_inside_match_exact_oracles():
                     want = False  # on the boundary: not strictly inside
                 got = _point_strictly_inside(gm.box(pt), [gm.box(p) for p in P])
                 assert got is Truth.of(want), (poly, pt)
+
+
+def test_region_label_holds_at_every_point_of_the_enclosure():
+    """pathval.mechanics.region_label on interval forms (what pathval.motion certifies):
+    a label k >= 0 must be the exact label at every point sampled independently inside
+    the enclosure (and in the friction interval); the random enclosures must give every
+    label 0..6 and -1."""
+    from flint import fmpq
+
+    from pathval.mechanics import ContactForms, region_label
+
+    rng = random.Random(89)
+    seen = set()
+
+    def iv(center, width):
+        return Interval(Q(center) - Q(width) * Q(rng.random()), Q(center) + Q(width) * Q(rng.random()))
+
+    def pick(i):
+        return i.lo + (i.hi - i.lo) * fmpq(rng.randint(0, 1000), 1000)
+
+    for _ in range(500):
+        w = rng.choice([0, 0.01, 0.1, 0.5])
+        fields = dict(a=iv(rng.uniform(0.5, 3), w), beta=iv(rng.uniform(-1, 1), w),
+                      gamma=iv(rng.uniform(0.5, 3), w), n_c=iv(rng.uniform(-1, 0.5), w),
+                      t_c=iv(rng.uniform(-1, 1), w), P=iv(rng.uniform(-1, 1), w),
+                      Q=iv(rng.uniform(-1.5, 1.5), w), r=iv(rng.uniform(-1, 1), w),
+                      N=(iv(0, 1), iv(0, 1), iv(0, 1)), T=(iv(0, 1), iv(0, 1), iv(0, 1)))
+        mu = iv(rng.uniform(0, 1), rng.choice([0, 0.05, 0.3]))
+        mu = Interval(max(mu.lo, 0), max(mu.hi, 0))
+        k = region_label(ContactForms(**fields), mu)
+        seen.add(k)
+        if k < 0:
+            continue
+        for _ in range(10):
+            pt = ContactForms(**{n: (tuple(pick(x) for x in v) if isinstance(v, tuple) else pick(v))
+                                 for n, v in fields.items()})
+            assert region_label(pt, pick(mu)) == k, (k, fields, mu)
+    assert seen >= set(range(-1, 7)), seen
