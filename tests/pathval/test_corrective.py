@@ -267,9 +267,14 @@ def test_error_corrective_hard_cases_hold_on_exact_contact_realizations():
     """Every TRUE must give E <= 0 (the distance to the nominal path does not grow) at
     every sampled exact contact configuration and friction value, every FALSE E > 0 at
     every one. The grid must give many certain answers of both kinds, with sticking and
-    sliding among the TRUE ones, and samples at most of them. A sign slip in the
-    tangential pairing, the stick or slide reaction, the remainder bound or the frame
-    rotation shows as a TRUE (or FALSE) contradicted by a sample."""
+    sliding among the TRUE ones, and samples at most of them. This catches a wrong
+    decision rule (TRUE on a box's lower bound, undecided boxes skipped, a wrong margin
+    term such as the rotational quadratic term). It does not catch every slip inside the
+    margin formula: with the model's symmetric uncertainty boxes the enclosure of T·Δ is
+    symmetric, so a flipped tangential pairing gives the same enclosure, and a dropped
+    remainder or a reaction with a flipped f_t changes verdicts only where the exact
+    E is still <= 0 at every sample (measured: tools/mutate.py, docs/testing.md).
+    proofs/corrective.py, which runs the code's _margin against the damping law, does."""
     counts = {Truth.TRUE: 0, Truth.FALSE: 0, Truth.UNDETERMINED: 0}
     checked = {True: 0, False: 0}
     modes_true = set()
