@@ -527,3 +527,11 @@ def test_region_label_holds_at_every_point_of_the_enclosure():
                                  for n, v in fields.items()})
             assert region_label(pt, pick(mu)) == k, (k, fields, mu)
     assert seen >= set(range(-1, 7)), seen
+    # The documented contract covers every point of the box, also one where a single mode
+    # is not excluded but not proven: frictionless, Q = 0, P of either sign. At P < 0 no
+    # mode holds (the forms of a real contact never give that point: a P - beta Q =
+    # -(a gamma - beta^2) n_c > 0), so the label must be -1, not "stick".
+    f = ContactForms(a=Interval(1), beta=Interval(0), gamma=Interval(1), n_c=Interval(-1),
+                     t_c=Interval(0), P=Interval(-1, 1), Q=Interval(0), r=Interval(1),
+                     N=(Interval(0),) * 3, T=(Interval(0),) * 3)
+    assert region_label(f, Interval(0)) == -1
