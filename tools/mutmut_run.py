@@ -1,4 +1,4 @@
-"""Run mutmut (3.x) on one module with a chosen subset of fast tests, in a scratch copy.
+"""UNTESTED (written, never run yet). Run mutmut (3.x) on one module with a chosen subset of fast tests, in a scratch copy.
 
     python tools/mutmut_run.py exactgeo/intervals.py tests/exactgeo/test_numbers_intervals.py
     python tools/mutmut_run.py pathval/corrective.py tests/pathval/test_corrective.py \
