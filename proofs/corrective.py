@@ -13,14 +13,14 @@
 5. The reaction of each mode: stick (f_n, f_t) = (b/det)(P, −Q), det = aγ − β²; slide σ:
    f_n = −b n_c/(a − σμβ), f_t = −σμ f_n; in the metric scaled by b (module
    pathval.mechanics).
-6. The code's margin is that E. ``pathval.corrective._margin`` itself is run on symbols
-   (a small stand-in for Interval that carries a sympy expression; the contact mode is
-   fixed in turn to stick, slide+ and slide−; the obstacle's rotation error ψ enters as
-   a rational point ((1−u²)/(1+u²), 2u/(1+u²)) of the unit circle; the remainder
-   interval [−K, K] becomes one value ρ in it). Its output must equal, as a rational
-   function (checked at 20 random exact points, Schwartz-Zippel),
-   E = 2 Δ·w + T wᵀAw computed here in the world frame from the damping law solved
-   afresh (B v_o = B v + w, w = f_n N + f_t T, stick: N·v_o = T·v_o = 0; slide:
+6. The code's margin is that E. ``pathval.corrective.margins`` itself (the vectorised
+   formula every backend runs) is run on one batch of random exact point enclosures in
+   exact rational interval arithmetic (the mode is the one the code's rule picks; every
+   mode must occur; the obstacle's rotation error ψ enters as a rational point
+   ((1−u²)/(1+u²), 2u/(1+u²)) of the unit circle; the remainder interval is [−K, K]).
+   Its interval must enclose, and be no wider (up to the 2⁻⁸⁰ roundings) than, the
+   values at ρ = ±K of E = 2 Δ·w + T wᵀAw computed here in the world frame from the
+   damping law solved afresh (B v_o = B v + w, w = f_n N + f_t T, stick: N·v_o = T·v_o = 0; slide:
    N·v_o = 0, f_t = −σ μ f_n), with N·Δ = −φ + ρ (claims 2-3). A change of sign, a
    missing term or a wrong frame in the code makes this claim fail.
 """
@@ -122,145 +122,120 @@ for sigma in (1, -1):
           sp.simplify(fns + b * nc / (a_ - sigma * mu * be)) == 0)
 
 
-# 6. the code's margin, run on symbols ---------------------------------------------------
-class Sym:
-    """Just enough of exactgeo.Interval for pathval.corrective._margin: a sympy expression."""
-
-    __slots__ = ("e",)
-
-    def __init__(self, e):
-        self.e = sp.sympify(e) if not isinstance(e, Sym) else e.e
-
-    @staticmethod
-    def _of(x):
-        if isinstance(x, Sym):
-            return x.e
-        if hasattr(x, "p") and hasattr(x, "q"):  # flint fmpq
-            return sp.Rational(int(x.p), int(x.q))
-        return sp.sympify(x)
-
-    def __add__(self, o): return Sym(self.e + self._of(o))
-    def __radd__(self, o): return Sym(self._of(o) + self.e)
-    def __sub__(self, o): return Sym(self.e - self._of(o))
-    def __rsub__(self, o): return Sym(self._of(o) - self.e)
-    def __mul__(self, o): return Sym(self.e * self._of(o))
-    def __rmul__(self, o): return Sym(self._of(o) * self.e)
-    def __truediv__(self, o): return Sym(self.e / self._of(o))
-    def __rtruediv__(self, o): return Sym(self._of(o) / self.e)
-    def __neg__(self): return Sym(-self.e)
-    def square(self): return Sym(self.e ** 2)
-    def rounded(self, bits=64): return self  # outward rounding: an enclosure, here exact
-
-
+# 6. the code's margin, run on exact numbers ----------------------------------------------
 import random  # noqa: E402
 
-from fractions import Fraction  # noqa: E402
+import numpy as np  # noqa: E402
+from flint import fmpq  # noqa: E402
 
-POINT = {}  # the values of one evaluation point (set by evaluate_at)
+from exactgeo import ExactIntervals  # noqa: E402
 
-
-def _interval(lo, hi=None):
-    if hi is None:
-        return Sym(lo)
-    # the only two-sided interval _margin builds is the remainder [-K, K]
-    assert Sym._of(lo) == -POINT["K"] and Sym._of(hi) == POINT["K"], (lo, hi)
-    return Sym(POINT["rho"])
+POINTS = 160  # one batch: every item a random exact point; the code picks the mode
 
 
-def _rotation(angle):
-    assert Sym._of(angle) == -POINT["psi"], angle  # the code asks for R(-psi)
-    c, s_ = POINT["R(psi)"]
-    return (Sym(c), Sym(-s_))
+def _r(rng, lo, hi):
+    return fmpq(rng.randint(int(lo * 10**6), int(hi * 10**6)), 10**6)
 
 
-def _rotate(cs, a):
-    c, s_ = cs
-    return (c * a[0] - s_ * a[1], s_ * a[0] + c * a[1])
+def draw(rng):
+    uq = _r(rng, -0.05, 0.05)
+    K_ = _r(rng, 0, 0.01)
+    return dict(
+        b=_r(rng, 0.5, 3), bt=_r(rng, 10, 100), mu=_r(rng, 0, 1.5),
+        cs=((1 - uq**2) / (1 + uq**2), 2 * uq / (1 + uq**2)),  # rotation by psi (rational)
+        d_rel=(_r(rng, -8, 8), _r(rng, -8, 8)), nu_rel=(_r(rng, -2, 2), _r(rng, 0.1, 2)),
+        dt_rel=(_r(rng, -1, 1), _r(rng, -1, 1)), dth=_r(rng, -0.02, 0.02),
+        phi=_r(rng, -0.5, 0.5), K=K_,
+        v=(_r(rng, -1, 1), _r(rng, -1, 1), _r(rng, -0.05, 0.05)))
 
 
-def code_margin(mode):
-    """pathval.corrective._margin at the point POINT, the contact mode forced to ``mode``."""
-    P = POINT
-    saved = (code.Interval, code.g, code._certain_mode)
-    code.Interval = _interval
-    code.g = types.SimpleNamespace(rotation=_rotation, rotate=_rotate)
-    code._certain_mode = lambda f, m: mode
-    try:
-        task = types.SimpleNamespace(control=types.SimpleNamespace(b=P["b"], b_theta=P["bt"]))
-        geom = types.SimpleNamespace(
-            params=types.SimpleNamespace(mu=Sym(P["mu"]), obs_rot=Sym(P["psi"])),
-            d_rel=tuple(Sym(x) for x in P["d_rel"]), nu_rel=tuple(Sym(x) for x in P["nu_rel"]),
-            gap_at_c=Sym(P["phi"]), curvature=types.SimpleNamespace(hi=Sym(P["K"])),
-            delta_t=tuple(Sym(x) for x in P["dt_rel"]), delta_theta=Sym(P["dth"]))
-        return sp.nsimplify(code._margin(task, geom, P["v"], 1).e)
-    finally:
-        code.Interval, code.g, code._certain_mode = saved
+def code_margins(pts, b, bt, T):
+    """pathval.corrective.margins on one batch of exact point enclosures: (mode, lo, hi)."""
+    X = ExactIntervals
+    col = lambda f: X.from_fmpq([f(p) for p in pts])  # noqa: E731
+    td = types.SimpleNamespace(cls=X, b=X.from_fmpq(b), bt=X.from_fmpq(bt),
+                               inv_L2=X.from_fmpq(b / bt))
+    G = types.SimpleNamespace(
+        drx=col(lambda p: p["d_rel"][0]), dry=col(lambda p: p["d_rel"][1]),
+        nrx=col(lambda p: p["nu_rel"][0]), nry=col(lambda p: p["nu_rel"][1]),
+        rot_obs=(col(lambda p: p["cs"][0]), col(lambda p: p["cs"][1])),
+        mu=col(lambda p: p["mu"]), gap_c=col(lambda p: p["phi"]), curv=col(lambda p: p["K"]),
+        dtx=col(lambda p: p["dt_rel"][0]), dty=col(lambda p: p["dt_rel"][1]),
+        dth=col(lambda p: p["dth"]))
+    v = tuple(col(lambda p, k=k: p["v"][k]) for k in range(3))
+    margin, has, data = code.margins(td, G, v, T)
+    _, mode, _, _, _ = mechanics.modes_and_labels(data[0], G.mu)
+    return mode, margin.lo, margin.hi
 
 
-def reference_margin(mode):
-    """E at POINT from the damping law, solved here in the world frame."""
-    P = POINT
-    c, s_ = P["R(psi)"]
+def reference_margin(P, mode, b, bt, T, rho):
+    """E at the point P from the damping law, solved here in the world frame (exact)."""
+    c, s_ = (sp.Rational(int(x.p), int(x.q)) for x in P["cs"])
+    Rq = lambda x: sp.Rational(int(x.p), int(x.q))  # noqa: E731
 
     def R(vec):
-        return sp.Matrix([c * vec[0] - s_ * vec[1], s_ * vec[0] + c * vec[1]])
+        return sp.Matrix([c * Rq(vec[0]) - s_ * Rq(vec[1]), s_ * Rq(vec[0]) + c * Rq(vec[1])])
 
     d_w, nu_w = R(P["d_rel"]), R(P["nu_rel"])  # the relative frame is the world turned by -psi
     t_w = sp.Matrix([nu_w[1], -nu_w[0]])
     Nw = sp.Matrix([nu_w[0], nu_w[1], d_w[0] * nu_w[1] - d_w[1] * nu_w[0]])
     Tw = sp.Matrix([t_w[0], t_w[1], d_w[0] * t_w[1] - d_w[1] * t_w[0]])
     Dxy = R(P["dt_rel"])
-    Delta = sp.Matrix([Dxy[0], Dxy[1], P["dth"]])
-    Bm = sp.diag(P["b"], P["b"], P["bt"])
+    Delta = sp.Matrix([Dxy[0], Dxy[1], Rq(P["dth"])])
+    Bm = sp.diag(Rq(b), Rq(b), Rq(bt))
+    vv = sp.Matrix([Rq(x) for x in P["v"]])
+    mu_ = Rq(P["mu"])
+    if mode == mechanics.BREAK:
+        return sp.Integer(0), None
     fn_, ft_ = sp.symbols("f_n f_t", real=True)
     w_ = fn_ * Nw + ft_ * Tw
-    v_o = Bm.inv() * (Bm * sp.Matrix(P["v"]) + w_)
+    v_o = Bm.inv() * (Bm * vv + w_)
     if mode == mechanics.STICK:
         sol = sp.solve([Nw.dot(v_o), Tw.dot(v_o)], [fn_, ft_], dict=True)[0]
     else:
         sg = 1 if mode == mechanics.SLIDE_POS else -1
-        fsol = sp.solve(Nw.dot(v_o).subs(ft_, -sg * P["mu"] * fn_), fn_)[0]
-        sol = {fn_: fsol, ft_: -sg * P["mu"] * fsol}
+        fsol = sp.solve(Nw.dot(v_o).subs(ft_, -sg * mu_ * fn_), fn_)[0]
+        sol = {fn_: fsol, ft_: -sg * mu_ * fsol}
     w_sol = w_.subs(sol)
     # Δ·w = f_n N·Δ + f_t T·Δ, and N·Δ = −φ + ρ (c_A on the C-face, claims 2-3)
-    pair = sol[fn_] * (-P["phi"] + P["rho"]) + sol[ft_] * Tw.dot(Delta)
-    return sp.nsimplify(2 * pair + (w_sol.T * Bm.inv() * w_sol)[0])
+    pair = sol[fn_] * (-Rq(P["phi"]) + rho) + sol[ft_] * Tw.dot(Delta)
+    return 2 * pair + T * (w_sol.T * Bm.inv() * w_sol)[0], (sol[fn_], sol[ft_], mu_)
 
 
-def _r(rng, lo, hi):
-    return sp.Rational(Fraction(rng.randint(int(lo * 10**6), int(hi * 10**6)), 10**6))
-
-
-def evaluate_at(rng):
-    uq = _r(rng, -0.05, 0.05)
-    K_ = _r(rng, 0, 0.01)
-    POINT.clear()
-    POINT.update(
-        b=_r(rng, 0.5, 3), bt=_r(rng, 10, 100), mu=_r(rng, 0, 1.5), psi=sp.Symbol("psi"),
-        **{"R(psi)": ((1 - uq**2) / (1 + uq**2), 2 * uq / (1 + uq**2))},
-        d_rel=(_r(rng, -8, 8), _r(rng, -8, 8)), nu_rel=(_r(rng, -2, 2), _r(rng, 0.1, 2)),
-        dt_rel=(_r(rng, -1, 1), _r(rng, -1, 1)), dth=_r(rng, -0.02, 0.02),
-        phi=_r(rng, -0.5, 0.5), K=K_, rho=_r(rng, 0, 1) * 2 * K_ - K_,
-        v=(_r(rng, -1, 1), _r(rng, -1, 1), _r(rng, -0.05, 0.05)))
-
-
-# E_code − E_ref is a rational function of the 15 inputs; each side is built from products
-# of a dozen or so input factors, so its numerator has a small degree D (far below 100).
-# It vanishes at every one of 20 independent random points drawn from grids of > 10^5
-# values per input: by the Schwartz-Zippel lemma a non-zero numerator would vanish at one
-# point with probability at most D / 10^5, at all 20 with probability below 10^-60.
-# (The fully symbolic cancellation takes sympy many minutes.)
+# The code's margin is an interval: exact rational arithmetic with outward rounding to
+# 2^-80 (relative) after each step. Over the remainder [-K, K] the exact E is affine in ρ,
+# so the code's interval must contain E(ρ = -K) and E(ρ = K) and be no wider than their
+# spread plus the rounding (tolerance 2^-60 relative). A change of sign, a missing term, a
+# wrong factor or a wrong frame in the code moves the interval by far more than that.
 rng = random.Random(20261215)
-POINTS = 20
-for mode in (mechanics.STICK, mechanics.SLIDE_POS, mechanics.SLIDE_NEG):
-    agree = 0
-    for _ in range(POINTS):
-        evaluate_at(rng)
-        agree += code_margin(mode) == reference_margin(mode)
-    claim(f"the code's margin (pathval.corrective._margin, mode {mode}) equals E = 2Δ·w + T wᵀAw "
-          f"of the damping reaction, world frame, rotated obstacle: {agree}/{POINTS} random exact points",
-          agree == POINTS)
-evaluate_at(rng)
-claim("the code's margin for a broken contact (no reaction) is E = 0",
-      code_margin(mechanics.BREAK) == 0)
+seen = {m: 0 for m in mechanics.MODES}
+bad = []
+for T in (1, 3):
+    b, bt = _r(rng, 0.5, 3), _r(rng, 10, 100)
+    pts = [draw(rng) for _ in range(POINTS // 2)]
+    mode, lo, hi = code_margins(pts, b, bt, T)
+    for k, P in enumerate(pts):
+        if mode[k] < 0:
+            continue
+        m = mechanics.MODES[mode[k]]
+        K_ = sp.Rational(int(P["K"].p), int(P["K"].q))
+        e0, react = reference_margin(P, m, b, bt, T, -K_)
+        e1, _ = reference_margin(P, m, b, bt, T, K_)
+        elo, ehi = min(e0, e1), max(e0, e1)
+        clo = sp.Rational(int(lo[k].p), int(lo[k].q))
+        chi = sp.Rational(int(hi[k].p), int(hi[k].q))
+        tol = sp.Rational(1, 2**60) * (1 + abs(elo) + abs(ehi))
+        ok = clo <= elo and ehi <= chi and (chi - clo) - (ehi - elo) <= tol
+        if react is not None:  # the chosen mode's reaction is admissible (pushes, in the cone)
+            fn_v, ft_v, mu_v = react
+            ok = ok and fn_v >= 0 and abs(ft_v) <= mu_v * fn_v
+        seen[m] += 1
+        if not ok:
+            bad.append((T, m, k))
+for m in mechanics.MODES:
+    claim(f"mode {m} occurs in the batch ({seen[m]} items)", seen[m] >= 10)
+claim("the code's margin (pathval.corrective.margins) encloses, to 2^-60, E = 2Δ·w + T wᵀAw of "
+      f"the damping reaction (world frame, rotated obstacle, remainder ρ in [-K, K], T in 1, 3; "
+      f"break: E = 0) at {sum(seen.values())} random exact points; failures: {bad[:5]}",
+      not bad)
 finish()

@@ -398,8 +398,9 @@ def test_bar_through_an_arm_is_colliding():
 
 
 def test_certain_mode_holds_at_every_point_of_the_enclosure():
-    """pathval.corrective picks the reaction of the one mode certain over an enclosure of
-    the contact forms. Oracle: sample each form independently inside its interval (the
+    """pathval.corrective.margins picks the reaction of the one mode certain over an
+    enclosure of the contact forms: the mode code of pathval.mechanics.modes_and_labels
+    (the vectorised rule, run here on one-element exact interval arrays). Oracle: sample each form independently inside its interval (the
     certified functions treat them as independent, so their guarantee covers every such
     point) and the friction in its interval, and decide the modes exactly there with
     pathval.mechanics.mode_validity on exact numbers (proven equal to the solved damping
@@ -409,8 +410,15 @@ def test_certain_mode_holds_at_every_point_of_the_enclosure():
     every mode and None."""
     from flint import fmpq
 
-    from pathval.corrective import _certain_mode
-    from pathval.mechanics import ContactForms, mode_validity
+    from exactgeo import ExactIntervals
+    from pathval.mechanics import MODE_NONE, MODES, ContactForms, mode_validity, modes_and_labels
+
+    def _certain_mode(f, mu):
+        arr = ExactIntervals.from_interval
+        fa = ContactForms(*(arr([getattr(f, k)]) for k in ("a", "beta", "gamma", "n_c", "t_c",
+                                                            "P", "Q", "r")), (), ())
+        code = int(modes_and_labels(fa, arr([mu]))[1][0])
+        return None if code == MODE_NONE else MODES[code]
 
     rng = random.Random(88)
     seen = set()
@@ -455,13 +463,20 @@ def _crossing_oracle(a0, a1, b0, b1):
 
 
 def test_proper_crossing_and_strict_inside_match_exact_oracles():
-    """The certified building blocks of the nominal overlap test, on exact point boxes
+    """The certified building blocks of the nominal overlap test
+    (exactgeo.polygons.segments_cross_properly, point_strictly_inside), on exact point boxes
     (their answers must then be decided and exact): a proper crossing excludes touching
     (an endpoint on the other segment, a T-junction) and collinear overlap; strictly
     inside excludes the boundary. Points are on a small integer grid, so touching and
     collinear cases are frequent."""
+    from exactgeo import ExactIntervals, point_strictly_inside as _point_strictly_inside
+    from exactgeo.polygons import segments_cross_properly
     from pathval import geometry as gm
-    from pathval.identification import _point_strictly_inside, _proper_crossing
+
+    def _proper_crossing(*boxes):
+        coords = [ExactIntervals.from_interval([b[k]]) for b in boxes for k in (0, 1)]
+        v = int(segments_cross_properly(*coords)[0])
+        return Truth.TRUE if v > 0 else (Truth.FALSE if v < 0 else Truth.UNDETERMINED)
 
     rng = random.Random(5)
     kinds = {True: 0, False: 0}
