@@ -239,8 +239,15 @@ def _run(args) -> int:
         muts = [m for m in muts if m["id"] in args.only]
     if args.file:
         muts = [m for m in muts if m["file"] == args.file]
-    for m in muts:  # every mutation must apply before anything runs
-        apply((ROOT / m["file"]).read_text(), m)
+    broken = []  # every mutation must apply before anything runs
+    for m in muts:
+        try:
+            apply((ROOT / m["file"]).read_text(), m)
+        except (MutationError, OSError) as e:
+            broken.append(f"{m['id']} ({m['file']}): {e}")
+    if broken:
+        print(f"{len(broken)} mutations do not apply:", *broken, sep="\n  ", file=sys.stderr)
+        return 2
     if args.list:
         for m in muts:
             print(f"{m['id']:32s} {m['file']}:{apply((ROOT / m['file']).read_text(), m)[1]}"
