@@ -21,8 +21,9 @@ Claims checked here:
     with pathval.mechanics' a, β, γ, n_c, t_c, P, Q; the Gram determinant aγ − β² > 0;
     the slide formulas f_n = −b n_c / (a − σμβ), σ T·v = (σQ − μP)/(a − σμβ).
     Hence the polynomial criteria of pathval/mechanics.py equal the closed forms; this is
-    also checked on the code itself: pathval.mechanics.mode_validity on an exact rational
-    grid gives, for every mode, exactly the physical validity of the solved damping law
+    also checked on the code itself: pathval.mechanics.modes_and_labels (one batch over
+    the exact forms of the whole rational grid; the scalar mode_validity / well_posed are
+    checked equal to it at every 97th point) gives, for every mode, exactly the physical validity of the solved damping law
     (stick: f_n >= 0, |f_t| <= μ f_n; slide σ: f_n >= 0 and σ T·v_o > 0; break: N·v >= 0).
  5. Uniqueness under well-posedness μ|β| < a: for n_c < 0 exactly one of stick, slide+,
     slide− holds; for n_c > 0 only break. (Identity aP − βQ = −(aγ − β²) n_c plus a
@@ -247,36 +248,59 @@ def code_modes(d, nu, mu_, L2, vv):
             mechanics.well_posed(f, q(mu_)) is Truth.TRUE, f.n_c)
 
 
+def code_modes_batch(grid):
+    """pathval.mechanics.modes_and_labels (the vectorised rule every arithmetic runs) on
+    the whole grid at once: the forms of each point exactly (contact_forms on rationals,
+    b = 1, b_θ = L²), stacked into exact interval arrays. Per point (validity dict, well
+    posed, n_c)."""
+    from exactgeo import ExactIntervals as X
+    q = lambda x: fmpq(x.numerator, x.denominator)  # noqa: E731
+    forms = [mechanics.contact_forms((q(g[0][0]), q(g[0][1])), (q(g[1][0]), q(g[1][1])),
+                                     tuple(q(x) for x in g[4]), fmpq(1), q(g[3]))
+             for g in grid]
+    keys = ("a", "beta", "gamma", "n_c", "t_c", "P", "Q", "r")
+    fa = mechanics.ContactForms(*(X.from_fmpq([getattr(f, k) for f in forms]) for k in keys),
+                                (), ())
+    _, _, wp, V, _ = mechanics.modes_and_labels(fa, X.from_fmpq([q(g[2]) for g in grid]))
+    return [({m: bool(V[i, k] == 1) for i, m in enumerate(mechanics.MODES)}, bool(wp[k] == 1),
+             forms[k].n_c) for k in range(len(grid))]
+
+
 vals = [Fr(-2), Fr(-1, 2), Fr(1, 3), Fr(2)]
 nus = [(Fr(0), Fr(1)), (Fr(3), Fr(4)), (Fr(2), Fr(-1, 2))]
 cmds = [Fr(-1), Fr(-1, 3), Fr(0), Fr(1)]
+grid = [(dd, nu_, mu_, L2, vv) for dd in itertools.product(vals, vals) for nu_ in nus
+        for mu_ in (Fr(0), Fr(1, 3), Fr(1)) for L2 in (Fr(1, 4), Fr(1), Fr(9))
+        for vv in itertools.product(cmds, cmds, (Fr(-1), Fr(0), Fr(1, 2)))]
+results = code_modes_batch(grid)
 bad = checked = 0
 mismatch = []
+scalar_differs = []
 every = 0
-for dd in itertools.product(vals, vals):
-    for nu_ in nus:
-        for mu_ in (Fr(0), Fr(1, 3), Fr(1)):
-            for L2 in (Fr(1, 4), Fr(1), Fr(9)):
-                for vv in itertools.product(cmds, cmds, (Fr(-1), Fr(0), Fr(1, 2))):
-                    md, wp, nc = code_modes(dd, nu_, mu_, L2, vv)
-                    every += 1
-                    if every % 11 == 0:  # an eleventh of the grid against the physics
-                        ph = physical_modes(dd, nu_, mu_, Fr(1), L2, vv)
-                        if ph != md:
-                            mismatch.append((dd, nu_, mu_, L2, vv, md, ph))
-                    if not wp:
-                        continue
-                    checked += 1
-                    k = sum(md[m] for m in ("stick", "slide+", "slide-"))
-                    if nc < 0 and (k != 1 or md["break"]):
-                        bad += 1
-                    if nc > 0 and (k != 0 or not md["break"]):
-                        bad += 1
+for (dd, nu_, mu_, L2, vv), (md, wp, nc) in zip(grid, results):
+    every += 1
+    if every % 11 == 0:  # an eleventh of the grid against the physics
+        ph = physical_modes(dd, nu_, mu_, Fr(1), L2, vv)
+        if ph != md:
+            mismatch.append((dd, nu_, mu_, L2, vv, md, ph))
+    if every % 97 == 0:  # the scalar wrappers (mode_validity, well_posed) agree with the batch
+        if code_modes(dd, nu_, mu_, L2, vv) != (md, wp, nc):
+            scalar_differs.append((dd, nu_, mu_, L2, vv))
+    if not wp:
+        continue
+    checked += 1
+    k = sum(md[m] for m in ("stick", "slide+", "slide-"))
+    if nc < 0 and (k != 1 or md["break"]):
+        bad += 1
+    if nc > 0 and (k != 0 or not md["break"]):
+        bad += 1
+claim(f"the scalar mode_validity / well_posed equal the batch rule at {every // 97} grid points",
+      not scalar_differs and every // 97 > 200)
 if mismatch:
     print("first mismatch (d, nu, mu, L2, v, code, physics):", mismatch[0])
-claim(f"the code's mode_validity equals the physical validity of every mode (solved damping "
+claim(f"the code's mode rule (modes_and_labels) equals the physical validity of every mode (solved damping "
       f"law) at {every // 11} exact grid points, well-posed or not", not mismatch and every > 20000)
-claim(f"exhaustive exact grid ({checked} well-posed cases), the code's mode_validity: n_c < 0 "
+claim(f"exhaustive exact grid ({checked} well-posed cases), the code's mode rule: n_c < 0 "
       "gives exactly one of stick/slide+/slide-, n_c > 0 only break", bad == 0 and checked > 5000)
 
 # 6 ------------------------------------------------------------------------------------
