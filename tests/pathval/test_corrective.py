@@ -274,7 +274,7 @@ def test_error_corrective_hard_cases_hold_on_exact_contact_realizations():
     symmetric, so a flipped tangential pairing gives the same enclosure, and a dropped
     remainder or a reaction with a flipped f_t changes verdicts only where the exact
     E is still <= 0 at every sample (measured: tools/mutate.py, docs/testing.md).
-    proofs/corrective.py, which runs the code's _margin against the damping law, does."""
+    proofs/corrective.py, which runs the code's corrective.margins against the damping law, does."""
     counts = {Truth.TRUE: 0, Truth.FALSE: 0, Truth.UNDETERMINED: 0}
     checked = {True: 0, False: 0}
     modes_true = set()

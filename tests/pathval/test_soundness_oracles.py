@@ -1,8 +1,9 @@
 """Independent oracles for the decisions every evaluation backend shares.
 
-The fast path is checked against the exact path, but both call the same
-``corrective_verdict``, ``classify_configuration`` and ``_collision_status``: a bug there
-cannot show as a disagreement. These tests check them against oracles written here from
+The float arithmetics are checked against the exact one, but the method is written once
+(docs/architecture.md): every arithmetic calls the same ``corrective_verdict``,
+``classify_configuration`` and ``collision.collision_status``, so a bug there cannot show
+as a disagreement. These tests check them against oracles written here from
 the specification (docs/model.md), not from the code:
 
 * ``corrective_verdict``: the truth table of "TRUE only when every sub-box where the
