@@ -42,7 +42,7 @@ from pathval.batch import without_timing  # noqa: E402
 from pathval.errors import TaskError  # noqa: E402
 from pathval.margin import SOURCES, scale_task  # noqa: E402
 from pathval.parallel import separate_loopback_cluster  # noqa: E402
-from pathval.task import load_task, parse_task, task_to_dict  # noqa: E402
+from pathval.task.loader import load_task, parse_task, task_to_dict  # noqa: E402
 
 
 def generate(n: int, seed: int, directory: Path) -> list[Path]:

@@ -25,7 +25,7 @@ sys.path.insert(0, str(ROOT))
 from exactgeo import Q  # noqa: E402
 
 from pathval.margin import write_scaled_task  # noqa: E402
-from pathval.task import load_task  # noqa: E402
+from pathval.task.loader import load_task  # noqa: E402
 
 
 def cli(*argv) -> tuple[int, str, str]:

@@ -6,15 +6,15 @@ once) and ratios. ``--clock cpu`` (default) times with the process's CPU time
 (``time.process_time``), which other processes on a shared machine disturb far less than
 the wall clock; ``--clock wall`` uses ``time.perf_counter``.
 
-* certified: ``pathval.evaluation.evaluate_samples(mode="certified")`` (float intervals
+* certified: ``pathval.evaluation.evaluate.evaluate_samples(mode="certified")`` (float intervals
   rounded outward, certified sin/cos, undecided thin items re-run exactly, same code);
 * float: the same algorithm in plain round-to-nearest float64, numpy sin/cos, no fallback
   (``mode="float"``; uncertified, the speed of light of this implementation);
 * continuous: the certified verdict of the whole path, samples *and* pieces of path
-  (``evaluate_samples`` then ``pathval.evaluation.evaluate_pieces`` reusing the sample
+  (``evaluate_samples`` then ``pathval.evaluation.evaluate.evaluate_pieces`` reusing the sample
   results; what ``evaluate_path`` runs by default); ``cont/cert`` is its time over the
   sampled certified time;
-* exact: ``pathval.evaluation.evaluate_configuration`` per sample, timed on M samples
+* exact: ``pathval.evaluation.evaluate.evaluate_configuration`` per sample, timed on M samples
   spread evenly over the path and scaled to the whole path per configuration (stated in
   the output as "exact~").
 
@@ -35,11 +35,16 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from pathval import scene
+from pathval.contacts import scene
 from pathval.errors import PathvalError
-from pathval.evaluation import (EvaluationStats, discretize_path, evaluate_configuration,
-                                evaluate_pieces, evaluate_samples)
-from pathval.task import load_task, parse_task
+from pathval.evaluation.evaluate import (
+    EvaluationStats,
+    discretize_path,
+    evaluate_configuration,
+    evaluate_pieces,
+    evaluate_samples,
+)
+from pathval.task.loader import load_task, parse_task
 
 PLACE = {"x": "0.05", "y": "0.05", "theta": "0.001"}
 

@@ -6,11 +6,20 @@ constrained motion with uncertainty", on the exact kernel :mod:`exactgeo`. See
 ``docs/conventions.md`` for signs and frames.
 """
 
-from . import contacts, corrective, errors, evaluation, identification, mechanics, motion, task
-from .contacts import BasicContact, ContactGeometry, ParameterBox, contact_geometry
-from .corrective import CorrectiveResult, error_corrective
-from .errors import *  # noqa: F401,F403
-from .evaluation import (
+from . import contacts, motion, errors, evaluation, task
+from .contacts.enclosures import BasicContact, ContactGeometry, ParameterBox, contact_geometry
+from .motion.corrective import CorrectiveResult, error_corrective
+from .errors import (  # noqa: F401
+    PathvalError,
+    InputError,
+    InternalError,
+    TaskError,
+    TaskFileNotFound,
+    UnsupportedError,
+    UnsupportedTaskError,
+    CertificationError,
+)
+from .evaluation.evaluate import (
     AMBIGUOUS,
     COLLIDING,
     COMPLIANT,
@@ -24,12 +33,32 @@ from .evaluation import (
     identify_samples,
     path_class_of,
 )
-from .identification import ContactIdentification, identify_contacts
-from .motion import MotionRegion, motion_region
-from .witness import ContactRealization, prove_occurrence
-from .task import *  # noqa: F401,F403
-from .forces import force_compatible, force_domain
-from .report import FEASIBLE_PATH_CLASSES, PathReport, configuration_as_dict, evaluate_path
+from .contacts.identification import ContactIdentification, identify_contacts
+from .motion.regions import MotionRegion, motion_region
+from .motion.witness import ContactRealization, prove_occurrence
+from .task import (  # noqa: F401
+    Point,
+    PoseBound,
+    ForceBound,
+    ObjectModel,
+    Obstacle,
+    Uncertainty,
+    Control,
+    Pose,
+    PathSpec,
+    Task,
+    load_task,
+    parse_task,
+    task_from_toml_string,
+    task_to_dict,
+)
+from .contacts.forces import force_compatible, force_domain
+from .report.path_report import (
+    FEASIBLE_PATH_CLASSES,
+    PathReport,
+    configuration_as_dict,
+    evaluate_path,
+)
 
 __version__ = "0.1.0"
 

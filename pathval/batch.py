@@ -25,8 +25,8 @@ from pathlib import Path
 from typing import Callable, Sequence
 
 from .errors import InputError
-from .report import evaluate_path
-from .task import load_task
+from .report.path_report import evaluate_path
+from .task.loader import load_task
 
 __all__ = [
     "EXIT_OK",
@@ -118,7 +118,7 @@ def expand_task_arguments(arguments: Sequence[str]) -> list[TaskArgument]:
 
 def single_task_report(report) -> dict:
     """The JSON object ``pathval verify TASK --format json`` prints for one task file:
-    :meth:`~pathval.report.PathReport.as_dict` with ``example`` (null), ``plot`` (null)
+    :meth:`~pathval.report.path_report.PathReport.as_dict` with ``example`` (null), ``plot`` (null)
     and ``exit_code``."""
     d = report.as_dict()
     d["example"] = None

@@ -39,7 +39,7 @@ from . import limits
 from .errors import InputError
 from .failures import (EXIT_BAD_INPUT, EXIT_INTERNAL, classify_failure, format_traceback,
                        internal_failure_line, locate_failure)
-from .task import load_task
+from .task.loader import load_task
 
 __all__ = ["main", "BUNDLED_EXAMPLE", "parse_triple", "UsageError", "EXIT_INTERNAL"]
 
@@ -274,7 +274,7 @@ def _check_plot_target(plot: str | None, task_path) -> None:
         raise UsageError(f"--plot: directory {str(parent)!r} does not exist")
     if target.is_dir():
         raise UsageError(f"--plot: {plot!r} is a directory")
-    from .plot import require_matplotlib
+    from .report.plot import require_matplotlib
 
     require_matplotlib()
 
@@ -319,7 +319,7 @@ def _isatty(stream) -> bool:
 
 def _cmd_verify(args, out, err, ctx) -> int:
     from .batch import is_batch
-    from .report import evaluate_path
+    from .report.path_report import evaluate_path
 
     if is_batch(args.task):
         from .commands import cmd_verify_many
@@ -356,7 +356,7 @@ def _cmd_verify(args, out, err, ctx) -> int:
         finally:
             progress.close()
     if args.plot:
-        from .plot import plot_path
+        from .report.plot import plot_path
 
         _write_plot(plot_path, args.plot, report, task, args.plot)
     code = EXIT_OK if report.feasible else EXIT_NOT_FEASIBLE
@@ -380,7 +380,7 @@ def _cmd_verify(args, out, err, ctx) -> int:
 
 
 def _explain_text(task, r, plot_note) -> str:
-    from .report import format_tuple
+    from .report.path_report import format_tuple
 
     lines = [f"task: {task.name}" + (f" ({task.source})" if task.source else ""),
              f"configuration (x, y, theta) = {format_tuple(r.configuration)}",
@@ -425,8 +425,8 @@ def _explain_text(task, r, plot_note) -> str:
 
 
 def _cmd_explain(args, out, err, ctx) -> int:
-    from .evaluation import evaluate_configuration
-    from .report import FEASIBLE_CONFIGURATION_CLASSES, configuration_as_dict
+    from .evaluation.evaluate import evaluate_configuration
+    from .report.path_report import FEASIBLE_CONFIGURATION_CLASSES, configuration_as_dict
 
     c = parse_triple(args.at, "--at", "X,Y,THETA")
     v = parse_triple(args.velocity, "--velocity", "VX,VY,OMEGA")
@@ -436,7 +436,7 @@ def _cmd_explain(args, out, err, ctx) -> int:
     r = evaluate_configuration(task, c, v)
     plot_note = None
     if args.plot:
-        from .plot import plot_explain
+        from .report.plot import plot_explain
 
         if r.contacts:
             if not 0 <= args.contact < len(r.contacts):

@@ -75,7 +75,7 @@ def cmd_margin(args, out, err) -> int:
     """``pathval margin TASK``: the tolerance margin (see :mod:`pathval.margin`)."""
     from .cli import UsageError, _check_plot_target
     from .margin import check_margin_options, check_write_target, margin, write_scaled_task
-    from .task import load_task
+    from .task.loader import load_task
 
     precision = _exact_option(args.precision, "--precision")
     max_scale = _exact_option(args.max_scale, "--max-scale")

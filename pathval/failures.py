@@ -23,7 +23,7 @@ from exactgeo.errors import ExactGeoError
 from exactgeo.numbers import format_number
 
 from .errors import InputError, InternalError
-from .evaluation import discretize_path, evaluate_configuration
+from .evaluation.evaluate import discretize_path, evaluate_configuration
 
 __all__ = [
     "EXIT_BAD_INPUT",
@@ -93,10 +93,10 @@ def format_traceback(exc: BaseException) -> str:
 
 def locate_failure(task, start: int = 0, *, seconds: float = 10.0):
     """The first sample, from index ``start`` on, at which the exact evaluation
-    (:func:`pathval.evaluation.evaluate_configuration`) raises something that is not bad
+    (:func:`pathval.evaluation.evaluate.evaluate_configuration`) raises something that is not bad
     input: ``(configuration, velocity)``, or None when none does within ``seconds`` of
     work. Used after a failure of the fast path to name the configuration that triggered
-    it; the samples are those of :func:`~pathval.evaluation.discretize_path`."""
+    it; the samples are those of :func:`~pathval.evaluation.evaluate.discretize_path`."""
 
     t_end = time.monotonic() + seconds
     samples = discretize_path(task)

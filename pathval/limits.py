@@ -249,7 +249,7 @@ def segment_sample_count(length2: fmpq, step: fmpq) -> int:
 
 
 def path_sample_count(task, *, stop_above: int | None = None) -> int:
-    """The number of samples of :func:`pathval.evaluation.discretize_path` for ``task``
+    """The number of samples of :func:`pathval.evaluation.evaluate.discretize_path` for ``task``
     (one per part of every segment, plus the final configuration), computed exactly from
     the segment lengths in the damping metric and the step, without sampling. With
     ``stop_above``, counting stops as soon as the total exceeds it."""

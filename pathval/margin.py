@@ -4,7 +4,7 @@
 uncertainty sources (a)-(e) of ``docs/model.md`` multiplied by ``s`` (and, when asked, the
 width of the friction interval, about its midpoint) is feasible, while a slightly larger
 factor is not. Every probe is a full certified path evaluation
-(:func:`pathval.report.evaluate_path`) of the scaled task, re-validated by the loader
+(:func:`pathval.report.path_report.evaluate_path`) of the scaled task, re-validated by the loader
 first (:func:`scale_task`). Scales are exact rationals (``fmpq``), probes are chosen as
 short decimals so that the scaled bounds stay readable.
 
@@ -60,8 +60,8 @@ from flint import fmpq
 from .batch import BAD_INPUT_ERRORS, EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_NOT_FEASIBLE, EXIT_OK
 from .errors import CertificationError, InputError, PathvalError, TaskError
 from .parallel import SerialRunner
-from .report import evaluate_path
-from .task import load_task, parse_task, task_to_dict
+from .report.path_report import evaluate_path
+from .task.loader import load_task, parse_task, task_to_dict
 
 __all__ = [
     "SOURCES",
@@ -150,7 +150,7 @@ def scale_task(task, factors: Mapping[str, object]):
     """The task with the bounds of each source ``k`` in ``factors`` multiplied by
     ``factors[k]`` (exact; sources not named keep their bounds). ``"friction"`` scales the
     width of the friction interval about its midpoint. Sources (a)-(e) all scaled by one
-    factor use :meth:`~pathval.task.Task.with_uncertainty_scaled`.
+    factor use :meth:`~pathval.task.model.Task.with_uncertainty_scaled`.
 
     The result is re-validated by the loader (``parse_task(task_to_dict(...))``): raises
     :class:`~pathval.errors.TaskError` (one line) when the scaled task is not a valid task,

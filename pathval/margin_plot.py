@@ -9,7 +9,7 @@ above it are marked by vertical lines.
 from __future__ import annotations
 
 from .margin import SOURCE_NAMES, MarginReport, exact_text
-from .plot import CLASS_COLORS, require_matplotlib
+from .report.plot import CLASS_COLORS, require_matplotlib
 
 __all__ = ["plot_margin", "CLASS_ROWS"]
 

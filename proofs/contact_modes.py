@@ -10,18 +10,18 @@ law reads v̂_o = ĝ_A + ŵ_R and w · v = ŵ · v̂).
 
 Claims checked here:
  1. N · t_r = T · t_r = 0; g_A · t_r is the applied torque about p, and equals
-    b (v_x d_y − v_y d_x) + b_θ ω (pathval.mechanics' r).
+    b (v_x d_y − v_y d_x) + b_θ ω (pathval.contacts.mechanics' r).
  2. The C-face normal (gradient of the gap function in (x, y, θ)) is N for a vertex of the
     object on an obstacle edge and for an object edge on an obstacle vertex.
  3. The frame: e_r = B t_r, N, e_p = (b A N) × t_r are pairwise A-orthogonal; in isotropic
     coordinates t̂_p = n̂ × t̂_r (a positive multiple), det[t̂_r, t̂_p, n̂] > 0
     (right-handed), and T · t_p > 0 (t_p = A e_p): S⁺ means sliding along +t̂.
- 4. The code: pathval.mechanics.contact_forms, run on sympy symbols, returns exactly the
+ 4. The code: pathval.contacts.mechanics.contact_forms, run on sympy symbols, returns exactly the
     a, β, γ, n_c, t_c, P, Q, r, N, T derived here. Closed forms: the stick 2×2 solve, f_n = b P / (aγ − β²), f_t = −b Q / (aγ − β²)
-    with pathval.mechanics' a, β, γ, n_c, t_c, P, Q; the Gram determinant aγ − β² > 0;
+    with pathval.contacts.mechanics' a, β, γ, n_c, t_c, P, Q; the Gram determinant aγ − β² > 0;
     the slide formulas f_n = −b n_c / (a − σμβ), σ T·v = (σQ − μP)/(a − σμβ).
-    Hence the polynomial criteria of pathval/mechanics.py equal the closed forms; this is
-    also checked on the code itself: pathval.mechanics.modes_and_labels (one batch over
+    Hence the polynomial criteria of pathval/contacts/mechanics.py equal the closed forms; this is
+    also checked on the code itself: pathval.contacts.mechanics.modes_and_labels (one batch over
     the exact forms of the whole rational grid; the scalar mode_validity / well_posed are
     checked equal to it at every 97th point) gives, for every mode, exactly the physical validity of the solved damping law
     (stick: f_n >= 0, |f_t| <= μ f_n; slide σ: f_n >= 0 and σ T·v_o > 0; break: N·v >= 0).
@@ -47,7 +47,7 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 from flint import fmpq  # noqa: E402
 
 from exactgeo import Truth  # noqa: E402
-from pathval import mechanics  # noqa: E402  (the formulas under proof)
+from pathval.contacts import mechanics  # noqa: E402  (the formulas under proof)
 
 
 
@@ -73,7 +73,7 @@ fx_, fy_, tau_ = sp.symbols("f_x f_y tau", real=True)
 wr = sp.Matrix([fx_, fy_, tau_])
 claim("w . t_r = tau - d x f: the torque of w about the contact point p",
       zero(wr.dot(t_r) - (tau_ - (dx * fy_ - dy * fx_))))
-claim("g_A . t_r = b (v_x d_y - v_y d_x) + b_theta omega (pathval.mechanics' r)",
+claim("g_A . t_r = b (v_x d_y - v_y d_x) + b_theta omega (pathval.contacts.mechanics' r)",
       zero(gA.dot(t_r) - (b * (vx * dy - vy * dx) + bt * w)))
 claim("t_r = (d_y, -d_x, 1) is the pure rotation about p: the velocity of p is "
       "(v_x, v_y) + omega J(d) = 0",
@@ -149,7 +149,7 @@ P = -ga * n_c + be * t_c
 Q = a_ * t_c - be * n_c
 cf = mechanics.contact_forms((dx, dy), (nx, ny), (vx, vy, w), b, bt)
 r_torque = b * (vx * dy - vy * dx) + bt * w
-claim("the code's contact_forms (pathval.mechanics) returns these a, beta, gamma, n_c, t_c, P, Q, "
+claim("the code's contact_forms (pathval.contacts.mechanics) returns these a, beta, gamma, n_c, t_c, P, Q, "
       "r, N, T exactly (run on symbols)",
       all(zero(got - want) for got, want in [
           (cf.a, a_), (cf.beta, be), (cf.gamma, ga), (cf.n_c, n_c), (cf.t_c, t_c), (cf.P, P),
@@ -239,7 +239,7 @@ claim("(n_c > 0) with P >= 0, a = mu|beta| + g: a P - mu|beta| P = g P >= 0",
 
 
 def code_modes(d, nu, mu_, L2, vv):
-    """pathval.mechanics.mode_validity and well_posed on exact input (b = 1, b_θ = L²)."""
+    """pathval.contacts.mechanics.mode_validity and well_posed on exact input (b = 1, b_θ = L²)."""
     q = lambda x: fmpq(x.numerator, x.denominator)  # noqa: E731
     f = mechanics.contact_forms((q(d[0]), q(d[1])), (q(nu[0]), q(nu[1])),
                                 tuple(q(x) for x in vv), fmpq(1), q(L2))
@@ -249,7 +249,7 @@ def code_modes(d, nu, mu_, L2, vv):
 
 
 def code_modes_batch(grid):
-    """pathval.mechanics.modes_and_labels (the vectorised rule every arithmetic runs) on
+    """pathval.contacts.mechanics.modes_and_labels (the vectorised rule every arithmetic runs) on
     the whole grid at once: the forms of each point exactly (contact_forms on rationals,
     b = 1, b_θ = L²), stacked into exact interval arrays. Per point (validity dict, well
     posed, n_c)."""

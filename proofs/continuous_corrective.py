@@ -1,4 +1,4 @@
-"""Claims behind the error-corrective test of a piece of path (pathval.corrective, T = 0).
+"""Claims behind the error-corrective test of a piece of path (pathval.motion.corrective, T = 0).
 
 Along a piece, the nominal configuration c(t) moves with the command v and the actual
 contact configuration c_A(t) with the compliant velocity v_A = v + B⁻¹ w_R (damping
@@ -9,7 +9,7 @@ configuration c_A of the domain,
 
     d/dt |Δ|²_M <= 0,   M = diag(1, 1, L²),  L² = b_θ / b,
 
-and this script shows, with the code's own formula pathval.corrective.margin_formula:
+and this script shows, with the code's own formula pathval.motion.corrective.margin_formula:
 
 1. b · d/dt |Δ|²_M = margin_formula(Δ·w, wᵀB⁻¹w, T=0) = 2 Δ·w   (the continuous condition);
 2. (b/T) (|Δ + T B⁻¹ w|²_M − |Δ|²_M) = margin_formula(Δ·w, wᵀB⁻¹w, T)  (the one-step test);
@@ -19,7 +19,7 @@ and this script shows, with the code's own formula pathval.corrective.margin_for
    FALSE (2Δ·w > 0) implies a one-step FALSE;
 5. if the continuous condition holds at every t of [t0, t1], |Δ(t1)|_M <= |Δ(t0)|_M
    (checked on a family of deviations whose derivative is non-positive);
-6. the code's Δt (pathval.contacts._frame) equals trx − c: the pose c enters only through
+6. the code's Δt (pathval.contacts.enclosures._frame) equals trx − c: the pose c enters only through
    (R(−φ) − I)(c − o), so an interval c (a piece) does not widen Δ by its own width.
 """
 import os
@@ -31,7 +31,7 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 from _check import claim, finish, zero  # noqa: E402
 
-from pathval.corrective import margin_formula  # noqa: E402  (the code's formula)
+from pathval.motion.corrective import margin_formula  # noqa: E402  (the code's formula)
 
 b, bt, T, t = sp.symbols("b b_theta T t", positive=True)
 Dx, Dy, Dt, wx, wy, wt = sp.symbols("D_x D_y D_t w_x w_y w_t", real=True)

@@ -1,4 +1,4 @@
-"""Claims behind pathval.corrective (the certified Error-Corrective test).
+"""Claims behind pathval.motion.corrective (the certified Error-Corrective test).
 
 1. With M = diag(1, 1, L²), A = B⁻¹ = diag(1/b, 1/b, 1/b_θ), L² = b_θ/b, u = A w:
    |Δ + T u|²_M − |Δ|²_M = (T/b) (2 Δ·w + T wᵀ A w). So, for T, b > 0, the distance does
@@ -12,8 +12,8 @@
    |½g''| <= |ν| (½ |W − t| Δθ² + |Δθ| |Δt|)).
 5. The reaction of each mode: stick (f_n, f_t) = (b/det)(P, −Q), det = aγ − β²; slide σ:
    f_n = −b n_c/(a − σμβ), f_t = −σμ f_n; in the metric scaled by b (module
-   pathval.mechanics).
-6. The code's margin is that E. ``pathval.corrective.margins`` itself (the vectorised
+   pathval.contacts.mechanics).
+6. The code's margin is that E. ``pathval.motion.corrective.margins`` itself (the vectorised
    formula every backend runs) is run on one batch of random exact point enclosures in
    exact rational interval arithmetic (the mode is the one the code's rule picks; every
    mode must occur; the obstacle's rotation error ψ enters as a rational point
@@ -33,8 +33,8 @@ import sympy as sp
 from _check import claim, finish
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-import pathval.corrective as code  # noqa: E402  (the formula under proof)
-from pathval import mechanics  # noqa: E402
+import pathval.motion.corrective as code  # noqa: E402  (the formula under proof)
+from pathval.contacts import mechanics  # noqa: E402
 
 b, bt, T = sp.symbols("b b_theta T", positive=True)
 Dx, Dy, Dt, wx, wy, wt = sp.symbols("D_x D_y D_t w_x w_y w_t", real=True)
@@ -150,7 +150,7 @@ def draw(rng):
 
 
 def code_margins(pts, b, bt, T):
-    """pathval.corrective.margins on one batch of exact point enclosures: (mode, lo, hi)."""
+    """pathval.motion.corrective.margins on one batch of exact point enclosures: (mode, lo, hi)."""
     X = ExactIntervals
     col = lambda f: X.from_fmpq([f(p) for p in pts])  # noqa: E731
     td = types.SimpleNamespace(cls=X, b=X.from_fmpq(b), bt=X.from_fmpq(bt),
@@ -234,7 +234,7 @@ for T in (1, 3):
             bad.append((T, m, k))
 for m in mechanics.MODES:
     claim(f"mode {m} occurs in the batch ({seen[m]} items)", seen[m] >= 10)
-claim("the code's margin (pathval.corrective.margins) encloses, to 2^-60, E = 2Δ·w + T wᵀAw of "
+claim("the code's margin (pathval.motion.corrective.margins) encloses, to 2^-60, E = 2Δ·w + T wᵀAw of "
       f"the damping reaction (world frame, rotated obstacle, remainder ρ in [-K, K], T in 1, 3; "
       f"break: E = 0) at {sum(seen.values())} random exact points; failures: {bad[:5]}",
       not bad)

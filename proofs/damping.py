@@ -19,7 +19,7 @@ presses into the obstacle (``n_c = N · v_c < 0``), with the contact maintained
     literal reading is not the paper's intent; pathval uses the sign of claim 1;
  3. with claim 1's law and the command breaking the contact (``n_c > 0``), ``w_R = 0``
    and ``N · v_o = n_c > 0``: the object leaves the obstacle (the break mode of
-   pathval.mechanics).
+   pathval.contacts.mechanics).
 """
 
 import sympy as sp

@@ -1,4 +1,4 @@
-"""Claims behind pathval.contacts' treatment of sources (b), (c), (d).
+"""Claims behind pathval.contacts.enclosures' treatment of sources (b), (c), (d).
 
 1. |sin t| <= |t| and cos t <= 1, so the composed body-frame error δc ∘ δd has
    |δx| <= xc + xd + yd·Θc, |δy| <= yc + yd + xd·Θc, |δθ| <= Θc + Θd.

@@ -3,7 +3,7 @@ FREE lets some realization of the uncertainty touch an obstacle anywhere on it.
 
 For generated tasks built to hide contacts between samples (thin walls and pins crossed
 with a large step, long rotating bars passing pins, corners cut by a segment), the script
-runs ``pathval.report.evaluate_path`` (the code under test) and then, for every piece the
+runs ``pathval.report.path_report.evaluate_path`` (the code under test) and then, for every piece the
 report classifies FREE, walks the piece densely (equally spaced parameters plus a local
 search for the closest approach) with sampled and adversarial realizations of sources
 (a)-(d) (every vertex within its tolerance disc, the pose errors within their boxes,
@@ -50,8 +50,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from pathval.report import evaluate_path  # noqa: E402  (the code under test)
-from pathval.task import parse_task  # noqa: E402  (the input)
+from pathval.report.path_report import evaluate_path  # noqa: E402  (the code under test)
+from pathval.task.loader import parse_task  # noqa: E402  (the input)
 
 mpmath.mp.dps = 50
 
@@ -404,7 +404,8 @@ def check_piece(orc, p, rng, dense=33):
 # --------------------------------------------------------------------------- breaking
 def _break(mode):
     """Break the code under test on purpose (the check must then fail)."""
-    from pathval import collision, scene
+    from pathval.contacts import collision
+    from pathval.contacts import scene
 
     if mode == "starts":
         orig = scene.Samples.__init__
@@ -415,7 +416,7 @@ def _break(mode):
 
         scene.Samples.__init__ = init
     elif mode == "union":
-        import pathval.identification as ident
+        import pathval.contacts.identification as ident
 
         def touchable(td, ch, s, pairs):
             return {ct for ct, _ in pairs}  # the union over the piece (the bug)

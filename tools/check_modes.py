@@ -21,8 +21,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from pathval.errors import PathvalError  # noqa: E402
-from pathval.evaluation import discretize_path, evaluate_samples  # noqa: E402
-from pathval.task import load_task  # noqa: E402
+from pathval.evaluation.evaluate import discretize_path, evaluate_samples  # noqa: E402
+from pathval.task.loader import load_task  # noqa: E402
 
 
 def _test_module():

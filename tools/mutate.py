@@ -4,7 +4,7 @@ Run from the repository root (not in CI: it runs pytest once per mutant):
 
     python tools/mutate.py                      # every mutation in tools/mutations.toml
     python tools/mutate.py --only corr-verdict-undecided ident-possible-verdicts
-    python tools/mutate.py --file pathval/corrective.py --report /tmp/report.md
+    python tools/mutate.py --file pathval/motion/corrective.py --report /tmp/report.md
     python tools/mutate.py --list               # the mutations, without running
 
 Each mutation in ``tools/mutations.toml`` names a file, a function (or class) in it, a

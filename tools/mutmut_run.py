@@ -1,7 +1,7 @@
 """UNTESTED (written, never run yet). Run mutmut (3.x) on one module with a chosen subset of fast tests, in a scratch copy.
 
     python tools/mutmut_run.py exactgeo/intervals.py tests/exactgeo/test_numbers_intervals.py
-    python tools/mutmut_run.py pathval/corrective.py tests/pathval/test_corrective.py \
+    python tools/mutmut_run.py pathval/motion/corrective.py tests/pathval/test_corrective.py \
         tests/pathval/test_soundness_oracles.py --max-children 1
 
 mutmut mutates every expression of the module (operators, constants, comparisons,

@@ -18,7 +18,7 @@ chisel whose short bottom edge rests on a spike. Configurations touch or nearly 
 
 Oracle (soundness, independent of the box splitting): at orientation 0 every nominal
 quantity is rational, so for each contact that ``explain`` labels k >= 0 with certainty,
-the exact one-contact solution at the nominal realization (``pathval.mechanics`` on
+the exact one-contact solution at the nominal realization (``pathval.contacts.mechanics`` on
 exact rationals, both ends of the friction interval) must give k as well. A certified
 label that disagrees is reported as unsound.
 
@@ -221,12 +221,12 @@ def generate(seed: int, index: int):
 def nominal_label(task_dict, at, v, contact: dict, mu) -> int | None:
     """The region label of ``contact`` at the nominal realization (no uncertainty,
     friction ``mu``) for configuration ``at`` with orientation 0, computed exactly with
-    :mod:`pathval.mechanics` on rationals; None when the nominal realization is not in
+    :mod:`pathval.contacts.mechanics` on rationals; None when the nominal realization is not in
     this contact (a gap, or the contact point off the edge): a certified label is only a
     claim about realizations in which the contact occurs."""
     from flint import fmpq
 
-    from pathval.mechanics import contact_forms, region_label
+    from pathval.contacts.mechanics import contact_forms, region_label
 
     def q(x):
         return fmpq(F(x).numerator, F(x).denominator)

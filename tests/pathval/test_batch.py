@@ -27,7 +27,7 @@ from pathval.batch import (
 from pathval.cli import main
 from pathval.margin import margin
 from pathval.parallel import ClusterError, SerialRunner, open_runner, separate_loopback_cluster
-from pathval.task import load_task
+from pathval.task.loader import load_task
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 NAMES = sorted(p.name for p in EXAMPLES.glob("*.toml"))

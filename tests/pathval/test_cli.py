@@ -281,15 +281,15 @@ def test_explain_plot(tmp_path, capsys):
 
 
 def test_explain_plot_without_dualplane(tmp_path, capsys, monkeypatch):
-    """When pathval.dualplane cannot be imported the second panel is a placeholder and the
+    """When pathval.motion.dualplane cannot be imported the second panel is a placeholder and the
     plot is still written (fails if the import is not lazy or not guarded)."""
-    monkeypatch.setitem(sys.modules, "pathval.dualplane", None)
+    monkeypatch.setitem(sys.modules, "pathval.motion.dualplane", None)
     png = tmp_path / "p.png"
     code, out, err = run(capsys, "explain", GUARDED, "--at", "0,5,0", "--velocity", "0,-0.1,0",
                          "--plot", png)
     assert code == 0 and png.read_bytes()[:8] == PNG_MAGIC
-    from pathval.plot import _dual_panel, require_matplotlib
-    from pathval.contacts import BasicContact
+    from pathval.report.plot import _dual_panel, require_matplotlib
+    from pathval.contacts.enclosures import BasicContact
 
     plt = require_matplotlib()
     fig, ax = plt.subplots()

@@ -6,7 +6,7 @@ Each realization of the uncertainty is built exactly in rationals: configuration
 exactly, vertex perturbations inside the tolerance discs, placement errors. Every quantity
 of the realization (gap, position along the edge, d, ν, the configuration error, the gap at
 the nominal configuration) must lie in the enclosure computed by
-``pathval.contacts.contact_geometry``. A too-narrow enclosure (a sign slip, a missing
+``pathval.contacts.enclosures.contact_geometry``. A too-narrow enclosure (a sign slip, a missing
 source, a wrong composition bound) makes this fail.
 """
 
@@ -16,13 +16,13 @@ from fractions import Fraction as F
 import pytest
 
 from exactgeo import Q
-from pathval.contacts import (
+from pathval.contacts.enclosures import (
     body_pose_error_bound,
     candidate_contacts,
     contact_geometry,
     parameter_box,
 )
-from pathval.task import parse_task
+from pathval.task.loader import parse_task
 
 TASK = {
     "name": "soundness",

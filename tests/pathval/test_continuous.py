@@ -18,10 +18,10 @@ from flint import fmpq
 from exactgeo import Truth
 from pathval import load_task
 from pathval.cli import main
-from pathval.corrective import error_corrective
-from pathval.evaluation import discretize_path, motion_bound, object_reach, path_pieces
-from pathval.report import evaluate_path
-from pathval.task import parse_task
+from pathval.motion.corrective import error_corrective
+from pathval.evaluation.evaluate import discretize_path, motion_bound, object_reach, path_pieces
+from pathval.report.path_report import evaluate_path
+from pathval.task.loader import parse_task
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tools"))
@@ -187,7 +187,7 @@ def test_independent_check_catches_a_broken_piece_evaluation(monkeypatch):
     """Break the code on purpose: evaluate every piece at its start only (what a sampling
     checker does). The same slice must then find violations; fails if the oracle cannot
     tell a broken evaluation from a correct one."""
-    from pathval import scene
+    from pathval.contacts import scene
 
     orig = scene.Samples.__init__
 

@@ -6,7 +6,7 @@ answer we sample exact contact configurations c_A of the domain (the tip exactly
 realized slope edge, translation error within its bound, manufacturing errors within
 their discs, no rotation error so that everything stays rational), solve the one-contact
 damping problem exactly with the closed forms of ../shared/notes/mechanics.md (written
-again here, independently of pathval.mechanics), and check the paper's distance test
+again here, independently of pathval.contacts.mechanics), and check the paper's distance test
 exactly: a TRUE answer must hold at every sample, a FALSE answer must fail at every
 sample. Any sign slip in the reaction, the pairing or the remainder bound makes this fail.
 """
@@ -19,10 +19,10 @@ import pytest
 from flint import arb, ctx, fmpq
 
 from exactgeo import Q, Truth
-from pathval.contacts import BasicContact
-from pathval.corrective import error_corrective
-from pathval.motion import motion_region
-from pathval.task import parse_task
+from pathval.contacts.enclosures import BasicContact
+from pathval.motion.corrective import error_corrective
+from pathval.motion.regions import motion_region
+from pathval.task.loader import parse_task
 
 TASK = {
     "object": {"vertices": [[0, -6], [3, 0], [-3, 0]], "tolerance": "0.02"},

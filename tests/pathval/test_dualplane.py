@@ -1,4 +1,4 @@
-"""Unit properties of pathval.decomposition (§4.1) and pathval.dualplane (§4.2).
+"""Unit properties of pathval.motion.decomposition (§4.1) and pathval.motion.dualplane (§4.2).
 
 The label-level comparison with the exact damping solution lives in
 ``test_motion_oracle.py``; here each construction is checked against an independent
@@ -21,7 +21,7 @@ from hypothesis import strategies as st
 
 from exactgeo import HPoint, Q, dual_line, dual_point, line_through
 from exactgeo.errors import DegenerateError, ExactGeoError, InvalidNumberError
-from pathval.decomposition import (
+from pathval.motion.decomposition import (
     BREAK,
     STICK,
     ContactInputError,
@@ -31,7 +31,12 @@ from pathval.decomposition import (
     region_by_decomposition,
     valid_modes,
 )
-from pathval.dualplane import DualPartition, classify_dual_point, partition, region_by_dual_plane
+from pathval.motion.dualplane import (
+    DualPartition,
+    classify_dual_point,
+    partition,
+    region_by_dual_plane,
+)
 
 fr_ = st.fractions
 pairs = st.tuples(fr_(-6, 6, max_denominator=40), fr_(-6, 6, max_denominator=40))
@@ -260,8 +265,8 @@ def test_plot_dual_plane(tmp_path):
     import matplotlib.pyplot as plt
 
     from pathval import load_task
-    from pathval.contacts import BasicContact
-    from pathval.dualplane import plot_dual_plane
+    from pathval.contacts.enclosures import BasicContact
+    from pathval.motion.dualplane import plot_dual_plane
 
     task = load_task(Path(__file__).parent / "data" / "peg_in_hole.toml")
     ct = BasicContact("vertex-edge", 0, "left", 2)

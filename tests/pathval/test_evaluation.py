@@ -10,9 +10,9 @@ import itertools
 import pytest
 
 from exactgeo import Q, Truth
-from pathval.contacts import BasicContact
-from pathval.corrective import CorrectiveResult
-from pathval.evaluation import (
+from pathval.contacts.enclosures import BasicContact
+from pathval.motion.corrective import CorrectiveResult
+from pathval.evaluation.evaluate import (
     AMBIGUOUS,
     COLLIDING,
     COMPLIANT,
@@ -23,9 +23,9 @@ from pathval.evaluation import (
     discretize_path,
     path_class_of,
 )
-from pathval.identification import ContactIdentification
-from pathval.motion import MotionRegion
-from pathval.task import parse_task
+from pathval.contacts.identification import ContactIdentification
+from pathval.motion.regions import MotionRegion
+from pathval.task.loader import parse_task
 
 C = (0, 0, 0)
 V = (0, -1, 0)

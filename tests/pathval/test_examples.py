@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 
 from pathval import load_task
-from pathval.report import evaluate_path
+from pathval.report.path_report import evaluate_path
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 

@@ -1,9 +1,9 @@
 """The certified mode (float intervals, undecided items re-run exactly through the same
-code: pathval.evaluation.evaluate_samples) against the exact mode.
+code: pathval.evaluation.evaluate.evaluate_samples) against the exact mode.
 
 The oracle is the same method in exact rational interval arithmetic (the scalar forms
-pathval.identification.identify_contacts, pathval.evaluation.evaluate_configuration,
-pathval.contacts.contact_geometry) and, for the enclosures, exact sampled
+pathval.contacts.identification.identify_contacts, pathval.evaluation.evaluate.evaluate_configuration,
+pathval.contacts.enclosures.contact_geometry) and, for the enclosures, exact sampled
 realizations of the uncertainty (the helpers of test_contacts_soundness.py). Tasks: a peg
 between two walls above a floor of the hole, with and without uncertainty, a block on a
 floor (with and without), a chamfered hole, and the non-convex L-shape of
@@ -26,18 +26,14 @@ import numpy as np
 import pytest
 
 from exactgeo import CertifiedFloats, Q, Truth
-from pathval.contacts import candidate_contacts, contact_enclosures, contact_geometry
+from pathval.contacts.enclosures import candidate_contacts, contact_enclosures, contact_geometry
 from pathval.errors import PathvalError
-from pathval.evaluation import (
-    AMBIGUOUS,
-    discretize_path,
-    evaluate_configuration,
-)
-from pathval.evaluation import EvaluationStats as FastpathStats
-from pathval.evaluation import evaluate_samples, identify_samples
-from pathval.identification import identify_contacts
-from pathval.scene import Samples, params_of, scene_data
-from pathval.task import load_task, parse_task
+from pathval.evaluation.evaluate import AMBIGUOUS, discretize_path, evaluate_configuration
+from pathval.evaluation.evaluate import EvaluationStats as FastpathStats
+from pathval.evaluation.evaluate import evaluate_samples, identify_samples
+from pathval.contacts.identification import identify_contacts
+from pathval.contacts.scene import Samples, params_of, scene_data
+from pathval.task.loader import load_task, parse_task
 
 DATA = Path(__file__).parent / "data"
 
@@ -264,7 +260,7 @@ def _exact_field(gm, spec):
 @pytest.mark.parametrize("name", ["walls", "chamfer", "lshape", "floor"])
 def test_float_geometry_contains_the_exact_enclosures(name):
     """Every float enclosure of every candidate contact contains the exact rational
-    enclosure of pathval.contacts (configurations with θ != 0 too), and a certain float
+    enclosure of pathval.contacts.enclosures (configurations with θ != 0 too), and a certain float
     applicability equals the exact one. This containment is what makes (a)-(c) hold."""
     task = TASKS[name]()
     rng = random.Random(3)
@@ -351,7 +347,7 @@ def test_far_away_obstacle_edges_change_nothing():
     are pruned by the boxes: same classes, contacts and reasons, and no extra pair is
     examined."""
     base = chamfer()
-    from pathval.task import task_to_dict
+    from pathval.task.loader import task_to_dict
 
     d = task_to_dict(base)
     for k in range(250):

@@ -9,9 +9,9 @@ from fractions import Fraction as F
 
 from exactgeo import Q
 from pathval import identify_contacts
-from pathval.contacts import BasicContact
-from pathval.forces import force_compatible, force_domain
-from pathval.task import parse_task
+from pathval.contacts.enclosures import BasicContact
+from pathval.contacts.forces import force_compatible, force_domain
+from pathval.task.loader import parse_task
 
 TASK = {
     "object": {"vertices": [[-5, 0], [5, 0], [5, 10], [-5, 10]], "tolerance": "0.01"},

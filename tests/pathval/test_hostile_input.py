@@ -31,8 +31,8 @@ from exactgeo.numbers import MAX_DIGITS, format_number, to_float_or_none
 from pathval import limits
 from pathval.cli import main
 from pathval.errors import TaskError
-from pathval.evaluation import discretize_path
-from pathval.task import load_task, parse_task, task_from_toml_string
+from pathval.evaluation.evaluate import discretize_path
+from pathval.task.loader import load_task, parse_task, task_from_toml_string
 
 ROOT = Path(__file__).resolve().parents[2]
 SMALL = ROOT / "examples" / "guarded_wedge_on_floor.toml"

@@ -13,10 +13,10 @@ import pytest
 
 from exactgeo import Q
 from pathval import identify_contacts
-from pathval.contacts import BasicContact
-from pathval.identification import COLLIDING, FREE_OF_COLLISION
-from pathval.task import parse_task
-from pathval.transform import transform_task
+from pathval.contacts.enclosures import BasicContact
+from pathval.contacts.identification import COLLIDING, FREE_OF_COLLISION
+from pathval.task.loader import parse_task
+from pathval.task.transform import transform_task
 
 
 def task_dict(obj, obstacles, *, tol="0", grip=None, fr="0.3"):

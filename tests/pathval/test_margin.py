@@ -32,8 +32,8 @@ from pathval.margin import (
     scale_task,
     shortest_decimal_between,
 )
-from pathval.report import evaluate_path
-from pathval.task import load_task, task_from_toml_string, task_to_dict
+from pathval.report.path_report import evaluate_path
+from pathval.task.loader import load_task, task_from_toml_string, task_to_dict
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 COMPLIANT = EXAMPLES / "peg_in_hole_compliant.toml"

@@ -11,11 +11,11 @@ and −1 when several modes are valid.
 
 It is compared against
 
-(i)   ``pathval.mechanics.region_label(contact_forms(...))`` (the production classifier) on
+(i)   ``pathval.contacts.mechanics.region_label(contact_forms(...))`` (the production classifier) on
       exact fmpq input,
-(ii)  ``pathval.decomposition.region_by_decomposition`` (Propositions 1–2),
-(iii) ``pathval.dualplane.region_by_dual_plane`` (the §4.2 partition),
-(iv)  ``pathval.motion.motion_region`` on synthetic tasks without uncertainty (θ = 0,
+(ii)  ``pathval.motion.decomposition.region_by_decomposition`` (Propositions 1–2),
+(iii) ``pathval.motion.dualplane.region_by_dual_plane`` (the §4.2 partition),
+(iv)  ``pathval.motion.regions.motion_region`` on synthetic tasks without uncertainty (θ = 0,
       rational geometry, a vertex–edge or edge–vertex contact exactly in contact),
 
 and, with uncertainty, motion_region's certain labels are checked on exact sampled
@@ -39,13 +39,13 @@ from flint import fmpq
 from hypothesis import given
 from hypothesis import strategies as st
 
-from pathval.contacts import BasicContact
-from pathval.decomposition import region_by_decomposition
-from pathval.dualplane import region_by_dual_plane
-from pathval.mechanics import contact_forms, region_label
-from pathval.motion import motion_region
-from pathval.task import parse_task
-from pathval.transform import transform_task
+from pathval.contacts.enclosures import BasicContact
+from pathval.motion.decomposition import region_by_decomposition
+from pathval.motion.dualplane import region_by_dual_plane
+from pathval.contacts.mechanics import contact_forms, region_label
+from pathval.motion.regions import motion_region
+from pathval.task.loader import parse_task
+from pathval.task.transform import transform_task
 
 THOROUGH = os.environ.get("HYPOTHESIS_PROFILE", "quick") == "thorough"
 N_FORMS = 30000 if THOROUGH else 3000
@@ -448,7 +448,7 @@ def test_motion_region_matches_oracle_without_uncertainty(record_property):
 
 
 def test_motion_region_mirrored_task():
-    """Mirroring a whole task with pathval.transform (x -> −x) maps motion_region's label
+    """Mirroring a whole task with pathval.task.transform (x -> −x) maps motion_region's label
     by 1↔3, 2↔4, 5↔6. Fails on a handedness slip in the contact geometry of either kind
     (or in the transform's renumbering)."""
     rng = random.Random(5)
@@ -722,7 +722,7 @@ N_WITNESS = 400 if THOROUGH else 100
 
 
 def _mp_realized(spec, R, mp):
-    """World geometry of the realization R of pathval.witness (θ_meas = 0), in mpmath:
+    """World geometry of the realization R of pathval.motion.witness (θ_meas = 0), in mpmath:
     r = c + t_c + R(θ_c) t_d, the object rotated by θ_c + θ_d, vertex i of the object at
     r + R(θ_c + θ_d)(P_i + e_i); obstacle vertex j at o + R(φ)(V_j + e_j − o) + s."""
     def rot(t, p):
@@ -784,7 +784,7 @@ def _mp_separated(P, Q_, eps=10 ** -30):
 
 
 def _lerp_realization(Ra, Rb, t):
-    from pathval.witness import PoseError, Realization
+    from pathval.motion.witness import PoseError, Realization
 
     def mix(x, y):
         return fmpq(x) + t * (fmpq(y) - fmpq(x))

@@ -2,7 +2,7 @@
 
 The mirror x -> -x reverses orientation: sliding senses and rotation senses swap, so the
 labels map 1<->3, 2<->4, 5<->6 (0 and -1 stay). Quarter turns and translations change
-nothing. The feature indices are mapped with pathval.transform's maps. A sign slip in the
+nothing. The feature indices are mapped with pathval.task.transform's maps. A sign slip in the
 sliding sense, the torque sign or the frame handling makes these fail."""
 
 import random
@@ -11,9 +11,9 @@ from fractions import Fraction as F
 import pytest
 
 from pathval import error_corrective, identify_contacts, motion_region
-from pathval.contacts import BasicContact
-from pathval.task import parse_task
-from pathval.transform import transform_task
+from pathval.contacts.enclosures import BasicContact
+from pathval.task.loader import parse_task
+from pathval.task.transform import transform_task
 
 MIRROR = {-1: -1, 0: 0, 1: 3, 3: 1, 2: 4, 4: 2, 5: 6, 6: 5}
 

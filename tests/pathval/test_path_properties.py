@@ -13,9 +13,9 @@ from pathlib import Path
 import pytest
 
 from pathval import load_task
-from pathval.evaluation import AMBIGUOUS, COLLIDING, COMPLIANT, FREE, GUARDED
-from pathval.report import evaluate_path
-from pathval.transform import transform_task
+from pathval.evaluation.evaluate import AMBIGUOUS, COLLIDING, COMPLIANT, FREE, GUARDED
+from pathval.report.path_report import evaluate_path
+from pathval.task.transform import transform_task
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 RANK = {FREE: 0, COMPLIANT: 1, GUARDED: 2, AMBIGUOUS: 3, COLLIDING: 3}

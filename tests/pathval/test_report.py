@@ -1,4 +1,4 @@
-"""Tests of pathval.report: the path class table of §3.1, PathReport's bookkeeping, JSON.
+"""Tests of pathval.report.path_report: the path class table of §3.1, PathReport's bookkeeping, JSON.
 
 The table is checked against an oracle written here row by row from the paper (not from
 ``path_class_of``'s code); PathReport's counts and indices against plain Python counting
@@ -16,9 +16,9 @@ from hypothesis import strategies as st
 
 from exactgeo import Q
 from pathval import load_task
-from pathval import report as report_mod
-from pathval.evaluation import ConfigurationResult, path_class_of
-from pathval.report import configuration_as_dict, evaluate_path
+from pathval.report import path_report as report_mod
+from pathval.evaluation.evaluate import ConfigurationResult, path_class_of
+from pathval.report.path_report import configuration_as_dict, evaluate_path
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 CLASSES = ("free", "compliant", "guarded", "ambiguous", "colliding")
@@ -232,7 +232,7 @@ def test_stop_at_first_ambiguous_skips_the_rest_on_the_fast_path(monkeypatch):
     sample as the full evaluation, with the same classes up to it, and the samples after
     the 64-sample block that holds it are never evaluated (fails if the option only
     truncated a full evaluation)."""
-    from pathval import evaluation
+    from pathval.evaluation import evaluate as evaluation
 
     task = load_task(EXAMPLES / "peg_in_hole_ambiguous.toml")
     full = evaluate_path(task)

@@ -29,10 +29,10 @@ from flint import fmpq
 from exactgeo import Interval
 from exactgeo.errors import DegenerateError, SingularEnclosureError
 from pathval.cli import EXIT_INTERNAL, main
-from pathval.corrective import stick_determinant
+from pathval.motion.corrective import stick_determinant
 from pathval.errors import CertificationError, InputError, InternalError, TaskError
 from pathval.failures import classify_failure
-from pathval.mechanics import contact_forms
+from pathval.contacts.mechanics import contact_forms
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -141,7 +141,7 @@ def test_internal_failure_exit_3_one_line(tmp_path, capsys, monkeypatch, debug):
     """A defect during the evaluation: exit 3 (not 2), one line naming the task and the
     configuration (located by the exact evaluation) and how to report it; the traceback
     only with --debug."""
-    import pathval.evaluation as ev
+    import pathval.evaluation.evaluate as ev
 
     f = tmp_path / "spike.toml"
     f.write_text(ISSUE_TASK)

@@ -32,9 +32,9 @@ from flint import arb, ctx
 
 from exactgeo import Interval, Q, Truth
 from pathval import identify_contacts
-from pathval.contacts import BasicContact
-from pathval.corrective import corrective_verdict
-from pathval.evaluation import (
+from pathval.contacts.enclosures import BasicContact
+from pathval.motion.corrective import corrective_verdict
+from pathval.evaluation.evaluate import (
     AMBIGUOUS,
     COLLIDING,
     COMPLIANT,
@@ -43,10 +43,10 @@ from pathval.evaluation import (
     ContactResult,
     classify_configuration,
 )
-from pathval.corrective import CorrectiveResult
-from pathval.identification import ContactIdentification
-from pathval.motion import MotionRegion
-from pathval.task import parse_task
+from pathval.motion.corrective import CorrectiveResult
+from pathval.contacts.identification import ContactIdentification
+from pathval.motion.regions import MotionRegion
+from pathval.task.loader import parse_task
 
 # ----------------------------------------------------------------- corrective_verdict
 
@@ -399,12 +399,12 @@ def test_bar_through_an_arm_is_colliding():
 
 
 def test_certain_mode_holds_at_every_point_of_the_enclosure():
-    """pathval.corrective.margins picks the reaction of the one mode certain over an
-    enclosure of the contact forms: the mode code of pathval.mechanics.modes_and_labels
+    """pathval.motion.corrective.margins picks the reaction of the one mode certain over an
+    enclosure of the contact forms: the mode code of pathval.contacts.mechanics.modes_and_labels
     (the vectorised rule, run here on one-element exact interval arrays). Oracle: sample each form independently inside its interval (the
     certified functions treat them as independent, so their guarantee covers every such
     point) and the friction in its interval, and decide the modes exactly there with
-    pathval.mechanics.mode_validity on exact numbers (proven equal to the solved damping
+    pathval.contacts.mechanics.mode_validity on exact numbers (proven equal to the solved damping
     law in proofs/contact_modes.py). A returned mode must be valid at every sample (that
     it is then the only one is the uniqueness theorem of proofs/contact_modes.py, which
     needs consistent forms, not independent samples). The random enclosures must produce
@@ -412,7 +412,13 @@ def test_certain_mode_holds_at_every_point_of_the_enclosure():
     from flint import fmpq
 
     from exactgeo import ExactIntervals
-    from pathval.mechanics import MODE_NONE, MODES, ContactForms, mode_validity, modes_and_labels
+    from pathval.contacts.mechanics import (
+        MODE_NONE,
+        MODES,
+        ContactForms,
+        mode_validity,
+        modes_and_labels,
+    )
 
     def _certain_mode(f, mu):
         arr = ExactIntervals.from_interval
@@ -472,7 +478,7 @@ def test_proper_crossing_and_strict_inside_match_exact_oracles():
     collinear cases are frequent."""
     from exactgeo import ExactIntervals, point_strictly_inside as _point_strictly_inside
     from exactgeo.polygons import segments_cross_properly
-    from pathval import geometry as gm
+    from pathval.contacts import geometry as gm
 
     def _proper_crossing(*boxes):
         coords = [ExactIntervals.from_interval([b[k]]) for b in boxes for k in (0, 1)]
@@ -508,13 +514,13 @@ def test_proper_crossing_and_strict_inside_match_exact_oracles():
 
 
 def test_region_label_holds_at_every_point_of_the_enclosure():
-    """pathval.mechanics.region_label on interval forms (what pathval.motion certifies):
+    """pathval.contacts.mechanics.region_label on interval forms (what pathval.motion.regions certifies):
     a label k >= 0 must be the exact label at every point sampled independently inside
     the enclosure (and in the friction interval); the random enclosures must give every
     label 0..6 and -1."""
     from flint import fmpq
 
-    from pathval.mechanics import ContactForms, region_label
+    from pathval.contacts.mechanics import ContactForms, region_label
 
     rng = random.Random(89)
     seen = set()

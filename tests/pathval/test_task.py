@@ -23,16 +23,8 @@ from hypothesis import strategies as st
 
 from exactgeo import Interval, Q
 from pathval.errors import PathvalError, TaskError, TaskFileNotFound, UnsupportedError
-from pathval.task import (
-    Control,
-    ForceBound,
-    Pose,
-    PoseBound,
-    load_task,
-    parse_task,
-    task_from_toml_string,
-    task_to_dict,
-)
+from pathval.task.model import Control, ForceBound, Pose, PoseBound
+from pathval.task.loader import load_task, parse_task, task_from_toml_string, task_to_dict
 
 DATA = Path(__file__).parent / "data"
 EXAMPLE = DATA / "peg_in_hole.toml"

@@ -1,4 +1,4 @@
-"""Tests of pathval.transform: exact rigid motions and mirrors of a whole task.
+"""Tests of pathval.task.transform: exact rigid motions and mirrors of a whole task.
 
 The oracle builds the world motion independently, as an integer matrix
 ``[[c, -s], [s, c]] @ diag(-1 if mirror, 1)`` with ``(c, s)`` the exact cosine and sine of
@@ -15,8 +15,9 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from exactgeo import Q, cos_interval, sin_interval
-from pathval.task import PathSpec, Pose, load_task, parse_task, task_to_dict
-from pathval.transform import TaskTransform, transform_task
+from pathval.task.model import PathSpec, Pose
+from pathval.task.loader import load_task, parse_task, task_to_dict
+from pathval.task.transform import TaskTransform, transform_task
 
 DATA = Path(__file__).parent / "data"
 TASKS = {name: load_task(DATA / f"{name}.toml") for name in ("peg_in_hole", "l_shape")}

@@ -10,7 +10,7 @@ this is
 
 and, writing ``w_R = f_n N + f_t T`` and using that ``c_A`` is on the contact's C-face,
 ``N·Δ = −φ(c) + ρ`` with φ(c) the gap at the measured configuration (realized shapes) and
-``|ρ| <= K`` (second-order remainder, :class:`~pathval.contacts.ContactGeometry`).
+``|ρ| <= K`` (second-order remainder, :class:`~pathval.contacts.enclosures.ContactGeometry`).
 
 Choices (``docs/model.md``): ``c_A`` ranges over *every* contact configuration in the
 configuration domain (all realizations of sources a-d); ``T = 1`` with the commanded
@@ -26,8 +26,8 @@ once, over batches of (sample, contact) items in any arithmetic of
 :mod:`exactgeo.arithmetics`; :func:`error_corrective` is the scalar form in exact rational
 intervals, and :func:`corrective_verdict` turns what the sub-boxes showed into the answer.
 
-May use: :mod:`exactgeo`, :mod:`pathval.contacts`, :mod:`pathval.mechanics`,
-:mod:`pathval.scene`, :mod:`pathval.planar`.
+May use: :mod:`exactgeo`, :mod:`pathval.contacts.enclosures`, :mod:`pathval.contacts.mechanics`,
+:mod:`pathval.contacts.scene`, :mod:`pathval.contacts.planar`.
 """
 
 from __future__ import annotations
@@ -40,10 +40,25 @@ from exactgeo import ExactIntervals, Interval, Q, Truth
 from exactgeo.floatintervals import TRUTH_FALSE
 from flint import fmpq
 
-from .contacts import BasicContact, ParameterBox, enclosures_at, parameter_box
-from .mechanics import MODES, STICK, SLIDE_POS, SLIDE_NEG, contact_forms, modes_and_labels
-from .planar import inverse, rotate
-from .scene import BisectionTree, Item, LevelData, Samples, level_batch, next_level, scene_data
+from ..contacts.enclosures import BasicContact, ParameterBox, enclosures_at, parameter_box
+from ..contacts.mechanics import (
+    MODES,
+    STICK,
+    SLIDE_POS,
+    SLIDE_NEG,
+    contact_forms,
+    modes_and_labels,
+)
+from ..contacts.planar import inverse, rotate
+from ..contacts.scene import (
+    BisectionTree,
+    Item,
+    LevelData,
+    Samples,
+    level_batch,
+    next_level,
+    scene_data,
+)
 
 __all__ = ["CorrectiveResult", "error_corrective", "corrective_verdict", "corrective_batch",
            "margin_formula", "margins", "margins_at", "stick_determinant",
@@ -163,7 +178,7 @@ def _hull_total(it, iv):
 
 
 def _levels(td, ch, items, budget, T):
-    """The level-by-level bisection (as in :mod:`pathval.motion`), batched over all
+    """The level-by-level bisection (as in :mod:`pathval.motion.regions`), batched over all
     items: a box is decided when E <= 0 or E > 0 is certain there."""
 
     def evaluate(flat, nodes):

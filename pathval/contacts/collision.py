@@ -14,8 +14,8 @@ every realization: colliding (:func:`overlap_explained`).
 :func:`~exactgeo.polygons.segments_cross_properly`, run in the arithmetic of the scene
 data they are given.
 
-May use: :mod:`exactgeo`, :mod:`pathval.features`, :mod:`pathval.scene`,
-:mod:`pathval.planar`.
+May use: :mod:`exactgeo`, :mod:`pathval.contacts.features`, :mod:`pathval.contacts.scene`,
+:mod:`pathval.contacts.planar`.
 """
 
 from __future__ import annotations
@@ -172,7 +172,7 @@ def overlap_explained_on_piece(td, ch, s, o, touching, touchable) -> tuple[Truth
 
     ``touching``: the pairs with ``o`` that may touch somewhere on the piece;
     ``touchable``: those of them proven to be touchable at every configuration of the
-    piece (:func:`pathval.identification.touchable_on_piece`). A piece of evidence (a
+    piece (:func:`pathval.contacts.identification.touchable_on_piece`). A piece of evidence (a
     vertex inside the other polygon, a proper crossing) is explained when one of its pairs
     is touchable; when none of its pairs may touch, it cannot change along the piece and
     its value at the start holds throughout (FALSE, with the reason, when it is present

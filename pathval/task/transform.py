@@ -42,7 +42,7 @@ from typing import Iterable
 from exactgeo import Q
 from flint import fmpq
 
-from .task import Obstacle, PathSpec, Point, Pose, Task, Uncertainty
+from .model import Obstacle, PathSpec, Point, Pose, Task, Uncertainty
 
 __all__ = ["TaskTransform", "transform_task"]
 

@@ -10,7 +10,7 @@ products with homogeneous line vectors: exact, no affine division.
 The metric (``proofs/dual_partition.py``). The frame ``[t_r, t_p, n]`` of §4.1 is
 orthogonal in the damping metric, so each plane must be taken with the normal that pairs
 with wrenches (a twist), and each direction as the wrench that is metric-orthogonal to a
-plane (see :mod:`pathval.decomposition`; ``A = B⁻¹``, ``L² = b_θ / b``):
+plane (see :mod:`pathval.motion.decomposition`; ``A = B⁻¹``, ``L² = b_θ / b``):
 
 =========  =========================================  =====================================
 element    wrench-space object                        dual-plane object
@@ -86,8 +86,8 @@ from .decomposition import (
     contact_frame,
     label_of,
 )
-from .contacts import contact_geometry
-from .errors import CertificationError
+from ..contacts.enclosures import contact_geometry
+from ..errors import CertificationError
 
 __all__ = [
     "DualPartition",
@@ -159,7 +159,7 @@ def partition(d, nu, mu, b, b_theta) -> DualPartition:
     ``B = diag(b, b, b_theta)``. Exact constructions (exactgeo: ``wrench_dual``,
     ``plane_dual_line``, ``meet``, ``join``, ``signed_hull``).
 
-    Raises :class:`~pathval.decomposition.ContactInputError` on malformed input and
+    Raises :class:`~pathval.motion.decomposition.ContactInputError` on malformed input and
     :class:`~exactgeo.errors.DegenerateError` for ``nu = 0``."""
     fr = contact_frame(d, nu, mu, b, b_theta)
     one = fmpq(1)
@@ -358,7 +358,7 @@ def plot_dual_plane(ax, task, c, contact, v, *, sign=None, window=None, samples=
     ``v`` on the matplotlib axes ``ax`` (as the paper's Figs. 2 and 3).
 
     The nominal partition uses the midpoints of the certified enclosures of d and ν
-    (:func:`pathval.contacts.contact_geometry`) and of the friction interval. Drawn: the
+    (:func:`pathval.contacts.enclosures.contact_geometry`) and of the friction interval. Drawn: the
     regions 0–6 for the signed points of one sign (``sign``: +1 or −1; default the sign
     of the command's dual point), shaded and labelled; the lines π'_f, π'_t, π'_r and the
     edge lines; the points T'_r, N', T'_p, p and the segment FC (signed pieces); the

@@ -8,7 +8,7 @@ and the bisection trees of the parameter boxes. :class:`Samples` holds a block o
 samples as arrays; :class:`Item` is one (sample, basic contact) of a bisection. Everything
 here is certified in the arithmetic it is built in (outward float or exact rational).
 
-May use: :mod:`exactgeo`, :mod:`pathval.features`, :mod:`pathval.planar`,
+May use: :mod:`exactgeo`, :mod:`pathval.contacts.features`, :mod:`pathval.contacts.planar`,
 :mod:`pathval.errors`.
 """
 
@@ -21,9 +21,15 @@ import numpy as np
 from exactgeo import ExactIntervals, Q
 from exactgeo.floatintervals import TRUTH_TRUE, TRUTH_UNDETERMINED
 
-from .errors import UnsupportedError
-from .features import (EDGE_VERTEX, VERTEX_EDGE, BasicContact, ParameterBox,
-                       body_pose_error_bound, parameter_box)
+from ..errors import UnsupportedError
+from .features import (
+    EDGE_VERTEX,
+    VERTEX_EDGE,
+    BasicContact,
+    ParameterBox,
+    body_pose_error_bound,
+    parameter_box,
+)
 from .planar import cross, rotate, rotation, with_tolerance
 
 __all__ = ["SceneData", "scene_data", "clear_cache", "BisectionTree", "Samples", "Item",
@@ -443,7 +449,7 @@ class Samples:
 
 class Item:
     """One (sample, basic contact) of a bisection: the state of the level-by-level loops
-    of :mod:`pathval.motion` and :mod:`pathval.corrective`."""
+    of :mod:`pathval.motion.regions` and :mod:`pathval.motion.corrective`."""
 
     __slots__ = ("smp", "kind", "f_obj", "obs", "g", "level", "labels", "undecided",
                  "evaluated", "ill", "total", "saw_t", "saw_f", "und", "result", "corr", "tree",

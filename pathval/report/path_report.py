@@ -1,8 +1,8 @@
 """Path-Evaluation (paper §3.3) with a full report.
 
-:func:`evaluate_path` samples the nominal path (:func:`~pathval.evaluation.discretize_path`),
-classifies every sample with :func:`~pathval.evaluation.evaluate_configuration` and the path
-with the table of §3.1 (:func:`~pathval.evaluation.path_class_of`). Unlike the paper's
+:func:`evaluate_path` samples the nominal path (:func:`~pathval.evaluation.evaluate.discretize_path`),
+classifies every sample with :func:`~pathval.evaluation.evaluate.evaluate_configuration` and the path
+with the table of §3.1 (:func:`~pathval.evaluation.evaluate.path_class_of`). Unlike the paper's
 pseudo-code it does not return at the first ambiguous configuration (unless asked to with
 ``stop_at_first_ambiguous=True``): a report lists every configuration that blocks the path.
 The path class is the same either way, because "ambiguous" dominates the table.
@@ -27,8 +27,8 @@ from exactgeo.numbers import format_number as _format_exact
 from exactgeo.numbers import to_float_or_none
 from flint import fmpq
 
-from . import limits
-from .evaluation import (
+from .. import limits
+from ..evaluation.evaluate import (
     AMBIGUOUS,
     COLLIDING,
     COMPLIANT,
@@ -114,7 +114,7 @@ def format_tuple(t) -> str:
 
 
 def segment_as_dict(p) -> dict:
-    """A JSON-ready dict of one piece of path (:class:`pathval.evaluation.PieceResult`):
+    """A JSON-ready dict of one piece of path (:class:`pathval.evaluation.evaluate.PieceResult`):
     ``segment`` (index of the path segment it lies on), ``start`` and ``end`` (exact
     strings, as ``configuration_exact``), ``t`` (its parameter interval on the segment,
     exact strings), ``velocity_exact`` (its command), ``class``, ``collision``,
@@ -165,7 +165,7 @@ class PathReport:
 
     ``path_class``: "free", "compliant", "guarded" or "ambiguous" (§3.1 table);
     ``feasible``: class free/compliant/guarded and no colliding sample;
-    ``configurations``: one :class:`~pathval.evaluation.ConfigurationResult` per evaluated
+    ``configurations``: one :class:`~pathval.evaluation.evaluate.ConfigurationResult` per evaluated
     sample, in path order (all samples unless ``stopped_early``);
     ``total_samples``: the number of samples of the discretized path;
     ``seconds``: wall time of the evaluation.
@@ -399,21 +399,21 @@ def evaluate_path(task, *, progress: Callable[[int, int], None] | None = None,
     """Path-Evaluation of ``task``'s nominal path (paper §3.3), reporting every sample.
 
     Certified: the path class follows the §3.1 table from certified configuration
-    classes (see :mod:`pathval.evaluation`); a free or compliant verdict holds for every
+    classes (see :mod:`pathval.evaluation.evaluate`); a free or compliant verdict holds for every
     realization of the uncertainty. ``progress(done, total)`` is called after each sample.
     With ``stop_at_first_ambiguous`` the report stops at the first ambiguous or colliding
     sample, as the paper's pseudo-code does (the class is the same).
 
     ``mode="certified"`` (default) evaluates blocks of samples at once in float interval
     arithmetic and re-runs, through the same code, in exact rational intervals what the
-    floats cannot settle (:func:`pathval.evaluation.evaluate_samples`); a task with a
+    floats cannot settle (:func:`pathval.evaluation.evaluate.evaluate_samples`); a task with a
     number beyond :data:`FLOAT_PATH_MAGNITUDE`, outside what floats can hold, is
     evaluated in exact rational intervals only. ``mode="exact"`` runs the same code in
     exact rational interval arithmetic only (slower, same guarantees). ``mode="float"`` is
     the uncertified float arithmetic, for benchmarks only.
 
     ``continuous`` (default True): also classify the whole path piece by piece
-    (:func:`pathval.evaluation.evaluate_pieces`), so that the path class holds for every
+    (:func:`pathval.evaluation.evaluate.evaluate_pieces`), so that the path class holds for every
     configuration of the continuous motion, not only at the samples; the path class is
     the table of §3.1 over the samples and the pieces. ``continuous=False`` gives the
     sampled verdict of the paper (it certifies the samples only). A report stopped early

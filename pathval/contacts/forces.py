@@ -6,7 +6,7 @@ error (e) turns a measured wrench into a box of possible actual wrenches, and th
 is compatible with the measurement only if the box meets the cone
 (:func:`force_compatible`, exact Fourier–Motzkin elimination in three variables).
 
-May use: :mod:`exactgeo`, :mod:`pathval.features`, :mod:`pathval.mechanics`.
+May use: :mod:`exactgeo`, :mod:`pathval.contacts.features`, :mod:`pathval.contacts.mechanics`.
 """
 
 from __future__ import annotations

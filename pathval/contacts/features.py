@@ -4,7 +4,7 @@ A basic contact is a vertex of the object on an edge of an obstacle (``"vertex-e
 or an edge of the object on a vertex of an obstacle (``"edge-vertex"``). The uncertain
 parameters a caller may bisect (the object's and the obstacle's orientation errors,
 friction) form a :class:`ParameterBox`. :class:`ContactGeometry` holds the certified
-enclosures of one contact (computed by :func:`pathval.contacts.contact_geometry`).
+enclosures of one contact (computed by :func:`pathval.contacts.enclosures.contact_geometry`).
 
 The two rules that read a contact's enclosures are written once here, over interval
 arrays of any arithmetic (:mod:`exactgeo.arithmetics`), in Kleene int8 codes:
@@ -12,7 +12,7 @@ arrays of any arithmetic (:mod:`exactgeo.arithmetics`), in Kleene int8 codes:
 possible) and :func:`compatible_code` (can the contact occur: also applicable).
 :meth:`ContactGeometry.compatible` and :func:`in_edge` are their scalar forms.
 
-May use: :mod:`exactgeo`, :mod:`pathval.geometry`, :mod:`pathval.errors`.
+May use: :mod:`exactgeo`, :mod:`pathval.contacts.geometry`, :mod:`pathval.errors`.
 """
 
 from __future__ import annotations

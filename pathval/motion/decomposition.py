@@ -1,7 +1,7 @@
 """The direct force-space decomposition of the paper's §4.1 (Propositions 1 and 2). Exact.
 
 This module re-derives the motion region of one basic contact *without* the polynomial
-criteria of :mod:`pathval.mechanics`, by building the paper's contact frame and applying
+criteria of :mod:`pathval.contacts.mechanics`, by building the paper's contact frame and applying
 Propositions 1 and 2 literally, in exact rationals (``fmpq``). It serves as an
 independent cross-check of the production classifier.
 
@@ -59,7 +59,7 @@ from exactgeo import Q
 from exactgeo.errors import DegenerateError, ExactGeoError
 from flint import fmpq
 
-from .errors import PathvalError
+from ..errors import PathvalError
 
 __all__ = [
     "BREAK",
@@ -80,7 +80,7 @@ __all__ = [
 
 BREAK, STICK, SLIDE_POS, SLIDE_NEG = "break", "stick", "slide+", "slide-"
 
-#: The paper's region numbers (same numbering as :data:`pathval.mechanics.REGION_NAMES`).
+#: The paper's region numbers (same numbering as :data:`pathval.contacts.mechanics.REGION_NAMES`).
 REGION_NAMES = {
     -1: "undetermined",
     0: "break",
@@ -366,7 +366,7 @@ def decompose(d, nu, mu, b, b_theta, v) -> Decomposition:
 def valid_modes(d, nu, mu, b, b_theta, v) -> dict[str, bool]:
     """Which contact modes satisfy the damping law and Coulomb's law for command v. Exact.
 
-    Written in the frame (not with :mod:`pathval.mechanics`' polynomials): break iff
+    Written in the frame (not with :mod:`pathval.contacts.mechanics`' polynomials): break iff
     ``N·A·g_A >= 0``; stick iff ``−g_f`` is in the closed friction cone (then
     ``g_A + (−g_f) = g_tr`` moves along ``t_r``); slide σ (reaction on the edge
     ``D = N − σμT``) iff some ``λ >= 0`` makes ``g_A + λD`` tangent (``N·A·(g_A + λD) =

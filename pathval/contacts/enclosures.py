@@ -21,8 +21,8 @@ sources (c) and (d) (``docs/model.md``); the obstacle's actual pose is the place
 obstacle's frame, obstacle vertex in the object's body frame) so that each edge carries
 only its own tolerance.
 
-May use: :mod:`exactgeo`, :mod:`pathval.features`, :mod:`pathval.scene`,
-:mod:`pathval.planar`.
+May use: :mod:`exactgeo`, :mod:`pathval.contacts.features`, :mod:`pathval.contacts.scene`,
+:mod:`pathval.contacts.planar`.
 """
 
 from __future__ import annotations
@@ -68,11 +68,11 @@ class Enclosures:
     """Enclosures of ContactGeometry's fields for a batch of items (interval arrays)."""
 
     def compatible(self) -> np.ndarray:
-        """Kleene int8: can the contact occur (:func:`pathval.features.compatible_code`)."""
+        """Kleene int8: can the contact occur (:func:`pathval.contacts.features.compatible_code`)."""
         return compatible_code(self.gap, self.along, self.along_max, self.app)
 
     def touch(self) -> np.ndarray:
-        """bool: may the features touch (:func:`pathval.features.touch_code` not FALSE)."""
+        """bool: may the features touch (:func:`pathval.contacts.features.touch_code` not FALSE)."""
         return touch_code(self.gap, self.along, self.along_max) != -1
 
 
@@ -258,7 +258,7 @@ def _edge_vertex(td, G, F, poses, items, I, tolerances, want):
 
 
 def enclosures_at(td, ch, items, bounds, *, tolerances=True, need="all"):
-    """:func:`contact_enclosures` of bisection items (:class:`pathval.scene.Item`) of the
+    """:func:`contact_enclosures` of bisection items (:class:`pathval.contacts.scene.Item`) of the
     samples ``ch`` at parameter boxes given by their bounds (one six-tuple per item).
     Returns the enclosures and the items' sample indices."""
     smp = np.array([it.smp for it in items], dtype=np.int64)
@@ -309,7 +309,7 @@ def contact_geometry(task, c, contact: BasicContact, params: ParameterBox | None
 def polygon_vertex_convexity(vertices, i, tolerance) -> Truth:
     """Can vertex i of a CCW polygon be convex (interior angle <= 180°) when every vertex
     moves within ``tolerance`` (box)?  TRUE: certainly convex; FALSE: certainly reflex.
-    Scalar form of :func:`pathval.scene.convexity_code` (exact)."""
+    Scalar form of :func:`pathval.contacts.scene.convexity_code` (exact)."""
     E = ExactIntervals
     n = len(vertices)
     vx = E.from_fmpq([Q(v[0]) for v in vertices])

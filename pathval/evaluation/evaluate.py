@@ -20,7 +20,7 @@ one whose status is "possible" cannot be certified and is AMBIGUOUS.
 method on a block of samples at once, in one arithmetic (:mod:`exactgeo.arithmetics`):
 
 * ``"certified"`` (default): :class:`~exactgeo.CertifiedFloats`; the items the floats
-  leave undecided and thin (:mod:`pathval.escalation`) are re-run, through the same code,
+  leave undecided and thin (:mod:`pathval.evaluation.escalation`) are re-run, through the same code,
   in :class:`~exactgeo.ExactIntervals`. Every float enclosure contains the exact one, so
   a certain float decision is the exact one; the class is the exact class or, where only
   exact arithmetic decides a tie and the thin test misses it, AMBIGUOUS.
@@ -44,17 +44,17 @@ from dataclasses import dataclass
 from exactgeo import CertifiedFloats, ExactIntervals, NearestFloats, Q, Truth
 from flint import fmpq
 
-from .collision import COLLIDING as ST_COLLIDING
-from .collision import POSSIBLY_COLLIDING
-from .contacts import BasicContact
-from .corrective import DEFAULT_CORRECTIVE_BUDGET, CorrectiveResult, corrective_batch
-from .errors import PathvalError
+from ..contacts.collision import COLLIDING as ST_COLLIDING
+from ..contacts.collision import POSSIBLY_COLLIDING
+from ..contacts.enclosures import BasicContact
+from ..motion.corrective import DEFAULT_CORRECTIVE_BUDGET, CorrectiveResult, corrective_batch
+from ..errors import PathvalError
 from .escalation import robust_test, thin_corrective, thin_motion
-from .features import body_pose_error_bound
-from .identification import ContactIdentification, identify_block
-from .limits import MAX_SAMPLES, check_sample_count, segment_sample_count
-from .motion import DEFAULT_SPLIT_BUDGET, MotionRegion, motion_batch
-from .scene import Item, Samples, scene_data
+from ..contacts.features import body_pose_error_bound
+from ..contacts.identification import ContactIdentification, identify_block
+from ..limits import MAX_SAMPLES, check_sample_count, segment_sample_count
+from ..motion.regions import DEFAULT_SPLIT_BUDGET, MotionRegion, motion_batch
+from ..contacts.scene import Item, Samples, scene_data
 
 __all__ = [
     "FREE",
@@ -108,7 +108,7 @@ class ContactResult:
 
     def as_dict(self, prove: bool = True) -> dict:
         """JSON-ready; ``prove``: attempt the witness proof of a −1 (see
-        :meth:`pathval.motion.MotionRegion.as_dict`)."""
+        :meth:`pathval.motion.regions.MotionRegion.as_dict`)."""
         out = self.contact.as_dict()
         out.update(self.region.as_dict(prove))
         out["error_corrective"] = None if self.corrective is None else self.corrective.as_json()
@@ -290,15 +290,15 @@ def evaluate_samples(task, samples, *, mode: str = "certified",
     ``mode``: "certified" (default), "exact" or "float" (uncertified; module docstring).
     ``progress(done, total)`` is called after each sample's result is built. ``stats``
     (optional :class:`EvaluationStats`) receives counters. Budgets as in
-    :func:`pathval.motion.motion_region` and :func:`pathval.corrective.error_corrective`.
+    :func:`pathval.motion.regions.motion_region` and :func:`pathval.motion.corrective.error_corrective`.
     Samples are evaluated ``chunk`` at a time; with ``stop_when`` the results end at the
     first one for which ``stop_when(result)`` is true (the rest is not evaluated).
 
     ``ends`` (one end configuration per sample, or None): sample k is the piece of path
-    from its configuration to ``ends[k]`` (:class:`pathval.scene.Samples`), and its class
+    from its configuration to ``ends[k]`` (:class:`pathval.contacts.scene.Samples`), and its class
     holds for every configuration of the piece. ``T``: the time of the error-corrective
     test (1: the paper's one-step test; 0: the continuous condition of a piece,
-    :func:`pathval.corrective.margins`). Pieces are not re-run in exact arithmetic
+    :func:`pathval.motion.corrective.margins`). Pieces are not re-run in exact arithmetic
     (their float answers are certified; thinness is a point-sample policy).
     """
     cls = _arithmetic(mode)
@@ -326,9 +326,9 @@ def evaluate_samples(task, samples, *, mode: str = "certified",
 def identify_samples(task, samples, *, mode: str = "certified",
                      stats: EvaluationStats | None = None) -> list[ContactIdentification]:
     """The Contact Identification of every sample ``(c, v)`` (or bare configuration
-    ``c``) in one pass: a :class:`~pathval.identification.ContactIdentification` per
+    ``c``) in one pass: a :class:`~pathval.contacts.identification.ContactIdentification` per
     sample (with an empty ``geometry`` dict). ``mode="certified"``: S contains every
-    contact that :func:`pathval.identification.identify_contacts` finds compatible."""
+    contact that :func:`pathval.contacts.identification.identify_contacts` finds compatible."""
     cls = _arithmetic(mode)
     td = scene_data(task, cls)
     certified = mode == "certified"

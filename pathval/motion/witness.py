@@ -41,9 +41,9 @@ from exactgeo import Interval, Truth
 
 from exactgeo import Q, point_strictly_inside
 
-from . import geometry as g
-from .contacts import VERTEX_EDGE, BasicContact, ParameterBox, contact_geometry
-from .features import in_edge
+from ..contacts import geometry as g
+from ..contacts.enclosures import VERTEX_EDGE, BasicContact, ParameterBox, contact_geometry
+from ..contacts.features import in_edge
 
 __all__ = ["PoseError", "Realization", "ContactRealization", "prove_occurrence"]
 

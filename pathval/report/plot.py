@@ -11,7 +11,7 @@ exit code 2).
   title; written to a file.
 * :func:`plot_contact_world` -- on a given axes: obstacle, object outline at a
   configuration, contact point, friction cone (two rays), commanded velocity arrow.
-* :func:`plot_explain` -- a file with the world view and, when :mod:`pathval.dualplane`
+* :func:`plot_explain` -- a file with the world view and, when :mod:`pathval.motion.dualplane`
   provides ``plot_dual_plane``, the dual-plane view (a placeholder panel otherwise).
 """
 
@@ -21,7 +21,7 @@ import math
 
 from exactgeo.errors import ExactGeoError
 
-from .errors import InputError, PathvalError
+from ..errors import InputError, PathvalError
 
 __all__ = [
     "PlotUnavailable",
@@ -425,16 +425,16 @@ def plot_contact_world(ax, task, c, contact, v, *, mu=None):
 
 
 def _dual_panel(ax, task, c, contact, v):
-    """The dual-plane panel from :mod:`pathval.dualplane` when it exists, or a
+    """The dual-plane panel from :mod:`pathval.motion.dualplane` when it exists, or a
     placeholder text; returns a short note saying which was drawn."""
     try:
-        from .dualplane import plot_dual_plane  # written by another helper; optional
+        from ..motion.dualplane import plot_dual_plane  # written by another helper; optional
     except ImportError:
         plot_dual_plane = None
     if plot_dual_plane is None or contact is None:
         ax.set_axis_off()
         why = ("no compatible contact" if contact is None
-               else "the dual-plane view is not available (pathval.dualplane is missing)")
+               else "the dual-plane view is not available (pathval.motion.dualplane is missing)")
         ax.text(0.5, 0.5, why, ha="center", va="center", wrap=True, fontsize=10,
                 transform=ax.transAxes)
         ax.set_title("dual plane", fontsize=9)
@@ -454,7 +454,7 @@ def _dual_panel(ax, task, c, contact, v):
 
 def plot_explain(task, c, contact, v, filename, *, title=None) -> str:
     """Two panels written to ``filename``: :func:`plot_contact_world` and the dual plane
-    (or a placeholder when :mod:`pathval.dualplane` is unavailable or has no answer);
+    (or a placeholder when :mod:`pathval.motion.dualplane` is unavailable or has no answer);
     only the world view when ``contact`` is None. Returns ``filename``."""
     plt = require_matplotlib()
     check_drawable(task, ("--at", c), ("--velocity", v))

@@ -15,10 +15,10 @@ keeps its (certified) float answer, which is then at most more conservative than
 exact one. The collision status escalates on its own test (:func:`touch_robust`): where
 it hangs on a pair that touches only within rounding of its float enclosure.
 
-It reads the data the bisections of :mod:`pathval.motion` and :mod:`pathval.corrective`
+It reads the data the bisections of :mod:`pathval.motion.regions` and :mod:`pathval.motion.corrective`
 keep for their undecided boxes (nothing is evaluated twice).
 
-May use: :mod:`pathval.mechanics`, :mod:`pathval.features`.
+May use: :mod:`pathval.contacts.mechanics`, :mod:`pathval.contacts.features`.
 """
 
 from __future__ import annotations
@@ -27,8 +27,8 @@ import numpy as np
 
 from exactgeo.floatintervals import fmpq_to_float_up
 
-from .features import body_pose_error_bound
-from .mechanics import contact_forms, decisions
+from ..contacts.features import body_pose_error_bound
+from ..contacts.mechanics import contact_forms, decisions
 
 __all__ = ["THIN_RELATIVE", "Magnitudes", "thin", "thin_motion", "thin_corrective",
            "robust_test"]
@@ -183,7 +183,7 @@ def thin_corrective(td, ch, items) -> dict:
 
 
 def robust_test(td):
-    """``(margin, touch_robust)`` for :func:`pathval.identification.identify_block`: box
+    """``(margin, touch_robust)`` for :func:`pathval.contacts.identification.identify_block`: box
     overlaps and touching pairs with a margin that exceeds any float-vs-exact discrepancy
     (rounding, the sine/cosine widening), so that the exact arithmetic finds them too."""
     reach = _length_scale(td) + _float_up(sum(body_pose_error_bound(td.task)[:2])) + 1.0

@@ -9,7 +9,7 @@ Guarantees (``docs/model.md``, "Contact identification"):
 * **Sound compatibility.** A basic contact that occurs for some realization of the
   uncertainty (gap zero, contact point within the edge, adjacent edges outside) is always
   in S. S may contain contacts that cannot occur (over-approximation is the safe side).
-* **Collision status** (:mod:`pathval.collision`). ``"free"`` only when no realization
+* **Collision status** (:mod:`pathval.contacts.collision`). ``"free"`` only when no realization
   makes the object overlap an obstacle; ``"colliding"`` only when every realization does;
   ``"possible"`` otherwise.
 * **Distinguishability.** d is TRUE only when S holds at most one basic contact. Any two
@@ -22,11 +22,11 @@ Guarantees (``docs/model.md``, "Contact identification"):
 
 The identification is written once, over a block of samples in any arithmetic of
 :mod:`exactgeo.arithmetics` (:func:`identify_block`); :func:`identify_contacts` is its
-scalar form in exact rational intervals, with the force test of :mod:`pathval.forces`.
+scalar form in exact rational intervals, with the force test of :mod:`pathval.contacts.forces`.
 
-May use: :mod:`exactgeo`, :mod:`pathval.features`, :mod:`pathval.contacts`,
-:mod:`pathval.collision`, :mod:`pathval.forces`, :mod:`pathval.scene`,
-:mod:`pathval.planar`, :mod:`pathval.errors`.
+May use: :mod:`exactgeo`, :mod:`pathval.contacts.features`, :mod:`pathval.contacts.enclosures`,
+:mod:`pathval.contacts.collision`, :mod:`pathval.contacts.forces`, :mod:`pathval.contacts.scene`,
+:mod:`pathval.contacts.planar`, :mod:`pathval.errors`.
 """
 
 from __future__ import annotations
@@ -39,11 +39,18 @@ from exactgeo import ExactIntervals, Interval, Q, Truth
 from flint import fmpq
 from exactgeo.floatintervals import TRUTH_FALSE, as_truth
 
-from .collision import (COLLIDING, FREE_OF_COLLISION, POSSIBLY_COLLIDING, CollisionStatus,
-                        collision_status, nominal_overlaps, overlap_explained,
-                        overlap_explained_on_piece)
-from .contacts import BasicContact, contact_enclosures, contact_geometry
-from .errors import CertificationError
+from .collision import (
+    COLLIDING,
+    FREE_OF_COLLISION,
+    POSSIBLY_COLLIDING,
+    CollisionStatus,
+    collision_status,
+    nominal_overlaps,
+    overlap_explained,
+    overlap_explained_on_piece,
+)
+from .enclosures import BasicContact, contact_enclosures, contact_geometry
+from ..errors import CertificationError
 from .forces import force_compatible, force_domain_generators
 from .planar import rotate, rotation, with_tolerance
 from .features import in_edge_code
@@ -66,7 +73,7 @@ class ContactIdentification:
     """Result of :func:`identify_contacts`.
 
     ``contacts``: S, sorted; ``distinguishable``: d; ``collision``: "free", "colliding"
-    or "possible" (a :class:`~pathval.collision.CollisionStatus`); ``touching``: feature
+    or "possible" (a :class:`~pathval.contacts.collision.CollisionStatus`); ``touching``: feature
     pairs that may touch (S plus inapplicable ones); ``geometry``: the enclosures of each
     contact in S (filled by :func:`identify_contacts` only); ``notes``: human-readable
     reasons.
@@ -178,7 +185,7 @@ def identify_block(td, ch, *, certified=True, robust=None, stats=None, keep=None
     ``certified``: in a float arithmetic, hand what the floats cannot settle to the exact
     arithmetic through the same code (a nominal overlap the floats leave undecided; a
     collision status that hangs on a pair touching only within rounding). ``robust``:
-    ``(margin, touch_robust(td, G))`` of that test (pathval.escalation). ``keep(s,
+    ``(margin, touch_robust(td, G))`` of that test (pathval.evaluation.escalation). ``keep(s,
     contact)``: None to keep a contact in S, or the note that removes it."""
     margin, touch_robust = robust if robust is not None else (None, None)
     near, items, rob_box = candidate_pairs(td, ch, margin)
@@ -222,7 +229,7 @@ def _nominal_overlap_table(td, ch, near, per, certified, stats):
     inapplicable touches), in ``td``'s arithmetic; in certified float mode the undecided
     ones again in exact arithmetic (same code). For a piece of path: at its start (key ``(s, o)``)
     and over the whole piece (key ``("piece", s, o)``), as
-    :func:`~pathval.collision.collision_status` needs them."""
+    :func:`~pathval.contacts.collision.collision_status` needs them."""
     need: dict = {}
     for s in range(ch.S):
         sset = {c for c, _ in per[s][2]}
@@ -339,7 +346,7 @@ def touchable_on_piece(td, ch, s, pairs) -> set:
     least −reach·|edge| (:func:`_push_reach`), so pushing along the normal by the
     nominal penetration, at most the reach, closes the gap with the point still on the
     edge (intermediate values). Used to explain nominal overlaps along a piece
-    (:func:`pathval.collision.overlap_explained_on_piece`)."""
+    (:func:`pathval.contacts.collision.overlap_explained_on_piece`)."""
     if not pairs:
         return set()
     cls = td.cls

@@ -7,12 +7,12 @@ command breaks the contact, −1 = cannot be determined.
 Guarantee (certified): a label k >= 0 is returned only when *every* realization of the
 uncertainty (sources a-d, friction interval) gives k under the exact one-contact damping
 solution; otherwise −1, with a reason. The enclosure of the contact geometry
-(:mod:`pathval.contacts`) is evaluated on the whole parameter box, and the box is bisected
+(:mod:`pathval.contacts.enclosures`) is evaluated on the whole parameter box, and the box is bisected
 (object rotation, obstacle rotation, friction) up to a budget while the label is
 undetermined. When two sub-boxes of the parameters give different certain labels, the −1
 carries them as a witness: each witness box gives its label for every realization inside
 it. :attr:`MotionRegion.occurs` (computed on first access, by
-:func:`pathval.witness.prove_occurrence`) looks in each of the two boxes for a realization
+:func:`pathval.motion.witness.prove_occurrence`) looks in each of the two boxes for a realization
 at which the contact really occurs; when both are found the ambiguity is proven real: two
 realizations of the stated uncertainty, each with the contact, give different motions.
 Otherwise the witness only shows that the contact is not excluded in the two boxes.
@@ -20,10 +20,10 @@ Otherwise the witness only shows that the contact is not excluded in the two box
 The bisection is written once, over batches of (sample, contact) items in any arithmetic
 of :mod:`exactgeo.arithmetics` (:func:`motion_batch`); :func:`motion_region` is its scalar
 form in exact rational intervals. The rule of the labels is
-:func:`pathval.mechanics.modes_and_labels`.
+:func:`pathval.contacts.mechanics.modes_and_labels`.
 
-May use: :mod:`exactgeo`, :mod:`pathval.features`, :mod:`pathval.contacts`,
-:mod:`pathval.mechanics`, :mod:`pathval.scene`, :mod:`pathval.witness`.
+May use: :mod:`exactgeo`, :mod:`pathval.contacts.features`, :mod:`pathval.contacts.enclosures`,
+:mod:`pathval.contacts.mechanics`, :mod:`pathval.contacts.scene`, :mod:`pathval.motion.witness`.
 """
 
 from __future__ import annotations
@@ -36,9 +36,29 @@ import numpy as np
 from exactgeo import ExactIntervals, Interval, Q, Truth
 from exactgeo.floatintervals import TRUTH_FALSE, TRUTH_TRUE
 
-from .contacts import BasicContact, ContactGeometry, ParameterBox, enclosures_at, parameter_box
-from .mechanics import REGION_NAMES, Region, contact_forms, modes_and_labels, region_label
-from .scene import BisectionTree, Item, LevelData, Samples, level_batch, next_level, scene_data
+from ..contacts.enclosures import (
+    BasicContact,
+    ContactGeometry,
+    ParameterBox,
+    enclosures_at,
+    parameter_box,
+)
+from ..contacts.mechanics import (
+    REGION_NAMES,
+    Region,
+    contact_forms,
+    modes_and_labels,
+    region_label,
+)
+from ..contacts.scene import (
+    BisectionTree,
+    Item,
+    LevelData,
+    Samples,
+    level_batch,
+    next_level,
+    scene_data,
+)
 from .witness import prove_occurrence
 
 __all__ = ["MotionRegion", "motion_region", "region_of_geometry", "witnessed_region",
@@ -65,7 +85,7 @@ class MotionRegion:
 
     @cached_property
     def occurs(self):
-        """For a witness: one :class:`pathval.witness.ContactRealization` per witness box,
+        """For a witness: one :class:`pathval.motion.witness.ContactRealization` per witness box,
         each proving a realization in that box at which the contact occurs, so the two
         different certain labels are outcomes of real contacts and the ambiguity is real.
         None when there is no witness or no proof was found (computed on first access,

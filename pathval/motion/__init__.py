@@ -1,0 +1,108 @@
+"""Motion analysis: motion regions, witnesses, the Error-Corrective test, the dual plane.
+
+Holds the motion region with bisection (``regions``), the proof that a witness contact
+occurs (``witness``), the Error-Corrective margin of §3.3 (``corrective``) and the exact
+dual-plane construction of §4 with its figure (``decomposition``, ``dualplane``).
+
+May use: :mod:`pathval.contacts`, :mod:`pathval.task`, :mod:`pathval.errors`,
+:mod:`pathval.limits`, :mod:`exactgeo`.
+"""
+
+from . import regions, witness, corrective, decomposition, dualplane
+from .regions import (
+    MotionRegion,
+    motion_region,
+    region_of_geometry,
+    witnessed_region,
+    witness_reason,
+    undecided_reason,
+    motion_batch,
+    labels_at,
+    NOT_OCCURRING,
+    DEFAULT_SPLIT_BUDGET,
+)
+from .witness import (
+    PoseError,
+    Realization,
+    ContactRealization,
+    prove_occurrence,
+)
+from .corrective import (
+    CorrectiveResult,
+    error_corrective,
+    corrective_verdict,
+    corrective_batch,
+    margin_formula,
+    margins,
+    margins_at,
+    stick_determinant,
+    DEFAULT_CORRECTIVE_BUDGET,
+)
+from .decomposition import (
+    BREAK,
+    STICK,
+    SLIDE_POS,
+    SLIDE_NEG,
+    REGION_NAMES,
+    ContactInputError,
+    IllPosedContactError,
+    ContactFrame,
+    Decomposition,
+    contact_frame,
+    decompose,
+    valid_modes,
+    region_by_decomposition,
+    label_of,
+)
+from .dualplane import (
+    DualPartition,
+    partition,
+    region_by_dual_plane,
+    classify_dual_point,
+    plot_dual_plane,
+)
+
+__all__ = [
+    "MotionRegion",
+    "motion_region",
+    "region_of_geometry",
+    "witnessed_region",
+    "witness_reason",
+    "undecided_reason",
+    "motion_batch",
+    "labels_at",
+    "NOT_OCCURRING",
+    "DEFAULT_SPLIT_BUDGET",
+    "PoseError",
+    "Realization",
+    "ContactRealization",
+    "prove_occurrence",
+    "CorrectiveResult",
+    "error_corrective",
+    "corrective_verdict",
+    "corrective_batch",
+    "margin_formula",
+    "margins",
+    "margins_at",
+    "stick_determinant",
+    "DEFAULT_CORRECTIVE_BUDGET",
+    "BREAK",
+    "STICK",
+    "SLIDE_POS",
+    "SLIDE_NEG",
+    "REGION_NAMES",
+    "ContactInputError",
+    "IllPosedContactError",
+    "ContactFrame",
+    "Decomposition",
+    "contact_frame",
+    "decompose",
+    "valid_modes",
+    "region_by_decomposition",
+    "label_of",
+    "DualPartition",
+    "partition",
+    "region_by_dual_plane",
+    "classify_dual_point",
+    "plot_dual_plane",
+]
