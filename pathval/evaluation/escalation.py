@@ -177,6 +177,9 @@ def thin_corrective(td, ch, items) -> dict:
         th = _thin_forms(f, fm, G.mu, q) | _geom_thin(td, G)
         if act.size:
             th[act] |= thin(margin[act], scale)
+            # the sign of the nominal gap chooses the reference of the constrained test
+            L = _length_scale(td)
+            th[act] |= thin(G.gap_c[act], np.full(act.size, 4.0 * L * L))
         return th
 
     return _per_item(items, flags)

@@ -37,7 +37,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from exactgeo import ExactIntervals, Interval, Q, Truth
-from exactgeo.floatintervals import TRUTH_FALSE
+from exactgeo.floatintervals import TRUTH_FALSE, TRUTH_TRUE
 from flint import fmpq
 
 from ..contacts.enclosures import BasicContact, ParameterBox, enclosures_at, parameter_box
@@ -50,6 +50,7 @@ from ..contacts.mechanics import (
     modes_and_labels,
 )
 from ..contacts.planar import inverse, rotate
+from .constrained import constrained_margins
 from ..contacts.scene import (
     BisectionTree,
     Item,
@@ -60,11 +61,18 @@ from ..contacts.scene import (
     scene_data,
 )
 
-__all__ = ["CorrectiveResult", "error_corrective", "corrective_verdict", "corrective_batch",
+__all__ = ["CORRECTIVE_METHODS", "CorrectiveResult", "error_corrective", "corrective_verdict", "corrective_batch",
            "margin_formula", "margins", "margins_at", "stick_determinant",
            "DEFAULT_CORRECTIVE_BUDGET"]
 
 DEFAULT_CORRECTIVE_BUDGET = 16
+
+#: The error-corrective tests (``[method] corrective`` of a task, ``--corrective``):
+#: "constrained" (the default) measures the deviation against the nominal motion as
+#: constrained by the contact where the nominal configuration is at or beyond the
+#: surface, and is the paper's test where it is certainly outside; "paper" is the
+#: paper's test everywhere (docs/model.md, "Error-corrective test").
+CORRECTIVE_METHODS = ("constrained", "paper")
 
 _STICK, _SP, _SM = MODES.index(STICK), MODES.index(SLIDE_POS), MODES.index(SLIDE_NEG)
 
@@ -114,7 +122,7 @@ def margin_formula(pairing, quad, T):
     return pairing * 2 + quad * (Q(T) if isinstance(T, (int, fmpq)) else T)
 
 
-def margins(td, G, v, T=1):
+def margins(td, G, v, T=1, method="paper", kinds=None, rigid=None):
     """Enclosures of E = 2 Δ·w_R + T w_Rᵀ B⁻¹ w_R for a batch of items (one parameter box
     each): ``(margin, has, data)``. ``T = 1``: the paper's one-step test at a sample.
     ``T = 0``: the **continuous condition** of a piece of path, E₀ = 2 Δ·w_R <= 0, which
@@ -122,7 +130,14 @@ def margins(td, G, v, T=1):
     does not grow; ``proofs/continuous_corrective.py``). E₀ <= E for every T >= 0, so the
     one-step test at a configuration implies the continuous one there. ``has`` is False
     where the contact mode is not certain (then the margin means nothing); ``data`` = (forms, decisions, (active indices, term scale),
-    velocities) for the escalation test. Break gives E = 0. Certified."""
+    velocities) for the escalation test. Break gives E = 0. Certified.
+
+    ``method="constrained"`` (with the items' ``kinds`` and ``rigid`` flags, see
+    :func:`pathval.motion.constrained.constrained_margins`): per realization the
+    reference is the nominal configuration c where its gap φ(c) > 0 (the paper's E) and
+    the nominal constrained configuration c_P where φ(c) <= 0 (E'); a box where the sign
+    of φ(c) is not certain gets the hull of both, and one where the mode at c_P is not
+    certainly that at c_A has no margin."""
     cls = td.cls
     vx, vy, w = v
     # velocities in the obstacle's actual frame (rotation-invariant quantities)
@@ -161,14 +176,29 @@ def margins(td, G, v, T=1):
         margin[act] = margin_formula(pairing, quad, T).rounded(80)
         if not cls.exact:
             scale = 2.0 * (fa.mag() * n_delta.mag() + fta.mag() * t_delta.mag()) + quad.mag()
-    return margin, mode >= 0, (f, q, (act, scale), (vrx, vry, w))
+    has = mode >= 0
+    if method == "constrained" and act.size:
+        paper = margin[act]
+        con, has_c, sc = constrained_margins(td, G, (vrx, vry, w), mode, act, kinds[act],
+                                             rigid[act], T, margin_formula)
+        outside = G.gap_c[act].is_positive()  # the nominal configuration is off the surface
+        margin[act] = cls.where(outside == TRUTH_TRUE, paper,
+                                cls.where(outside == TRUTH_FALSE, con, paper.hull(con)))
+        has[act] &= (outside == TRUTH_TRUE) | has_c
+        if scale is not None:
+            scale = np.maximum(scale, sc)
+    elif method != "paper":
+        raise ValueError(f"unknown error-corrective method {method!r}")
+    return margin, has, (f, q, (act, scale), (vrx, vry, w))
 
 
-def margins_at(td, ch, items, bounds, T=1):
+def margins_at(td, ch, items, bounds, T=1, method="paper"):
     """Compatibility and :func:`margins` of each item at the parameter box of the given
     bounds, with the enclosures."""
     G, smp = enclosures_at(td, ch, items, bounds, need="corrective")
-    margin, has, data = margins(td, G, ch.velocities(smp), T)
+    kinds = np.array([it.kind for it in items], dtype=np.int64)
+    rigid = np.array([all(x == 0 for x in bd[:4]) for bd in bounds], dtype=bool)
+    margin, has, data = margins(td, G, ch.velocities(smp), T, method, kinds, rigid)
     return G.compatible(), margin, has, data, G
 
 
@@ -177,13 +207,13 @@ def _hull_total(it, iv):
         it.total = iv if it.total is None else it.total.hull(iv)
 
 
-def _levels(td, ch, items, budget, T):
+def _levels(td, ch, items, budget, T, method):
     """The level-by-level bisection (as in :mod:`pathval.motion.regions`), batched over all
     items: a box is decided when E <= 0 or E > 0 is certain there."""
 
     def evaluate(flat, nodes):
         bounds = [it.tree_in(td).bounds(nd) for it, nd in zip(flat, nodes)]
-        comp, margin, has, data, G = margins_at(td, ch, flat, bounds, T)
+        comp, margin, has, data, G = margins_at(td, ch, flat, bounds, T, method)
         pos = margin.is_positive()
         t_ok = has & (pos == TRUTH_FALSE)  # E <= 0
         f_ok = has & (pos == 1)  # E > 0
@@ -227,23 +257,30 @@ def _levels(td, ch, items, budget, T):
         active = nxt
 
 
-def corrective_batch(td, ch, items, budget=DEFAULT_CORRECTIVE_BUDGET, T=1) -> None:
+def corrective_batch(td, ch, items, budget=DEFAULT_CORRECTIVE_BUDGET, T=1,
+                     method=None) -> None:
     """The certified error-corrective answer of every item (``it.result``, a
     :class:`CorrectiveResult`) in ``td``'s arithmetic. An item with ``it.und`` set ended
-    with undecided boxes; a filter may re-run it in a finer arithmetic."""
-    _levels(td, ch, items, budget, T)
+    with undecided boxes; a filter may re-run it in a finer arithmetic. ``method``: one
+    of :data:`CORRECTIVE_METHODS`; None: the task's (``Task.corrective``)."""
+    if method is None:
+        method = getattr(td.task, "corrective", "paper")
+    _levels(td, ch, items, budget, T, method)
     for it in items:
         it.result = corrective_verdict(it.saw_t, it.saw_f, it.und, it.total)
 
 
 def error_corrective(task, c, contact: BasicContact, v, *, T=1,
                      budget: int = DEFAULT_CORRECTIVE_BUDGET,
-                     params: ParameterBox | None = None) -> CorrectiveResult:
+                     params: ParameterBox | None = None,
+                     method: str = "paper") -> CorrectiveResult:
     """Certified Error-Corrective answer for command ``v`` (displacement per unit time,
     world frame) at measured configuration ``c`` and basic contact ``contact``
     (:func:`corrective_batch` for one item, exact rational intervals).
 
     TRUE only when every contact configuration of the domain is error-corrective.
+    ``method``: "paper" (default here: the paper's test) or "constrained"; None: the
+    task's.
     """
     v = tuple(Q(x) for x in v)
     td = scene_data(task, ExactIntervals)
@@ -251,7 +288,7 @@ def error_corrective(task, c, contact: BasicContact, v, *, T=1,
     kind, f_obj, o, g = td.item_of(contact)
     it = Item(0, kind, f_obj, o, g, BisectionTree(params, ExactIntervals) if params else None)
     td.check_edges(np.array([kind]), np.array([f_obj]), np.array([g]))
-    corrective_batch(td, ch, [it], budget, T)
+    corrective_batch(td, ch, [it], budget, T, method)
     return it.result
 
 

@@ -58,7 +58,11 @@ __all__ = [
 ]
 
 
-_TOP_KEYS = ("name", "object", "obstacle", "uncertainty", "control", "path")
+_TOP_KEYS = ("name", "object", "obstacle", "uncertainty", "control", "path", "method")
+
+#: The values of ``[method] corrective`` (as :data:`pathval.motion.corrective.CORRECTIVE_METHODS`;
+#: the task stage may not import the motion stage).
+CORRECTIVE_CHOICES = ("constrained", "paper")
 
 
 def parse_task(data: dict, source: str = "<dict>", *, default_name: str = "task") -> Task:
@@ -176,6 +180,16 @@ def parse_task(data: dict, source: str = "<dict>", *, default_name: str = "task"
         cfgs.append(Pose(*(c.number(v[k], f"{f}[{k}]") for k in range(3))))
     step = c.positive(pt["step"], "path.step", "step")
 
+    # method ---------------------------------------------------------------------------
+    corrective = "constrained"
+    if "method" in top:
+        mt = c.table(top["method"], "method", ("corrective",))
+        if "corrective" in mt:
+            corrective = c.string(mt["corrective"], "method.corrective")
+            if corrective not in CORRECTIVE_CHOICES:
+                c.fail("method.corrective", f"expected one of {', '.join(CORRECTIVE_CHOICES)}, "
+                                            f"got {_short(corrective)}")
+
     return Task(
         name=name,
         object=obj,
@@ -184,6 +198,7 @@ def parse_task(data: dict, source: str = "<dict>", *, default_name: str = "task"
         control=control,
         path=PathSpec(tuple(cfgs), step),
         source=source,
+        corrective=corrective,
     )
 
 
@@ -347,4 +362,5 @@ def task_to_dict(task: Task) -> dict:
             "configurations": [[_s(c.x), _s(c.y), _s(c.theta)] for c in task.path.configurations],
             "step": _s(task.path.step),
         },
+        "method": {"corrective": task.corrective},
     }

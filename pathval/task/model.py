@@ -247,6 +247,9 @@ class Task:
     control: Control
     path: PathSpec
     source: str | None = field(default=None, compare=False)
+    #: the error-corrective test (``[method] corrective``): "constrained" or "paper"
+    #: (:data:`pathval.motion.corrective.CORRECTIVE_METHODS`)
+    corrective: str = "constrained"
 
     def __post_init__(self):
         object.__setattr__(self, "obstacles", tuple(self.obstacles))
