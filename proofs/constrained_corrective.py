@@ -1,0 +1,349 @@
+"""Claims behind the error-corrective test of constrained motion (pathval.motion.constrained).
+
+The reference is the nominal constrained configuration c_P = c + s, s = −φ(c) ν_P/|ν_P|²
+(the nominal configuration moved along the contact normal onto the contact's C-surface,
+its orientation kept), moving with the nominal compliant velocity v_P = v + B⁻¹ w_R(c_P).
+A contact configuration c_A moves with v_A = v + B⁻¹ w_R(c_A), so Δ' = c_A − c_P moves
+with dΔ'/dt = B⁻¹ D, D = w_R(c_A) − w_R(c_P). This script shows:
+
+1. b · d/dt |Δ'|²_M = margin_formula(Δ'·D, DᵀB⁻¹D, T=0) = 2 Δ'·D along that motion, and
+   the one-step change (b/T)(|Δ' + T B⁻¹D|²_M − |Δ'|²_M) = margin_formula(Δ'·D, DᵀB⁻¹D, T)
+   (pathval.motion.corrective.margin_formula, the code's own formula); the one-step margin
+   exceeds the continuous one by T DᵀB⁻¹D >= 0, so a sample's TRUE implies the continuous
+   condition at it; a piece's T = 0 condition at every configuration of it gives a
+   non-increasing |Δ'| along the piece (proofs/continuous_corrective.py, claim 5);
+2. the shift puts c_P on the C-surface of the feature pair exactly, for both contact kinds
+   (the gap is affine along ν_P with slope |ν_P|²); when c is on the surface (φ = 0),
+   c_P = c: the reference coincides with the nominal configuration;
+3. the Differences arithmetic propagates actual − reference exactly (sums, products,
+   quotients, squares, on symbols);
+4. for an object vertex on an obstacle edge with no relative rotation error, the contact
+   quantities (d, ν) at c_A and c_P coincide, so D = 0 and the margin is 0;
+5. the code (pathval.motion.constrained.constrained_margins, through
+   pathval.motion.corrective.margins with method="constrained") run on random exact
+   point enclosures (both kinds, every mode, T in 0, 1, rigid and rotating items) encloses
+   E' computed here independently: geometry built in the world frame, the surface through
+   c_A, φ(c), c_P and both reactions solved afresh from the damping law (50-digit
+   mpmath), with the paper's margin where φ(c) > 0 (the reduction of the test);
+6. deliberately wrong variants fail claim 5: the shift with its sign flipped, the
+   reference's normal left at c_A's orientation for an edge-vertex contact, the T term
+   dropped;
+7. a realization of the peg along the wall (tilted 0.05 rad, sliding up) with a rotation
+   error of 0.002 rad where E' > 0: the deviation from the constrained nominal motion
+   grows, so the test must not certify rotating single contacts (docs/model.md).
+"""
+import os
+import random
+import sys
+import types
+
+import mpmath as mp
+import numpy as np
+import sympy as sp
+from flint import fmpq
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+from _check import claim, finish, zero  # noqa: E402
+
+from exactgeo import ExactIntervals  # noqa: E402
+from pathval.contacts import mechanics  # noqa: E402
+import pathval.motion.constrained as con  # noqa: E402
+import pathval.motion.corrective as code  # noqa: E402
+
+mp.mp.dps = 50
+
+# 1. ------------------------------------------------------------------------------------
+b, bt, T, t = sp.symbols("b b_theta T t", positive=True)
+M = sp.diag(1, 1, bt / b)
+Binv = sp.diag(1 / b, 1 / b, 1 / bt)
+Dfun = sp.Matrix([sp.Function(n)(t) for n in ("X", "Y", "Th")])
+wfun = sp.Matrix([sp.Function(n)(t) for n in ("Dx", "Dy", "Dt")])
+flow = {sp.Derivative(Dfun[i], t): (Binv * wfun)[i] for i in range(3)}
+ddt = sp.diff((Dfun.T * M * Dfun)[0], t).subs(flow)
+claim("b · d/dt |Δ'|²_M = margin_formula(Δ'·D, DᵀB⁻¹D, 0) along dΔ'/dt = B⁻¹D",
+      zero(b * ddt - code.margin_formula(Dfun.dot(wfun), (wfun.T * Binv * wfun)[0], 0)))
+Dp = sp.Matrix(sp.symbols("P_x P_y P_t", real=True))
+Dw = sp.Matrix(sp.symbols("D_x D_y D_t", real=True))
+pairing, quad = Dp.dot(Dw), (Dw.T * Binv * Dw)[0]
+step = ((Dp + T * Binv * Dw).T * M * (Dp + T * Binv * Dw))[0] - (Dp.T * M * Dp)[0]
+claim("(b/T)(|Δ' + T B⁻¹D|² − |Δ'|²) = margin_formula(Δ'·D, DᵀB⁻¹D, T)",
+      zero(b / T * step - code.margin_formula(pairing, quad, T)))
+claim("margin(T) − margin(0) = T DᵀB⁻¹D = T((D_x² + D_y²)/b + D_θ²/b_θ) >= 0",
+      zero(code.margin_formula(pairing, quad, T) - code.margin_formula(pairing, quad, 0)
+           - T * ((Dw[0]**2 + Dw[1]**2) / b + Dw[2]**2 / bt)))
+
+# 2. ------------------------------------------------------------------------------------
+x, y, th, Px, Py, h, ax, ay, Ux, Uy, Wx, Wy = sp.symbols(
+    "x y theta P_x P_y h a_x a_y U_x U_y W_x W_y", real=True)
+
+
+def R(q):
+    return sp.Matrix([[sp.cos(q), -sp.sin(q)], [sp.sin(q), sp.cos(q)]])
+
+
+J = sp.Matrix([[0, -1], [1, 0]])
+tv = sp.Matrix([x, y])
+nu = sp.Matrix([ay, -ax])  # vertex-edge: outward normal of the obstacle edge a
+gap_ve = lambda q, ang: nu.dot(q + R(ang) * sp.Matrix([Px, Py])) - h  # noqa: E731
+phi = gap_ve(tv, th)
+sP = -phi * nu / nu.dot(nu)
+claim("vertex-edge: gap(c + s) = 0 with s = −φ ν/|ν|²", zero(gap_ve(tv + sP, th)))
+nb = J * sp.Matrix([ax, ay])  # edge-vertex: inward normal of the object edge (body)
+gap_ev = lambda q, ang: nb.dot(sp.Matrix([Ux, Uy]) - R(-ang) * (sp.Matrix([Wx, Wy]) - q))  # noqa: E731
+phi_e = gap_ev(tv, th)
+nP = R(th) * nb
+sE = -phi_e * nP / nP.dot(nP)
+claim("edge-vertex: gap(c + s) = 0 with s = −φ ν_P/|ν_P|², ν_P = R(θ_c) ν_b",
+      zero(sp.simplify(gap_ev(tv + sE, th))))
+phs = sp.symbols("phi_c", real=True)
+claim("φ(c) = 0 gives s = 0 (c_P = c)",
+      all(zero((-phs * nu / nu.dot(nu))[i].subs(phs, 0)) for i in range(2)))
+
+# 3. ------------------------------------------------------------------------------------
+p1, d1, p2, d2 = sp.symbols("p1 d1 p2 d2", real=True)
+X1, X2 = con.Differences(p1, d1), con.Differences(p2, d2)
+A1, A2 = p1 + d1, p2 + d2
+ok3 = True
+for name, got, want in (("+", X1 + X2, A1 + A2), ("−", X1 - X2, A1 - A2), ("×", X1 * X2, A1 * A2),
+                        ("/", X1 / X2, A1 / A2), ("square", X1.square(), A1**2),
+                        ("−x", -X1, -A1), ("x×3", X1 * 3, 3 * A1), ("1−x", 1 - X1, 1 - A1)):
+    okk = zero(got.p + got.d - want) and zero(got.p - want.subs({d1: 0, d2: 0}))
+    claim(f"Differences {name}: p + d is the actual value, p the reference's", okk)
+    ok3 = ok3 and okk
+
+# 4. ------------------------------------------------------------------------------------
+dth = sp.symbols("dth", real=True)
+Pb = sp.Matrix([Px, Py])
+claim("vertex-edge, no relative rotation: d_A − d_P = (R(θ_c + Δθ) − R(θ_c)) P_b = 0 at Δθ = 0 "
+      "and ν_A = ν_P (the edge's), so D = 0",
+      zero(((R(th + dth) - R(th)) * Pb).subs(dth, 0)[0]) and
+      zero(((R(th + dth) - R(th)) * Pb).subs(dth, 0)[1]))
+
+# 5. ------------------------------------------------------------------------------------
+
+
+def _q(rng, lo, hi, den=10**6):
+    return fmpq(rng.randint(int(lo * den), int(hi * den)), den)
+
+
+def mpf(q):
+    return mp.mpf(int(q.p)) / int(q.q)
+
+
+def rot(a):
+    return mp.matrix([[mp.cos(a), -mp.sin(a)], [mp.sin(a), mp.cos(a)]])
+
+
+def forms(d, n):
+    tt = (n[1], -n[0])
+    N = mp.matrix([n[0], n[1], d[0] * n[1] - d[1] * n[0]])
+    Tm = mp.matrix([tt[0], tt[1], d[0] * tt[1] - d[1] * tt[0]])
+    return N, Tm
+
+
+def reaction(N, Tm, v, bb, bbt, mu, mode):
+    """w_R of the damping law B v_o = B v + w, w = f_n N + f_t T, solved afresh."""
+    A = mp.diag([1 / bb, 1 / bb, 1 / bbt])
+    Bv = mp.matrix([bb * v[0], bb * v[1], bbt * v[2]])
+    # N·A(Bv + fn N + ft T) = 0 (and T·(...) = 0 for stick)
+    aNN = (N.T * A * N)[0]
+    aNT = (N.T * A * Tm)[0]
+    aTT = (Tm.T * A * Tm)[0]
+    nB, tB = (N.T * A * Bv)[0], (Tm.T * A * Bv)[0]
+    if mode == mechanics.STICK:
+        det = aNN * aTT - aNT**2
+        fn = (-nB * aTT + tB * aNT) / det
+        ft = (-tB * aNN + nB * aNT) / det
+    else:
+        sg = 1 if mode == mechanics.SLIDE_POS else -1
+        fn = -nB / (aNN - sg * mu * aNT)
+        ft = -sg * mu * fn
+    return fn * N + ft * Tm, fn, ft
+
+
+def draw(rng, kind, rigid):
+    """A random scene in the world frame with c_A on the surface (exact inputs)."""
+    P = dict(kind=kind, b=_q(rng, 0.5, 3), bt=_q(rng, 10, 100), mu=_q(rng, 0, 1.0),
+             th=_q(rng, -0.3, 0.3), dth=fmpq(0) if rigid else _q(rng, -0.02, 0.02),
+             dt=(_q(rng, -0.3, 0.3), _q(rng, -0.3, 0.3)), c=(_q(rng, -3, 3), _q(rng, -3, 3)),
+             n=(_q(rng, -2, 2), _q(rng, 0.2, 2)), U=(_q(rng, -6, 6), _q(rng, -6, 6)),
+             v=(_q(rng, -1, 1), _q(rng, -1, 1), _q(rng, -0.05, 0.05)),
+             off=_q(rng, -0.4, 0.4))
+    return P
+
+
+def geometry(P):
+    """c_A, φ(c), c_P, d and ν at both, in 50 digits (independent of the code)."""
+    th_c, dthv = mpf(P["th"]), mpf(P["dth"])
+    th_a = th_c + dthv
+    c = mp.matrix([mpf(P["c"][0]), mpf(P["c"][1])])
+    tA = c + mp.matrix([mpf(P["dt"][0]), mpf(P["dt"][1])])
+    n = mp.matrix([mpf(P["n"][0]), mpf(P["n"][1])])
+    U = mp.matrix([mpf(P["U"][0]), mpf(P["U"][1])])
+    if P["kind"] == 0:  # object vertex U (body) on an obstacle edge of normal n
+        dA = rot(th_a) * U
+        hh = (n.T * (tA + dA))[0]  # the edge's line through the vertex at c_A
+        ph = (n.T * (c + rot(th_c) * U))[0] - hh
+        nA = nP = n
+        tP = c - ph * nP / (nP.T * nP)[0]
+        dP = rot(th_c) * U
+    else:  # object edge (inward normal n, body, through U) on an obstacle vertex W
+        W = tA + rot(th_a) * U  # the vertex on the edge at c_A
+        ph = (n.T * (U - rot(-th_c) * (W - c)))[0]
+        nA, nP = rot(th_a) * n, rot(th_c) * n
+        tP = c - ph * nP / (nP.T * nP)[0]
+        dA, dP = W - tA, W - tP
+    NA = mp.matrix([nA[0], nA[1], dA[0] * nA[1] - dA[1] * nA[0]])
+    rho = NA[0] * (tA[0] - c[0]) + NA[1] * (tA[1] - c[1]) + NA[2] * dthv + ph  # N·Δ = −φ + ρ
+    return dict(tA=tA, tP=tP, c=c, dA=dA, dP=dP, nA=nA, nP=nP, phi=ph, dth=dthv, rho=rho)
+
+
+def tiny(vals, eps=mp.mpf(10)**-40):
+    lo = [fmpq(int(mp.floor((v - eps) * 10**45)), 10**45) for v in vals]
+    hi = [fmpq(int(mp.ceil((v + eps) * 10**45)), 10**45) for v in vals]
+    return ExactIntervals.from_bounds(lo, hi)
+
+
+def run(pts, Tv, bb, bbt):
+    """pathval.motion.corrective.margins(method="constrained") on one batch."""
+    X = ExactIntervals
+    geo = [geometry(P) for P in pts]
+    exact = lambda f: X.from_fmpq([f(P) for P in pts])  # noqa: E731
+    td = types.SimpleNamespace(cls=X, b=X.from_fmpq(bb), bt=X.from_fmpq(bbt),
+                               inv_L2=X.from_fmpq(bb / bbt))
+    G = types.SimpleNamespace(
+        drx=tiny([g["dA"][0] for g in geo]), dry=tiny([g["dA"][1] for g in geo]),
+        nrx=tiny([g["nA"][0] for g in geo]), nry=tiny([g["nA"][1] for g in geo]),
+        rot_obs=(X.from_fmpq([fmpq(1)] * len(pts)), X.from_fmpq([fmpq(0)] * len(pts))),
+        mu=exact(lambda P: P["mu"]), gap_c=tiny([g["phi"] for g in geo]),
+        curv=X.from_fmpq([fmpq(int(mp.ceil(abs(g["rho"]) * 10**45)), 10**45) for g in geo]),
+        dtx=exact(lambda P: P["dt"][0]), dty=exact(lambda P: P["dt"][1]),
+        dth=exact(lambda P: P["dth"]))
+    v = tuple(exact(lambda P, k=k: P["v"][k]) for k in range(3))
+    kinds = np.array([P["kind"] for P in pts])
+    rigid = np.array([P["dth"] == 0 for P in pts])
+    margin, has, data = code.margins(td, G, v, Tv, "constrained", kinds, rigid)
+    _, mode, _, _, _ = mechanics.modes_and_labels(data[0], G.mu)
+    return geo, mode, has, margin
+
+
+def reference(P, g, mode, Tv, bb, bbt):
+    """E' (φ(c) <= 0) or the paper's E (φ(c) > 0) at the point, from scratch."""
+    v = [mpf(x) for x in P["v"]]
+    mu = mpf(P["mu"])
+    NA, TA = forms(g["dA"], g["nA"])
+    wA, fnA, ftA = reaction(NA, TA, v, bb, bbt, mu, mode)
+    A = mp.diag([1 / bb, 1 / bb, 1 / bbt])
+    if g["phi"] > 0:  # the paper's test: reference c itself, free
+        Delta = mp.matrix([g["tA"][0] - g["c"][0], g["tA"][1] - g["c"][1], g["dth"]])
+        return 2 * (Delta.T * wA)[0] + Tv * (wA.T * A * wA)[0], (fnA, ftA, None, None, mu)
+    NP, TP = forms(g["dP"], g["nP"])
+    wP, fnP, ftP = reaction(NP, TP, v, bb, bbt, mu, mode)
+    D = wA - wP
+    Dp_ = mp.matrix([g["tA"][0] - g["tP"][0], g["tA"][1] - g["tP"][1], g["dth"]])
+    return 2 * (Dp_.T * D)[0] + Tv * (D.T * A * D)[0], (fnA, ftA, fnP, ftP, mu)
+
+
+def check(seed=20261216, n=48):
+    """Failures of claim 5 (the code against the reference) and the modes seen."""
+    rng = random.Random(seed)
+    bad, seen = [], {}
+    for Tv in (0, 1):
+        for kind in (0, 1):
+            for rigid in (True, False):
+                bb, bbt = _q(rng, 0.5, 3), _q(rng, 10, 100)
+                pts = [draw(rng, kind, rigid) for _ in range(n)]
+                geo, mode, has, margin = run(pts, Tv, bb, bbt)
+                for k, (P, g) in enumerate(zip(pts, geo)):
+                    if mode[k] <= 0 or not has[k]:
+                        continue
+                    m = mechanics.MODES[mode[k]]
+                    e, (fnA, ftA, fnP, ftP, mu) = reference(P, g, m, Tv, mpf(bb), mpf(bbt))
+                    valid = fnA >= 0 and abs(ftA) <= mu * fnA * (1 + mp.mpf(10)**-30)
+                    if fnP is not None:
+                        valid = valid and fnP >= 0 and abs(ftP) <= mu * fnP * (1 + mp.mpf(10)**-30)
+                    lo, hi = mpf(margin.lo[k]), mpf(margin.hi[k])
+                    tol = mp.mpf(10)**-25 * (1 + abs(e))
+                    # the paper's margin spans the remainder [-K, K]: width 2·2|f_n|K
+                    allow = 4 * abs(fnA) * abs(g["rho"]) * 1.001 if g["phi"] > 0 else 0
+                    ok = valid and lo - tol <= e <= hi + tol and \
+                        hi - lo <= allow + mp.mpf(10)**-20 * (1 + abs(e))
+                    key = (kind, rigid, m, bool(g["phi"] > 0))
+                    seen[key] = seen.get(key, 0) + 1
+                    if not ok:
+                        bad.append((Tv, kind, rigid, m, k, float(e), float(lo), float(hi)))
+    return bad, seen
+
+
+bad, seen = check()
+for kind in (0, 1):
+    for m in (mechanics.STICK, mechanics.SLIDE_POS, mechanics.SLIDE_NEG):
+        cnt = sum(v for (kk, _, mm, _), v in seen.items() if kk == kind and mm == m)
+        claim(f"kind {kind}, mode {m} occurs ({cnt} items)", cnt >= 3)
+claim("both references occur (φ(c) > 0: paper's; φ(c) <= 0: constrained)",
+      any(k[3] for k in seen) and any(not k[3] for k in seen))
+claim(f"the code's margin encloses the reference E' (and the paper's E where φ(c) > 0) at "
+      f"{sum(seen.values())} random points; failures: {bad[:4]}", not bad)
+# rigid vertex-edge items with φ(c) <= 0: exactly zero
+rng = random.Random(7)
+pts = [draw(rng, 0, True) for _ in range(40)]
+geo, mode, has, margin = run(pts, 1, fmpq(1), fmpq(400))
+zeros = [k for k in range(len(pts)) if mode[k] > 0 and has[k] and geo[k]["phi"] <= 0]
+claim(f"rigid vertex-edge, φ(c) <= 0: the margin is exactly [0, 0] ({len(zeros)} items)",
+      len(zeros) >= 5 and all(margin.lo[k] == 0 and margin.hi[k] == 0 for k in zeros))
+
+# 6. ------------------------------------------------------------------------------------
+orig_shift, orig_formula = con.reference_shift, code.margin_formula
+
+
+def flipped_shift(gap, nu):
+    sx, sy = orig_shift(gap, nu)
+    return -sx, -sy
+
+
+con.reference_shift = flipped_shift
+bad_flip, _ = check(n=24)
+con.reference_shift = orig_shift
+claim(f"a flipped shift (c_P = c + φν/|ν|²) fails claim 5 ({len(bad_flip)} failures)",
+      len(bad_flip) > 0)
+
+orig_rotate = con.rotate
+con.rotate = lambda cs, ax_, ay_, bits=80: (ax_, ay_)  # ν_P and d_P left at c_A's orientation
+bad_rot, _ = check(n=24)
+con.rotate = orig_rotate
+claim(f"the reference's normal and contact point left at c_A's orientation fail claim 5 "
+      f"({len(bad_rot)} failures)", len(bad_rot) > 0)
+
+code.margin_formula = lambda pr, qd, T_: pr * 2  # the T term dropped
+bad_t, _ = check(n=24)
+code.margin_formula = orig_formula
+claim(f"dropping T DᵀB⁻¹D fails claim 5 ({len(bad_t)} failures)", len(bad_t) > 0)
+
+# 7. ------------------------------------------------------------------------------------
+# the peg along the wall, tilted by 0.05 rad: its upper-left corner U = (−5, 5) on the wall
+# x = −5 (normal (1, 0)), command up and slightly into the wall, μ = 0.3, B = diag(1, 1, 400)
+U_ = mp.matrix([-5, 5])
+n_ = mp.matrix([1, 0])
+v_ = [-mp.mpf(1) / 840, mp.mpf(83) / 168, 0]
+worst = None
+for dy_ in (mp.mpf("-0.1"), mp.mpf("0.1")):
+    dA_ = rot(mp.mpf("0.052")) * U_
+    dP_ = rot(mp.mpf("0.05")) * U_
+    wA_, fa_, _ = reaction(*forms(dA_, n_), v_, 1, 400, mp.mpf("0.3"), mechanics.SLIDE_NEG)
+    wP_, fp_, _ = reaction(*forms(dP_, n_), v_, 1, 400, mp.mpf("0.3"), mechanics.SLIDE_NEG)
+    # slide− (the contact point moves up the wall) is the mode at both: f_n >= 0 and the
+    # velocity of the contact point along +y
+    for dd, ww, ff in ((dA_, wA_, fa_), (dP_, wP_, fp_)):
+        vo = [v_[0] + ww[0], v_[1] + ww[1], v_[2] + ww[2] / 400]
+        slip = vo[1] + vo[2] * dd[0]  # y-velocity of the contact point
+        claim("  the witness's mode is slide− at c_A and c_P (f_n >= 0, slipping up)",
+              ff >= 0 and slip > 0)
+    tA_ = mp.matrix([0, dy_])  # both on the wall: x follows from the corner's position
+    tA_[0] = (-5 - dA_[0]) - (-5 - dP_[0])
+    Dd = mp.matrix([tA_[0], tA_[1], mp.mpf("0.002")])
+    e_ = 2 * (Dd.T * (wA_ - wP_))[0]
+    worst = e_ if worst is None else max(worst, e_)
+claim(f"peg along the wall, rotation error 0.002 rad, slip ±0.1 along the wall: "
+      f"max E' = {mp.nstr(worst, 6)} > 0 (the deviation grows: not certifiable)", worst > 0)
+finish()
