@@ -213,12 +213,15 @@ def without_timing(entry: dict) -> dict:
 
 def verify_many(arguments: Sequence[str], runner, *, stop_at_first_ambiguous: bool = False,
                 progress: Callable[[int, int], None] | None = None,
-                on_error: Callable[[str], None] | None = None) -> BatchResult:
+                on_error: Callable[[str], None] | None = None,
+                corrective: str | None = None) -> BatchResult:
     """Verify every task named by ``arguments`` (:func:`expand_task_arguments`) on
     ``runner`` (:func:`pathval.parallel.open_runner`) and return the entries in the order
     given. Each file is loaded here, once; a file that is bad input becomes an error entry
     (exit code 2) and ``on_error(message)`` is called with its one-line message; the others
-    are evaluated on the runner. ``progress(done, total)`` counts evaluated tasks."""
+    are evaluated on the runner. ``progress(done, total)`` counts evaluated tasks.
+    ``corrective``: the error-corrective test for every task ("constrained" or "paper";
+    None: each task's own ``[method] corrective``)."""
     t0 = time.perf_counter()
     entries: list[dict | None] = []
     work: list[tuple[int, tuple]] = []
@@ -228,6 +231,8 @@ def verify_many(arguments: Sequence[str], runner, *, stop_at_first_ambiguous: bo
             continue
         try:
             task = load_task(ta.path)
+            if corrective is not None:
+                task = task.replace(corrective=corrective)
         except BAD_INPUT_ERRORS as e:
             entries.append(_error_entry(ta.path, str(e) or type(e).__name__, EXIT_BAD_INPUT))
             continue

@@ -156,6 +156,7 @@ def _build_parser() -> argparse.ArgumentParser:
                    default=limits.MAX_SAMPLES, metavar="N",
                    help="refuse a path that needs more than N samples at its step, counted "
                         f"exactly before sampling (default {limits.MAX_SAMPLES})")
+    _add_corrective_option(v)
     _add_parallel_options(v, "; used only with several tasks")
 
     m = sub.add_parser(
@@ -210,9 +211,18 @@ def _build_parser() -> argparse.ArgumentParser:
     e.add_argument("--format", choices=("text", "json"), default="text")
     e.add_argument("--plot", metavar="FILE.png",
                    help="draw the chosen contact (world view and dual plane) to this file")
+    _add_corrective_option(e)
     e.add_argument("--contact", type=_int_option("--contact", 0), default=0, metavar="N",
                    help="index of the contact to draw with --plot (default 0)")
     return p
+
+
+def _add_corrective_option(p) -> None:
+    p.add_argument("--corrective", choices=("constrained", "paper"), default=None,
+                   help="the error-corrective test: 'constrained' (the deviation from the "
+                        "nominal motion as constrained by the contact; the default) or "
+                        "'paper' (the paper's one-step test); default: the task's "
+                        "[method] corrective")
 
 
 def _add_parallel_options(p, note: str = "") -> None:
@@ -338,6 +348,8 @@ def _cmd_verify(args, out, err, ctx) -> int:
         task = load_task(path)
         if bundled:
             task = task.replace(source=f"bundled example {BUNDLED_EXAMPLE}")
+        if args.corrective is not None:
+            task = task.replace(corrective=args.corrective)
         ctx["task"] = task.source
         limits.check_sample_count(task, args.max_samples)  # before any sampling
         show = (args.progress or _isatty(err)) and not args.quiet
@@ -432,6 +444,8 @@ def _cmd_explain(args, out, err, ctx) -> int:
     v = parse_triple(args.velocity, "--velocity", "VX,VY,OMEGA")
     _check_plot_target(args.plot, args.task)
     task = load_task(args.task)
+    if args.corrective is not None:
+        task = task.replace(corrective=args.corrective)
     ctx.update(task=task.source, configuration=c, velocity=v)
     r = evaluate_configuration(task, c, v)
     plot_note = None

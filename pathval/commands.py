@@ -44,7 +44,8 @@ def cmd_verify_many(args, out, err) -> int:
         with open_runner(args.jobs, args.scheduler) as runner:
             result = verify_many(args.task, runner,
                                  stop_at_first_ambiguous=args.stop_at_first_ambiguous,
-                                 progress=progress, on_error=None)
+                                 progress=progress, on_error=None,
+                                 corrective=getattr(args, "corrective", None))
     finally:
         progress.close()
     for e in result.entries:

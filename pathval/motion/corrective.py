@@ -177,6 +177,8 @@ def margins(td, G, v, T=1, method="paper", kinds=None, rigid=None):
         if not cls.exact:
             scale = 2.0 * (fa.mag() * n_delta.mag() + fta.mag() * t_delta.mag()) + quad.mag()
     has = mode >= 0
+    if method not in CORRECTIVE_METHODS:
+        raise ValueError(f"unknown error-corrective method {method!r}")
     if method == "constrained" and act.size:
         paper = margin[act]
         con, has_c, sc = constrained_margins(td, G, (vrx, vry, w), mode, act, kinds[act],
@@ -187,8 +189,6 @@ def margins(td, G, v, T=1, method="paper", kinds=None, rigid=None):
         has[act] &= (outside == TRUTH_TRUE) | has_c
         if scale is not None:
             scale = np.maximum(scale, sc)
-    elif method != "paper":
-        raise ValueError(f"unknown error-corrective method {method!r}")
     return margin, has, (f, q, (act, scale), (vrx, vry, w))
 
 

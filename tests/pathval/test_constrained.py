@@ -1,0 +1,209 @@
+"""The error-corrective test of constrained motion: soundness against exact realizations.
+
+A pointed object's tip on a slope (as in test_corrective.py), measured configurations from
+outside the slope to pressing into it, commands that slide it either way, stick or turn,
+with and without rotation errors of the object and of the obstacle's placement.
+``error_corrective(..., method="constrained")`` answers TRUE, FALSE or UNDETERMINED. For
+every certain answer we sample exact contact realizations in the relative frame (the tip
+within its disc, exactly on the realized edge; edge ends within their discs; placement
+shift and rotation, object rotation by rational points of the unit circle; the object's
+translation error solved from the contact and kept within its bound), and compute, from
+the damping law solved here again (independently of pathval), the margin of the test's
+own definition (docs/model.md): where the measured configuration is outside the realized
+surface (φ(c) > 0), the paper's E = 2Δ·w_A + T w_AᵀB⁻¹w_A; where it is on or beyond it,
+E' = 2Δ'·(w_A − w_P) + T DᵀB⁻¹D with c_P = c − φ(c)ν/|ν|² and w_P the reaction of the same
+contact at c_P. TRUE must give E <= 0 at every sample, FALSE E > 0 at every one.
+
+What makes it fail: a TRUE where the reaction at c_A differs from the reference's (a
+rotation error treated as none, an edge-vertex contact treated as rigid), a wrong shift,
+the reference's mode not checked, the paper's branch taken where the nominal presses in.
+The grid must produce TRUE answers the paper's test does not give (pressing
+configurations) and samples with E' > 0 (rotation errors), or it tests nothing.
+"""
+
+import random
+import zlib
+from fractions import Fraction as F
+
+import pytest
+from flint import arb, ctx, fmpq
+
+from exactgeo import Q, Truth
+from pathval.contacts.enclosures import BasicContact
+from pathval.motion.corrective import error_corrective
+from pathval.task.loader import parse_task
+
+TIP = BasicContact("vertex-edge", 0, "slope", 2)
+TOL, XY, OBS_XY = F(1, 50), F(1, 2), F(1, 20)
+
+
+def spec(th, obs_th, mu="0.3"):
+    return {
+        "object": {"vertices": [[0, -6], [3, 0], [-3, 0]], "tolerance": "0.02"},
+        "obstacle": [{"name": "slope", "vertices": [[-20, -30], [20, -30], [20, -5], [-20, -15]],
+                      "tolerance": "0.02",
+                      "placement": {"x": "0.05", "y": "0.05", "theta": obs_th}}],
+        "uncertainty": {"gripper": {"x": "0.5", "y": "0.5", "theta": th}},
+        "control": {"damping": {"b": "1", "b_theta": "50"}, "friction": mu},
+        "path": {"configurations": [[0, 0, 0]], "step": "1"},
+    }
+
+
+def reaction(d, nu, v, mu, b, bt):
+    """(mode, w) of the one-contact damping law (closed forms of the mechanics notes)."""
+    tx, ty = nu[1], -nu[0]
+    N = (nu[0], nu[1], d[0] * nu[1] - d[1] * nu[0])
+    T = (tx, ty, d[0] * ty - d[1] * tx)
+    A = (1 / b, 1 / b, 1 / bt)
+    g = (b * v[0], b * v[1], bt * v[2])
+
+    def ip(x, y):
+        return sum(A[i] * x[i] * y[i] for i in range(3))
+
+    if ip(N, g) >= 0:
+        return "break", (0, 0, 0)
+    a11, a12, a22 = ip(N, N), ip(N, T), ip(T, T)
+    det = a11 * a22 - a12 * a12
+    fn = (-ip(N, g) * a22 + a12 * ip(T, g)) / det
+    ft = (-a11 * ip(T, g) + a12 * ip(N, g)) / det
+    found = []
+    if fn >= 0 and abs(ft) <= mu * fn:
+        found.append(("stick", tuple(fn * N[i] + ft * T[i] for i in range(3))))
+    for sigma in (1, -1):
+        D = tuple(N[i] - sigma * mu * T[i] for i in range(3))
+        f = -ip(N, g) / ip(N, D)
+        w = tuple(f * D[i] for i in range(3))
+        vel = tuple(A[i] * (g[i] + w[i]) for i in range(3))
+        if f >= 0 and sigma * sum(T[i] * vel[i] for i in range(3)) > 0:
+            found.append((f"slide{sigma:+d}", w))
+    assert len(found) == 1, found
+    return found[0]
+
+
+def _rot(rng, bound):
+    """An exact rotation (cos, sin, t) by 2 atan t, |2 atan t| <= bound."""
+    t = F(rng.randint(-1000, 1000), 1000) * F(bound) / 2
+    return (1 - t * t) / (1 + t * t), 2 * t / (1 + t * t), t
+
+
+def _disc(rng, r):
+    while True:
+        e = (F(rng.randint(-1000, 1000), 1000) * r, F(rng.randint(-1000, 1000), 1000) * r)
+        if e[0] ** 2 + e[1] ** 2 <= r * r:
+            return e
+
+
+def _apply(cs, p):
+    return (cs[0] * p[0] - cs[1] * p[1], cs[1] * p[0] + cs[0] * p[1])
+
+
+def realizations(c, th, obs_th, rng, n):
+    """Exact contact realizations at measured c = (x, y, 0), in the relative frame (the
+    obstacle at its nominal placement): the edge ends and the tip within their discs, the
+    object's relative pose R(−φ)(c + δt − s) with rotation ψ − φ and the tip on the edge."""
+    out, tries = [], 0
+    while len(out) < n and tries < 80 * n:
+        tries += 1
+        eP, eA, eB = _disc(rng, TOL), _disc(rng, TOL), _disc(rng, TOL)
+        A = (F(20) + eA[0], F(-5) + eA[1])
+        B = (F(-20) + eB[0], F(-15) + eB[1])
+        Pb = (eP[0], F(-6) + eP[1])
+        oc, os_, to = _rot(rng, obs_th)
+        pc, ps, tp = _rot(rng, th)
+        s = (F(rng.randint(-1000, 1000), 1000) * OBS_XY, F(rng.randint(-1000, 1000), 1000) * OBS_XY)
+        rel = (pc * oc + ps * os_, ps * oc - pc * os_)  # R(ψ − φ)
+        d = _apply(rel, Pb)
+        lam = F(rng.randint(0, 1000), 1000)
+        target = (A[0] + lam * (B[0] - A[0]), A[1] + lam * (B[1] - A[1]))
+        tA = (target[0] - d[0], target[1] - d[1])
+        # δt = R(φ) t_A + s − c   (the placement rotates about the origin)
+        rt = _apply((oc, os_), tA)
+        dt = (rt[0] + s[0] - c[0], rt[1] + s[1] - c[1])
+        if abs(dt[0]) <= XY and abs(dt[1]) <= XY:
+            nu = (B[1] - A[1], -(B[0] - A[0]))
+            phi = nu[0] * (c[0] + Pb[0] - A[0]) + nu[1] * (c[1] + Pb[1] - A[1])
+            nn = nu[0] ** 2 + nu[1] ** 2
+            cP = (c[0] - phi * nu[0] / nn, c[1] - phi * nu[1] / nn)
+            out.append(dict(tA=tA, d=d, dP=Pb, nu=nu, phi=phi, cP=cP, t=(tp, to)))
+    return out
+
+
+def margins_of(samples, c, v, mu, T, b=F(1), bt=F(50)):
+    """The sign of the test's margin at each sample (True: <= 0), decided with arb balls
+    for the orientation error 2 atan t_ψ − 2 atan t_φ; undecided balls left out."""
+    out = []
+    with ctx.workprec(200):
+        for s in samples:
+            mode, wA = reaction(s["d"], s["nu"], v, mu, b, bt)
+            dth = 2 * arb(fmpq(s["t"][0].numerator, s["t"][0].denominator)).atan() - \
+                2 * arb(fmpq(s["t"][1].numerator, s["t"][1].denominator)).atan()
+            if s["phi"] > 0:
+                ref, w = (c[0], c[1]), wA
+            else:
+                modeP, wP = reaction(s["dP"], s["nu"], v, mu, b, bt)
+                if modeP != mode:
+                    out.append((mode, None))  # the reference moves otherwise: no claim
+                    continue
+                ref, w = s["cP"], tuple(wA[i] - wP[i] for i in range(3))
+            rational = 2 * ((s["tA"][0] - ref[0]) * w[0] + (s["tA"][1] - ref[1]) * w[1]) + \
+                T * ((w[0] ** 2 + w[1] ** 2) / b + w[2] ** 2 / bt)
+            E = arb(fmpq(rational.numerator, rational.denominator)) + \
+                2 * dth * arb(fmpq(w[2].numerator, w[2].denominator))
+            if E < 0 or E == 0:
+                out.append((mode, True))
+            elif E > 0:
+                out.append((mode, False))
+    return out
+
+
+COMMANDS = [(F(0), F(-1, 2), F(0)), (F(-1, 2), F(-1, 5), F(0)), (F(3, 5), F(-1, 10), F(0)),
+            (F(1, 8), F(-1, 2), F(0)), (F(-3, 10), F(-2, 5), F(1, 100))]
+HEIGHTS = ["-3.55", "-3.9", "-4.05", "-4.3"]
+CASES = [("0", "0", "0.3"), ("0.004", "0", "0.3"), ("0", "0.002", ["0.2", "0.4"])]
+
+
+@pytest.mark.parametrize("th,obs_th,mu", CASES)
+def test_constrained_answers_hold_on_exact_realizations(th, obs_th, mu):
+    task = parse_task(spec(th, obs_th, mu))
+    mus = [F(m) for m in mu] if isinstance(mu, list) else [F(mu)]
+    counts = {Truth.TRUE: 0, Truth.FALSE: 0, Truth.UNDETERMINED: 0}
+    gained, violated, checked = 0, 0, 0
+    for T in (0, 1):
+        for v in COMMANDS:
+            for cy in HEIGHTS:
+                c = (F(0), F(cy))
+                qv = tuple(Q(x) for x in v)
+                res = error_corrective(task, (Q(0), Q(cy), 0), TIP, qv, T=T, method="constrained")
+                counts[res.value] += 1
+                key = f"{th},{obs_th},{v},{cy},{T}"
+                samples = realizations(c, F(th), F(obs_th), random.Random(zlib.crc32(key.encode())), 10)
+                outs = [o for mu_ in mus for o in margins_of(samples, c, v, mu_, T)]
+                violated += sum(1 for _, ok in outs if ok is False)
+                if res.value is Truth.TRUE:
+                    assert all(ok is not False for _, ok in outs), (key, outs)
+                    checked += bool(outs)
+                    paper = error_corrective(task, (Q(0), Q(cy), 0), TIP, qv, T=T, method="paper")
+                    gained += paper.value is not Truth.TRUE
+                elif res.value is Truth.FALSE:
+                    assert not any(ok for _, ok in outs), (key, outs)
+    print(th, obs_th, counts, "gained", gained, "violated", violated, "checked", checked)
+    assert counts[Truth.TRUE] >= 5, counts
+    assert checked >= 5, checked
+    if th == "0" and obs_th == "0":
+        # no rotation error: pressing configurations are certified where the paper's test is not
+        assert gained >= 5, gained
+    else:
+        # a rotation error: the deviation from the constrained reference grows at some samples
+        assert violated >= 5, violated
+
+
+def test_rotation_error_is_never_certified_when_pressing():
+    """With a rotation error the reaction at c_A differs from the reference's to first
+    order and Δ' takes both signs along the surface: a pressing configuration is never
+    TRUE (proofs/constrained_corrective.py, claim 7, gives a realization with E' > 0)."""
+    task = parse_task(spec("0.004", "0"))
+    for cy in ["-4.05", "-4.3"]:
+        for v in COMMANDS[:3]:
+            r = error_corrective(task, (Q(0), Q(cy), 0), TIP, tuple(Q(x) for x in v),
+                                 T=0, method="constrained")
+            assert r.value is not Truth.TRUE, (cy, v, r)
