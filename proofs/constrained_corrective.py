@@ -24,7 +24,8 @@ with dΔ'/dt = B⁻¹ D, D = w_R(c_A) − w_R(c_P). This script shows:
    point enclosures (both kinds, every mode, T in 0, 1, rigid and rotating items) encloses
    E' computed here independently: geometry built in the world frame, the surface through
    c_A, φ(c), c_P and both reactions solved afresh from the damping law (50-digit
-   mpmath), with the paper's margin where φ(c) > 0 (the reduction of the test);
+   mpmath); and margins(method="constrained") decides by the definition: TRUE when the
+   paper's E <= 0 or E' <= 0 is certain, FALSE when both > 0 are;
 6. deliberately wrong variants fail claim 5: the shift with its sign flipped, the
    reference's normal left at c_A's orientation for an edge-vertex contact, the T term
    dropped;
@@ -223,21 +224,30 @@ def run(pts, Tv, bb, bbt):
     v = tuple(exact(lambda P, k=k: P["v"][k]) for k in range(3))
     kinds = np.array([P["kind"] for P in pts])
     rigid = np.array([P["dth"] == 0 for P in pts])
-    margin, has, data = code.margins(td, G, v, Tv, "constrained", kinds, rigid)
+    paper, _, data = code.margins(td, G, v, Tv, "paper")
     _, mode, _, _, _ = mechanics.modes_and_labels(data[0], G.mu)
+    act = np.flatnonzero(mode > 0)
+    margin = X.zeros(len(pts))
+    has = np.zeros(len(pts), dtype=bool)
+    m_c, has_c, _ = con.constrained_margins(td, G, v, mode, act, kinds[act], rigid[act], Tv,
+                                            code.margin_formula)
+    margin[act] = m_c
+    has[act] = has_c
+    comb, has_comb, _ = code.margins(td, G, v, Tv, "constrained", kinds, rigid)
+    COMBINED.append((paper, margin, has, comb, has_comb, mode))
     return geo, mode, has, margin
 
 
+COMBINED: list = []
+
+
 def reference(P, g, mode, Tv, bb, bbt):
-    """E' (φ(c) <= 0) or the paper's E (φ(c) > 0) at the point, from scratch."""
+    """E' at the point, from scratch (c_P for any sign of φ(c))."""
     v = [mpf(x) for x in P["v"]]
     mu = mpf(P["mu"])
     NA, TA = forms(g["dA"], g["nA"])
     wA, fnA, ftA = reaction(NA, TA, v, bb, bbt, mu, mode)
     A = mp.diag([1 / bb, 1 / bb, 1 / bbt])
-    if g["phi"] > 0:  # the paper's test: reference c itself, free
-        Delta = mp.matrix([g["tA"][0] - g["c"][0], g["tA"][1] - g["c"][1], g["dth"]])
-        return 2 * (Delta.T * wA)[0] + Tv * (wA.T * A * wA)[0], (fnA, ftA, None, None, mu)
     NP, TP = forms(g["dP"], g["nP"])
     wP, fnP, ftP = reaction(NP, TP, v, bb, bbt, mu, mode)
     D = wA - wP
@@ -261,14 +271,11 @@ def check(seed=20261216, n=48):
                     m = mechanics.MODES[mode[k]]
                     e, (fnA, ftA, fnP, ftP, mu) = reference(P, g, m, Tv, mpf(bb), mpf(bbt))
                     valid = fnA >= 0 and abs(ftA) <= mu * fnA * (1 + mp.mpf(10)**-30)
-                    if fnP is not None:
-                        valid = valid and fnP >= 0 and abs(ftP) <= mu * fnP * (1 + mp.mpf(10)**-30)
+                    valid = valid and fnP >= 0 and abs(ftP) <= mu * fnP * (1 + mp.mpf(10)**-30)
                     lo, hi = mpf(margin.lo[k]), mpf(margin.hi[k])
                     tol = mp.mpf(10)**-25 * (1 + abs(e))
-                    # the paper's margin spans the remainder [-K, K]: width 2·2|f_n|K
-                    allow = 4 * abs(fnA) * abs(g["rho"]) * 1.001 if g["phi"] > 0 else 0
                     ok = valid and lo - tol <= e <= hi + tol and \
-                        hi - lo <= allow + mp.mpf(10)**-20 * (1 + abs(e))
+                        hi - lo <= mp.mpf(10)**-20 * (1 + abs(e))
                     key = (kind, rigid, m, bool(g["phi"] > 0))
                     seen[key] = seen.get(key, 0) + 1
                     if not ok:
@@ -281,10 +288,31 @@ for kind in (0, 1):
     for m in (mechanics.STICK, mechanics.SLIDE_POS, mechanics.SLIDE_NEG):
         cnt = sum(v for (kk, _, mm, _), v in seen.items() if kk == kind and mm == m)
         claim(f"kind {kind}, mode {m} occurs ({cnt} items)", cnt >= 3)
-claim("both references occur (φ(c) > 0: paper's; φ(c) <= 0: constrained)",
+claim("the nominal configuration occurs outside (φ(c) > 0) and on or beyond the surface",
       any(k[3] for k in seen) and any(not k[3] for k in seen))
-claim(f"the code's margin encloses the reference E' (and the paper's E where φ(c) > 0) at "
-      f"{sum(seen.values())} random points; failures: {bad[:4]}", not bad)
+claim(f"the code's constrained margin encloses the reference E' at {sum(seen.values())} random "
+      f"points; failures: {bad[:4]}", not bad)
+
+
+def rule(pc, cc, hc):
+    """The definition: error-corrective when E <= 0 or E' <= 0, not when both > 0."""
+    if pc == -1 or (hc and cc == -1):
+        return -1  # certainly <= 0
+    if pc == 1 and hc and cc == 1:
+        return 1
+    return None
+
+
+mism = 0
+for paper, m_c, has_c, comb, has_comb, mode in COMBINED:
+    pc, cc, ck = paper.is_positive(), m_c.is_positive(), comb.is_positive()
+    for k in np.flatnonzero(mode > 0):
+        want = rule(int(pc[k]), int(cc[k]), bool(has_c[k]))
+        got = int(ck[k]) if has_comb[k] and ck[k] != 0 else None
+        mism += want != got
+claim(f"margins(method='constrained') decides as 'E <= 0 or E' <= 0' / 'both > 0' from the "
+      f"two margins ({sum(int((m > 0).sum()) for *_, m in COMBINED)} items; mismatches {mism})",
+      mism == 0)
 # rigid vertex-edge items with φ(c) <= 0: exactly zero
 rng = random.Random(7)
 pts = [draw(rng, 0, True) for _ in range(40)]

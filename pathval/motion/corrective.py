@@ -68,10 +68,9 @@ __all__ = ["CORRECTIVE_METHODS", "CorrectiveResult", "error_corrective", "correc
 DEFAULT_CORRECTIVE_BUDGET = 16
 
 #: The error-corrective tests (``[method] corrective`` of a task, ``--corrective``):
-#: "constrained" (the default) measures the deviation against the nominal motion as
-#: constrained by the contact where the nominal configuration is at or beyond the
-#: surface, and is the paper's test where it is certainly outside; "paper" is the
-#: paper's test everywhere (docs/model.md, "Error-corrective test").
+#: "constrained" (the default) accepts a contact motion whose deviation from the nominal
+#: motion as constrained by the contact does not grow, or that passes the paper's test;
+#: "paper" is the paper's test alone (docs/model.md, "Error-corrective test").
 CORRECTIVE_METHODS = ("constrained", "paper")
 
 _STICK, _SP, _SM = MODES.index(STICK), MODES.index(SLIDE_POS), MODES.index(SLIDE_NEG)
@@ -133,11 +132,12 @@ def margins(td, G, v, T=1, method="paper", kinds=None, rigid=None):
     velocities) for the escalation test. Break gives E = 0. Certified.
 
     ``method="constrained"`` (with the items' ``kinds`` and ``rigid`` flags, see
-    :func:`pathval.motion.constrained.constrained_margins`): per realization the
-    reference is the nominal configuration c where its gap φ(c) > 0 (the paper's E) and
-    the nominal constrained configuration c_P where φ(c) <= 0 (E'); a box where the sign
-    of φ(c) is not certain gets the hull of both, and one where the mode at c_P is not
-    certainly that at c_A has no margin."""
+    :func:`pathval.motion.constrained.constrained_margins`): the margin is an enclosure
+    of min(E, E'), E' the margin against the nominal constrained configuration c_P: a box
+    is error-corrective when the deviation from c_P does not grow (E' <= 0) or the paper's
+    condition holds (E <= 0), and not when both fail (E > 0 and E' > 0); where the mode
+    at c_P is not certainly that at c_A, E' is not used (the box has no margin unless
+    E <= 0 is certain)."""
     cls = td.cls
     vx, vy, w = v
     # velocities in the obstacle's actual frame (rotation-invariant quantities)
@@ -183,10 +183,13 @@ def margins(td, G, v, T=1, method="paper", kinds=None, rigid=None):
         paper = margin[act]
         con, has_c, sc = constrained_margins(td, G, (vrx, vry, w), mode, act, kinds[act],
                                              rigid[act], T, margin_formula)
-        outside = G.gap_c[act].is_positive()  # the nominal configuration is off the surface
-        margin[act] = cls.where(outside == TRUTH_TRUE, paper,
-                                cls.where(outside == TRUTH_FALSE, con, paper.hull(con)))
-        has[act] &= (outside == TRUTH_TRUE) | has_c
+        pc, cc = paper.is_positive(), con.is_positive()
+        # an enclosure of min(E, E') (E' only where the reference's mode is certain):
+        # <= 0 certain when either is, > 0 certain when both are
+        use_con = has_c & (((cc == TRUTH_FALSE) & (pc != TRUTH_FALSE))
+                           | ((pc == TRUTH_TRUE) & (cc != TRUTH_TRUE)))
+        margin[act] = cls.where(use_con, con, paper)
+        has[act] &= has_c | (pc == TRUTH_FALSE)
         if scale is not None:
             scale = np.maximum(scale, sc)
     return margin, has, (f, q, (act, scale), (vrx, vry, w))

@@ -249,11 +249,17 @@ def test_explain_text_negative_numbers(capsys):
     """Values starting with '-' work after --at (with a space or '=')."""
     for argv in (["--at", "0,4.9,0", "--velocity", "0,-1/10,0"],
                  ["--at=0,4.9,0", "--velocity=0,-1/10,0"]):
-        code, out, err = run(capsys, "explain", GUARDED, *argv)
+        code, out, err = run(capsys, "explain", GUARDED, *argv, "--corrective", "paper")
         assert code == 0, err
         assert "compatible basic contacts: 1" in out
         assert "motion region: 5" in out or "motion region: 6" in out
         assert "error-corrective: no" in out and "why:" in out
+        # the constrained test (the default): the wedge presses into the floor, the
+        # deviation from the constrained reference is 0 at c_A = c_P and not provably
+        # signed elsewhere (a rotation error), so it is undetermined, never FALSE
+        code, out, err = run(capsys, "explain", GUARDED, *argv)
+        assert code == 0, err
+        assert "error-corrective: undetermined" in out and "why:" in out
 
 
 def test_explain_free_configuration(capsys):

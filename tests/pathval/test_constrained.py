@@ -9,14 +9,14 @@ within its disc, exactly on the realized edge; edge ends within their discs; pla
 shift and rotation, object rotation by rational points of the unit circle; the object's
 translation error solved from the contact and kept within its bound), and compute, from
 the damping law solved here again (independently of pathval), the margin of the test's
-own definition (docs/model.md): where the measured configuration is outside the realized
-surface (φ(c) > 0), the paper's E = 2Δ·w_A + T w_AᵀB⁻¹w_A; where it is on or beyond it,
+own definition (docs/model.md): the paper's E = 2Δ·w_A + T w_AᵀB⁻¹w_A and
 E' = 2Δ'·(w_A − w_P) + T DᵀB⁻¹D with c_P = c − φ(c)ν/|ν|² and w_P the reaction of the same
-contact at c_P. TRUE must give E <= 0 at every sample, FALSE E > 0 at every one.
+contact at c_P. TRUE must give E <= 0 or E' <= 0 at every sample, FALSE both > 0 at every
+one.
 
 What makes it fail: a TRUE where the reaction at c_A differs from the reference's (a
 rotation error treated as none, an edge-vertex contact treated as rigid), a wrong shift,
-the reference's mode not checked, the paper's branch taken where the nominal presses in.
+the reference's mode not checked, a FALSE where only the paper's E is positive.
 The grid must produce TRUE answers the paper's test does not give (pressing
 configurations) and samples with E' > 0 (rotation errors), or it tests nothing.
 """
@@ -129,30 +129,33 @@ def realizations(c, th, obs_th, rng, n):
 
 
 def margins_of(samples, c, v, mu, T, b=F(1), bt=F(50)):
-    """The sign of the test's margin at each sample (True: <= 0), decided with arb balls
-    for the orientation error 2 atan t_ψ − 2 atan t_φ; undecided balls left out."""
+    """At each sample, whether the test's definition holds: the paper's E <= 0 or the
+    constrained E' <= 0 (True), both > 0 (False), or undecided (None: an arb ball for the
+    orientation error 2 atan t_ψ − 2 atan t_φ straddles 0, or the reference moves in
+    another mode, where E' is not defined)."""
     out = []
     with ctx.workprec(200):
         for s in samples:
             mode, wA = reaction(s["d"], s["nu"], v, mu, b, bt)
             dth = 2 * arb(fmpq(s["t"][0].numerator, s["t"][0].denominator)).atan() - \
                 2 * arb(fmpq(s["t"][1].numerator, s["t"][1].denominator)).atan()
-            if s["phi"] > 0:
-                ref, w = (c[0], c[1]), wA
-            else:
-                modeP, wP = reaction(s["dP"], s["nu"], v, mu, b, bt)
-                if modeP != mode:
-                    out.append((mode, None))  # the reference moves otherwise: no claim
-                    continue
-                ref, w = s["cP"], tuple(wA[i] - wP[i] for i in range(3))
-            rational = 2 * ((s["tA"][0] - ref[0]) * w[0] + (s["tA"][1] - ref[1]) * w[1]) + \
-                T * ((w[0] ** 2 + w[1] ** 2) / b + w[2] ** 2 / bt)
-            E = arb(fmpq(rational.numerator, rational.denominator)) + \
-                2 * dth * arb(fmpq(w[2].numerator, w[2].denominator))
-            if E < 0 or E == 0:
+            modeP, wP = reaction(s["dP"], s["nu"], v, mu, b, bt)
+            signs = []
+            refs = [((c[0], c[1]), wA)]
+            if modeP == mode:
+                refs.append((s["cP"], tuple(wA[i] - wP[i] for i in range(3))))
+            for ref, w in refs:
+                rational = 2 * ((s["tA"][0] - ref[0]) * w[0] + (s["tA"][1] - ref[1]) * w[1]) + \
+                    T * ((w[0] ** 2 + w[1] ** 2) / b + w[2] ** 2 / bt)
+                E = arb(fmpq(rational.numerator, rational.denominator)) + \
+                    2 * dth * arb(fmpq(w[2].numerator, w[2].denominator))
+                signs.append(True if (E < 0 or E == 0) else (False if E > 0 else None))
+            if True in signs:
                 out.append((mode, True))
-            elif E > 0:
+            elif len(signs) == 2 and signs == [False, False]:
                 out.append((mode, False))
+            else:
+                out.append((mode, None))
     return out
 
 
