@@ -24,6 +24,9 @@ GOLDEN = {
     "peg_in_hole_ambiguous.toml": "ambiguous",
     "guarded_wedge_on_floor.toml": "guarded",
     "free_cluttered.toml": "free",
+    "peg_along_wall.toml": "compliant",
+    "peg_along_wall_tilted.toml": "compliant",
+    "peg_chamfer_insertion.toml": "ambiguous",
 }
 
 _REPORTS: dict = {}
@@ -121,7 +124,52 @@ def test_guarded_example_details():
         cr = r.contacts[0]
         assert cr.contact.obstacle == "floor" and cr.contact.kind == "vertex-edge"
         assert cr.region.label in (5, 6)
-    assert rep.configurations[-1].contacts[0].corrective.as_json() is False
+    # the paper's test proves the last one not error-corrective; the constrained test
+    # (the default) cannot prove it either way (E' = 0 at c_A = c_P, a rotation error)
+    assert rep.configurations[-1].contacts[0].corrective.as_json() is None
+    paper = evaluate_path(task.replace(corrective="paper"))
+    assert paper.counts == rep.counts
+    assert paper.configurations[-1].contacts[0].corrective.as_json() is False
+
+
+def _sliding(rep, lo, hi):
+    return [rep.configurations[i] for i in range(lo, hi)]
+
+
+@pytest.mark.parametrize("name", ["peg_along_wall.toml", "peg_along_wall_tilted.toml"])
+def test_wall_examples_slide_compliantly_and_the_paper_cannot_say_so(name):
+    """The peg pushed up a wall while pressing into it: every sample and piece compliant
+    under the constrained test, each with the peg's left corners (flush: vertices 0 and 3;
+    tilted: vertex 3 only) sliding up (region 3); the paper's test certifies none (it fails
+    by construction when the nominal path presses into the surface)."""
+    task, rep = _report(name)
+    assert rep.counts["compliant"] == rep.total_samples
+    assert {p.cls for p in rep.segments} == {"compliant"}
+    want = {0, 3} if name == "peg_along_wall.toml" else {3}
+    for r in rep.configurations:
+        active = [cr for cr in r.contacts if cr.region.label != 0]
+        assert {cr.contact.object_feature for cr in active} == want
+        assert {cr.region.label for cr in active} == {3}
+    paper = evaluate_path(task.replace(corrective="paper"), continuous=False)
+    assert paper.counts["compliant"] == 0
+
+
+def test_chamfer_insertion_slide_is_compliant():
+    """The chamfer-following insertion: the slide down the chamfer (samples 31-92) is
+    compliant with the peg's corner on the chamfer (region 1); the paper's test leaves it
+    guarded (the issue's 91 free, 6 compliant, 56 guarded, 12 ambiguous); the only
+    ambiguous samples are where the corner passes the chamfer's lower end."""
+    task, rep = _report("peg_chamfer_insertion.toml")
+    assert rep.counts == {"free": 91, "compliant": 62, "guarded": 0, "ambiguous": 12,
+                          "colliding": 0}
+    for r in _sliding(rep, 31, 93):
+        assert r.cls == "compliant"
+        assert {(cr.contact.object_feature, cr.contact.obstacle_feature, cr.region.label)
+                for cr in r.contacts if cr.region.label != 0} == {(0, 2, 1)}
+    assert all(93 <= i < 105 for i in rep.ambiguous)
+    paper = evaluate_path(task.replace(corrective="paper"), continuous=False)
+    assert paper.counts == {"free": 91, "compliant": 6, "guarded": 56, "ambiguous": 12,
+                            "colliding": 0}
 
 
 def test_free_example_details():
