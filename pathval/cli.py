@@ -212,6 +212,9 @@ def _build_parser() -> argparse.ArgumentParser:
                    help="draw the chosen contact (world view and dual plane) to this file")
     e.add_argument("--contact", type=_int_option("--contact", 0), default=0, metavar="N",
                    help="index of the contact to draw with --plot (default 0)")
+    from .simulation.command import add_simulate_parser
+
+    add_simulate_parser(sub, _int_option)
     return p
 
 
@@ -507,7 +510,7 @@ def main(argv: list[str] | None = None) -> int:
         return int(e.code) if isinstance(e.code, int) else EXIT_USAGE
     debug = debug or args.debug
     if args.command is None:
-        err.write("pathval: error: a command is required (verify, margin or explain; see "
+        err.write("pathval: error: a command is required (verify, margin, explain or simulate; see "
                   "'pathval --help')\n")
         return EXIT_USAGE
     ctx: dict = {"task": getattr(args, "task", None)}
@@ -518,6 +521,11 @@ def main(argv: list[str] | None = None) -> int:
             from .commands import cmd_margin
 
             return cmd_margin(args, out, err)
+        if args.command == "simulate":
+            from .simulation.command import cmd_simulate
+
+            ctx["task"] = args.task
+            return cmd_simulate(args, out, err, _check_plot_target, load_task, _write_plot)
         return _cmd_explain(args, out, err, ctx)
     except BrokenPipeError:
         # the reader of our output went away (e.g. `pathval verify --format json | head`)

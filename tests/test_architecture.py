@@ -20,7 +20,11 @@ FOUNDATION = ['errors', 'limits']
 #: Modules whose function-level imports are for optional dependencies or start-up time
 #: (matplotlib, the command line and its helpers), not cycles; and two kernel modules
 #: another change owns (numpy imported lazily in exactgeo.numbers; exactgeo.hulls).
-OPTIONAL = {"pathval.report.plot", "exactgeo.hulls", "exactgeo.numbers"}
+OPTIONAL = {"pathval.report.plot", "exactgeo.hulls", "exactgeo.numbers",
+            # pymunk, tqdm and matplotlib are the optional extra pathval[sim]/[plot]:
+            # imported when a rollout, a progress bar or a figure is made
+            "pathval.simulation.engine", "pathval.simulation.montecarlo",
+            "pathval.simulation.command", "pathval.simulation.plot"}
 
 #: Modules allowed over 600 lines, with the reason.
 LONG_MODULES = {'pathval.margin': "issue 16's margin search, merged as one module; split pending"}

@@ -1,0 +1,13 @@
+"""Monte-Carlo rollouts of the damping controller in a physics engine (``pathval simulate``).
+
+Holds the sampling of realizations (``realization``), one rollout in pymunk (``engine``),
+the Monte-Carlo run set beside the certified verdict (``montecarlo``) and its figure
+(``plot``). An interface-level package: it may use every stage of the pipeline; pymunk is
+an optional dependency (``pathval[sim]``), imported when a rollout runs.
+"""
+
+from .realization import Realization, sample_realization, realization_rng
+from .engine import Rollout, Event, Tolerances, default_tolerances, rollout
+
+__all__ = ["Realization", "sample_realization", "realization_rng", "Rollout", "Event",
+           "Tolerances", "default_tolerances", "rollout"]

@@ -1,0 +1,129 @@
+"""``pathval simulate``: its parser and its handler (the dispatch lives in :mod:`pathval.cli`).
+
+Exit codes: 0 every rollout succeeded; 1 some rollout failed (jam, penetration, goal
+missed) and none contradicts the certified verdict; 2 bad input or usage (also: pymunk
+missing); 3 a DEFECT, a failed rollout of a path certified free or compliant (or a
+penetration on a guarded one), printed with the seed and index that reproduce it, or an
+internal failure.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+from ..errors import InputError
+
+__all__ = ["add_simulate_parser", "cmd_simulate"]
+
+
+def _positive_float(option):
+    import argparse
+
+    def parse(text):
+        try:
+            x = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a positive number, got {text[:40]!r}")
+        if not (math.isfinite(x) and x > 0):
+            raise argparse.ArgumentTypeError(f"expected a positive number, got {text[:40]!r}")
+        return x
+    parse.__name__ = option
+    return parse
+
+
+def add_simulate_parser(sub, int_option) -> None:
+    """Add ``simulate`` to the sub-parsers ``sub`` (``int_option``: the CLI's strict
+    integer type)."""
+    s = sub.add_parser(
+        "simulate",
+        help="Monte-Carlo rollouts of the damping controller in a physics engine (pymunk)",
+        description="Run N rollouts of the damping controller along TASK's nominal path in "
+                    "the pymunk engine, each in a realization of the uncertainty drawn within "
+                    "the task's bounds, and set them beside the certified verdict. Exit code 0 "
+                    "every rollout succeeded, 1 some failed, 2 bad input, 3 a DEFECT (a failed "
+                    "rollout of a path certified free or compliant) or an internal failure.")
+    s.add_argument("task", metavar="TASK", help="task file")
+    s.add_argument("--rollouts", type=int_option("--rollouts"), default=100, metavar="N",
+                   help="number of rollouts (default 100)")
+    s.add_argument("--seed", type=int_option("--seed", 0), default=0, metavar="S",
+                   help="rollout i uses numpy.random.default_rng([S, i]) (default 0)")
+    s.add_argument("--index", type=int_option("--index", 0), default=None, metavar="I",
+                   help="run only rollout I of seed S (to reproduce a failure)")
+    s.add_argument("--dt", type=_positive_float("--dt"), default=None, metavar="DT",
+                   help="time step: the largest motion of a point of the object per engine "
+                        "step, in the task's length unit (default: the path step / 10)")
+    s.add_argument("--step-check", type=int_option("--step-check", 0), default=10, metavar="K",
+                   help="re-run the first K rollouts (and the failed ones) with dt/2 to check "
+                        "the quasi-static regime (default 10; 0: skip)")
+    s.add_argument("--no-verify", action="store_true",
+                   help="skip the certified verification (no path class, no defect check)")
+    s.add_argument("--format", choices=("text", "json"), default="text")
+    s.add_argument("--plot", metavar="FILE.png", help="draw the rollouts over the scene")
+    s.add_argument("--progress", action="store_true",
+                   help="show a progress bar on stderr even when it is not a terminal")
+    s.add_argument("-q", "--quiet", action="store_true", help="text: only the counts")
+
+
+def _isatty(stream) -> bool:
+    try:
+        return stream.isatty()
+    except (AttributeError, ValueError):
+        return False
+
+
+class _Bar:
+    def __init__(self, err, enabled, total):
+        self.bar = None
+        if enabled:
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=total, file=err, unit="rollout", leave=False)
+
+    def __call__(self, done, total):
+        if self.bar is not None:
+            self.bar.n = done
+            self.bar.refresh()
+
+    def close(self):
+        if self.bar is not None:
+            self.bar.close()
+
+
+def cmd_simulate(args, out, err, check_plot_target, load_task, write_plot) -> int:
+    """Handle ``pathval simulate`` (the CLI passes its plot check, loader and writer)."""
+    from .engine import require_pymunk
+    from .montecarlo import simulate
+
+    require_pymunk()
+    check_plot_target(args.plot, args.task)
+    task = load_task(args.task)
+    if args.index is not None and args.index >= 10 ** 12:
+        raise InputError(f"--index: expected an index below 10**12, got {args.index}")
+    total = 1 if args.index is not None else args.rollouts
+    bar = _Bar(err, (args.progress or _isatty(err)) and not args.quiet and total >= 20, total)
+    try:
+        rep = simulate(task, args.rollouts, seed=args.seed, dt=args.dt, index=args.index,
+                       step_check=args.step_check, verify=not args.no_verify, progress=bar)
+    finally:
+        bar.close()
+    if args.plot:
+        from .plot import plot_rollouts
+
+        write_plot(plot_rollouts, args.plot, rep, args.plot)
+    if args.format == "json":
+        d = rep.as_dict()
+        d["plot"] = args.plot
+        json.dump(d, out, indent=1)
+        out.write("\n")
+    elif args.quiet:
+        out.write(f"{rep.succeeded}/{rep.rollouts} succeeded\n")
+    else:
+        out.write(rep.summary() + "\n")
+        if args.plot:
+            out.write(f"plot written to {args.plot}\n")
+    if rep.defects and args.format == "json":
+        for d in rep.defects:
+            err.write(f"pathval: DEFECT: path certified {rep.path_class} but rollout "
+                      f"{d['index']} (seed {d['seed']}) failed: {d['reason']}\n")
+    return rep.exit_code

@@ -1,0 +1,475 @@
+"""One rollout of the damping controller in a rigid-body engine (pymunk, Chipmunk2D).
+
+The model (``docs/conventions.md``, "Mechanics"): the controller commands the nominal
+motion as a velocity, ``v_c`` constant along each segment of the path, and the object
+moves with ``B v = B v_c + w_R`` (quasi-static damping, ``B = diag(b, b, b_θ)``).
+
+How the engine realizes it. The gripper frame (the *measured* configuration ``c_m``) is a
+dynamic body whose origin is the object's reference point r and whose centre of gravity
+is r; its shapes are the realized object polygon placed by the grasp error δ = δc ∘ δd
+(so the actual object is ``c_m ∘ δ``). Its mass m and moment I satisfy ``I / m = b_θ / b
+= L²``, so the engine's mass matrix is ``(m / b) B``. Each step the body's velocity is
+set to the command (the limit of the damping law when the mass is negligible: the
+velocity relaxes to ``v_c`` within one step), and the contact solver then adds the
+impulses that keep the contacts (Coulomb friction µ, no restitution): the velocity it
+finds is ``v_c + M⁻¹ Jᵀλ`` with the contact conditions, in the metric of M ∝ B, i.e. the
+damping law's ``v = v_c + B⁻¹ w_R``. Obstacles are static shapes of the realized
+polygons; a non-convex polygon is cut into triangles (pymunk shapes are convex).
+
+Time is scaled so that no point of the nominal object moves faster than 1 length unit
+per time unit (the path's motion bound, :func:`pathval.evaluation.evaluate.motion_bound`):
+``dt`` is the largest motion of a point per engine step. Where the object is clear of
+every obstacle by more than it can move, it is advanced kinematically (exactly the
+damping law without contact: ``v = v_c``), which keeps long free stretches cheap.
+
+Outcome of a rollout: ``penetration`` when some contact's depth exceeds
+``penetration_tolerance`` (the rigid contact failed), ``jam`` when the object's speed
+stays below ``jam_speed`` times the commanded one while the command travels
+``jam_distance``, ``goal missed`` when the final deviation of the object from the nominal
+goal exceeds ``goal_tolerance``; otherwise success. The deviation is the distance
+``|(dx, dy, L dθ)|`` between the actual object pose ``c_m ∘ δ`` and the nominal pose at the
+same time (at the start it is ``|δ|``).
+
+The engine is an optional dependency (``pip install 'pathval[sim]'``): pymunk is imported
+when a rollout is built.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import InputError
+from ..evaluation.evaluate import motion_bound, object_reach
+from ..contacts.features import body_pose_error_bound
+from .realization import Realization
+
+__all__ = ["Rollout", "Event", "Tolerances", "default_tolerances", "rollout",
+           "SimulatorUnavailable", "require_pymunk", "triangulate"]
+
+
+class SimulatorUnavailable(InputError):
+    """pymunk is not installed (``pip install 'pathval[sim]'``); exit code 2."""
+
+
+def require_pymunk():
+    """Import pymunk or raise :class:`SimulatorUnavailable` (one line)."""
+    try:
+        import pymunk
+    except ImportError:  # pragma: no cover - the test extra installs it
+        raise SimulatorUnavailable("pathval simulate needs pymunk: pip install 'pathval[sim]'") from None
+    return pymunk
+
+
+@dataclass(frozen=True)
+class Tolerances:
+    """The settings that decide a rollout's outcome (lengths in the task's unit; time in
+    units of the motion bound, so ``dt`` is a length too)."""
+
+    dt: float
+    penetration: float
+    goal: float
+    jam_distance: float
+    jam_speed: float = 0.05
+    #: the step the contact-correction rate is tied to (set by :meth:`halved`)
+    base_dt: float | None = None
+
+    def halved(self) -> "Tolerances":
+        """The same outcome thresholds and correction rate per unit time, with half the
+        time step (the quasi-static check)."""
+        return Tolerances(self.dt / 2, self.penetration, self.goal, self.jam_distance,
+                          self.jam_speed, self.base_dt or self.dt)
+
+    def as_dict(self) -> dict:
+        return {"dt": self.dt, "penetration": self.penetration, "goal": self.goal,
+                "jam_distance": self.jam_distance, "jam_speed": self.jam_speed}
+
+
+def default_tolerances(task, dt: float | None = None) -> Tolerances:
+    """Defaults from the task: ``dt = step / 10``; penetration tolerance ``4 dt`` (a contact
+    is found after the step that makes it, and corrected over a few steps); goal
+    tolerance: the radius of the uncertainty domain in ``(x, y, Lθ)`` (the grasp error
+    box, plus each obstacle's placement error at its farthest vertex and both
+    tolerances, over which a contact may move the object) plus the penetration tolerance;
+    jam distance: the goal tolerance (a jam that long cannot end within the goal)."""
+    if dt is None:
+        dt = float(task.path.step) / 10
+    if not (isinstance(dt, (int, float)) and math.isfinite(dt) and dt > 0):
+        raise InputError(f"--dt: expected a positive time step, got {dt!r}")
+    X, Y, TH = (float(v) for v in body_pose_error_bound(task))
+    L = math.sqrt(float(task.control.b_theta / task.control.b))
+    tol_o = float(task.object.tolerance)
+    extra_xy, extra_th = 0.0, 0.0
+    for ob in task.obstacles:
+        pl = ob.placement
+        ox, oy = float(ob.origin[0]), float(ob.origin[1])
+        far = max(math.hypot(float(x) - ox, float(y) - oy) for x, y in ob.vertices)
+        extra_xy = max(extra_xy, math.hypot(float(pl.x), float(pl.y)) + float(pl.theta) * far
+                       + math.sqrt(2) * (tol_o + float(ob.tolerance)))
+        extra_th = max(extra_th, float(pl.theta))
+    pen = 4 * dt
+    goal = math.hypot(math.hypot(X, Y) + extra_xy, L * (TH + extra_th)) + pen
+    return Tolerances(float(dt), pen, goal, goal)
+
+
+@dataclass(frozen=True)
+class Event:
+    """Something that happened in a rollout: ``kind`` is ``contact`` (the object starts
+    touching ``obstacle``), ``separation``, ``jam`` or ``penetration``; ``time``, the
+    measured configuration then, and ``value`` (penetration depth, speed ratio)."""
+
+    kind: str
+    time: float
+    configuration: tuple
+    obstacle: str | None = None
+    value: float | None = None
+
+    def as_dict(self) -> dict:
+        return {"kind": self.kind, "time": self.time, "configuration": list(self.configuration),
+                "obstacle": self.obstacle, "value": self.value}
+
+
+@dataclass(frozen=True)
+class Rollout:
+    """The result of :func:`rollout`. ``trajectory``: rows ``(t, x, y, θ)`` of the measured
+    configuration (the gripper frame; the actual object is it composed with
+    ``realization.grasp``), recorded at least every ``record`` engine steps and at every
+    event; ``nominal_end``: the last nominal configuration; ``max_deviation``,
+    ``final_deviation``: of the actual object pose from the nominal one at the same time,
+    in ``(x, y, Lθ)``; ``max_penetration``: the deepest contact; ``reason``: None on
+    success, else why it failed."""
+
+    succeeded: bool
+    reason: str | None
+    realization: Realization
+    tolerances: Tolerances
+    trajectory: np.ndarray
+    events: tuple[Event, ...]
+    max_deviation: float
+    final_deviation: float
+    max_penetration: float
+    steps: int
+    free_advances: int
+    contact_time: float = 0.0
+    failure: str | None = field(default=None)  # "jam", "penetration", "goal missed"
+
+    @property
+    def final_configuration(self) -> tuple:
+        return tuple(float(v) for v in self.trajectory[-1, 1:])
+
+    def as_dict(self, trajectory: bool = False) -> dict:
+        d = {"succeeded": self.succeeded, "failure": self.failure, "reason": self.reason,
+             "max_deviation": self.max_deviation, "final_deviation": self.final_deviation,
+             "max_penetration": self.max_penetration, "steps": self.steps,
+             "contact_time": self.contact_time,
+             "final_configuration": list(self.final_configuration),
+             "events": [e.as_dict() for e in self.events[:50]],
+             "realization": self.realization.as_dict()}
+        if trajectory:
+            d["trajectory"] = self.trajectory.tolist()
+        return d
+
+
+# ------------------------------------------------------------------ geometry (floats)
+
+
+def _cross(o, a, b) -> float:
+    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+
+def _is_convex(pts) -> bool:
+    n = len(pts)
+    return all(_cross(pts[i - 1], pts[i], pts[(i + 1) % n]) > 0 for i in range(n))
+
+
+def triangulate(pts) -> list[list[tuple[float, float]]]:
+    """Convex pieces covering the simple CCW polygon ``pts``: the polygon itself when it is
+    strictly convex, else an ear-clipping triangulation (floats)."""
+    pts = [tuple(map(float, p)) for p in pts]
+    if _is_convex(pts):
+        return [pts]
+    idx = list(range(len(pts)))
+    out = []
+    guard = 0
+    while len(idx) > 3 and guard < 10 * len(pts) ** 2:
+        guard += 1
+        n = len(idx)
+        for k in range(n):
+            i0, i1, i2 = idx[k - 1], idx[k], idx[(k + 1) % n]
+            a, b, c = pts[i0], pts[i1], pts[i2]
+            if _cross(a, b, c) <= 0:
+                continue
+            if any(_cross(a, b, pts[j]) >= 0 and _cross(b, c, pts[j]) >= 0
+                   and _cross(c, a, pts[j]) >= 0 for j in idx if j not in (i0, i1, i2)):
+                continue
+            out.append([a, b, c])
+            del idx[k]
+            break
+        else:  # no ear (degenerate, collinear run): drop a flat vertex
+            flat = [k for k in range(n) if abs(_cross(pts[idx[k - 1]], pts[idx[k]],
+                                                      pts[idx[(k + 1) % n]])) < 1e-15]
+            if not flat:
+                break
+            del idx[flat[0]]
+    if len(idx) == 3:
+        out.append([pts[i] for i in idx])
+    return out
+
+
+def _edges(polys):
+    A, D = [], []
+    for pts in polys:
+        for i in range(len(pts)):
+            a, b = pts[i], pts[(i + 1) % len(pts)]
+            A.append(a)
+            D.append((b[0] - a[0], b[1] - a[1]))
+    A, D = np.array(A, float), np.array(D, float)
+    return A, D, np.maximum((D * D).sum(1), 1e-300)
+
+
+def _point_segment_min(P, A, D, DD) -> float:
+    t = np.clip((((P[:, None, :] - A[None]) * D[None]).sum(-1)) / DD[None], 0.0, 1.0)
+    Q = A[None] + t[..., None] * D[None]
+    return float(np.sqrt(((P[:, None, :] - Q) ** 2).sum(-1).min()))
+
+
+# ------------------------------------------------------------------ the rollout
+
+
+def _segments(task):
+    cs = [tuple(float(v) for v in p) for p in task.path.configurations]
+    reach = object_reach(task)
+    segs = []
+    for a, b in zip(cs, cs[1:]):
+        d = tuple(bi - ai for ai, bi in zip(a, b))
+        T = motion_bound(d, reach)
+        if T > 0:
+            segs.append((a, tuple(di / T for di in d), T))
+    return cs, segs
+
+
+def rollout(task, realization: Realization, *, tolerances: Tolerances | None = None,
+            dt: float | None = None, iterations: int = 30, record: int = 25) -> Rollout:
+    """Run the damping controller along ``task``'s nominal path in the world of
+    ``realization`` (module docstring) and return what happened.
+
+    ``tolerances`` (default :func:`default_tolerances` with ``dt``) fix the time step and
+    the outcome thresholds; ``iterations``: the contact solver's iterations per step;
+    ``record``: record the pose at least every ``record`` engine steps."""
+    pymunk = require_pymunk()
+    tol = tolerances if tolerances is not None else default_tolerances(task, dt)
+    h = tol.dt
+    L2 = float(task.control.b_theta / task.control.b)
+    L = math.sqrt(L2)
+    cs, segs = _segments(task)
+
+    space = pymunk.Space()
+    space.iterations = iterations
+    space.collision_slop = h / 10
+    # a fixed fraction (30%) of an overlap beyond the slop is corrected per step of the
+    # base dt; per unit time, so a halved step corrects at the same rate
+    space.collision_bias = 0.7 ** (1.0 / _base_dt(tol))
+    names = {}
+    obstacle_polys = []
+    for name, verts in realization.obstacles:
+        obstacle_polys.append(list(verts))
+        for piece in triangulate(list(verts)):
+            s = pymunk.Poly(space.static_body, piece)
+            s.friction = realization.friction
+            s.elasticity = 0.0
+            space.add(s)
+            names[s] = name
+    body = pymunk.Body(1.0, L2)
+    c0 = cs[0]
+    body.position = (c0[0], c0[1])
+    body.angle = c0[2]
+    space.add(body)
+    body_pts = realization.body_vertices()
+    own = []
+    for piece in triangulate(body_pts):
+        s = pymunk.Poly(body, piece)
+        s.friction = 1.0
+        s.elasticity = 0.0
+        space.add(s)
+        own.append(s)
+    grasp = realization.grasp
+    Pb = np.array(body_pts, float)
+    rho = float(np.sqrt((Pb ** 2).sum(1)).max())
+    if obstacle_polys:
+        A, D, DD = _edges(obstacle_polys)
+        OV = np.array([v for p in obstacle_polys for v in p], float)
+    cmd = [0.0, 0.0, 0.0]
+
+    def velocity_func(b, gravity, damping, step):
+        b.velocity = (cmd[0], cmd[1])
+        b.angular_velocity = cmd[2]
+
+    body.velocity_func = velocity_func
+
+    rows, events = [], []
+    state = {"touching": set(), "max_pen": 0.0, "max_dev": 0.0, "steps": 0, "free": 0,
+             "slow": 0.0, "contact_time": 0.0}
+    failure = [None, None]
+
+    def pose():
+        return (float(body.position.x), float(body.position.y), float(body.angle))
+
+    def deviation(nominal):
+        # actual object pose (c_m ∘ δ) against the nominal pose (nominal ∘ δ would be the
+        # same up to the offset; the nominal path is the object's, so compare with it)
+        act = _compose(pose(), grasp)
+        return math.sqrt((act[0] - nominal[0]) ** 2 + (act[1] - nominal[1]) ** 2
+                         + L2 * (act[2] - nominal[2]) ** 2)
+
+    def clearance() -> float:
+        if not obstacle_polys:
+            return math.inf
+        p = pose()
+        co, si = math.cos(p[2]), math.sin(p[2])
+        W = np.column_stack((p[0] + co * Pb[:, 0] - si * Pb[:, 1], p[1] + si * Pb[:, 0] + co * Pb[:, 1]))
+        Wd = np.roll(W, -1, axis=0) - W
+        d1 = _point_segment_min(W, A, D, DD)
+        d2 = _point_segment_min(OV, W, Wd, np.maximum((Wd * Wd).sum(1), 1e-300))
+        return min(d1, d2)
+
+    def contacts():
+        found = {}
+
+        def visit(arb):
+            other = arb.shapes[1] if arb.shapes[0].body is body else arb.shapes[0]
+            name = names.get(other)
+            depth = max((-p.distance for p in arb.contact_point_set.points), default=0.0)
+            found[name] = max(found.get(name, 0.0), depth)
+        body.each_arbiter(visit)
+        return found
+
+    t = 0.0
+    rows.append((t,) + pose())
+    # the start: the object may already overlap an obstacle (the free-flight advance
+    # below relies on a start that does not)
+    start = {}
+    for s in own:
+        for q in space.shape_query(s):
+            if q.shape is not None and q.shape in names:
+                depth = max((-p.distance for p in q.contact_point_set.points), default=0.0)
+                start[names[q.shape]] = max(start.get(names[q.shape], 0.0), depth)
+    state["touching"] = set(start)
+    state["max_pen"] = max(start.values(), default=0.0)
+    if state["max_pen"] > tol.penetration:
+        name = max(start, key=start.get)
+        events.append(Event("penetration", 0.0, pose(), name, state["max_pen"]))
+        failure[:] = ["penetration", f"penetration: the object starts {state['max_pen']:.3g} "
+                      f"deep in '{name}' (tolerance {tol.penetration:.3g})"]
+        segs = []
+    since_record = 0
+    margin = 2 * h
+    for a, v, T in segs:
+        cmd[:] = v
+        body.velocity = (v[0], v[1])
+        body.angular_velocity = v[2]
+        speed_bound = math.hypot(v[0], v[1]) + abs(v[2]) * rho
+        vnorm = math.sqrt(v[0] ** 2 + v[1] ** 2 + L2 * v[2] ** 2)
+        s = 0.0
+        check_in = 0
+        while T - s > 1e-12 * max(1.0, T) and failure[0] is None:
+            nominal = (a[0] + v[0] * s, a[1] + v[1] * s, a[2] + v[2] * s)
+            if not state["touching"] and check_in <= 0:
+                d = clearance()
+                if d > 2 * margin and speed_bound > 0:
+                    tau = min(T - s, (d - margin) / speed_bound)
+                    p = pose()
+                    body.position = (p[0] + v[0] * tau, p[1] + v[1] * tau)
+                    body.angle = p[2] + v[2] * tau
+                    space.reindex_shapes_for_body(body)
+                    s += tau
+                    t += tau
+                    state["free"] += 1
+                    nominal = (a[0] + v[0] * s, a[1] + v[1] * s, a[2] + v[2] * s)
+                    state["max_dev"] = max(state["max_dev"], deviation(nominal))
+                    rows.append((t,) + pose())
+                    continue
+                check_in = max(1, int((d - 0.0) / max(speed_bound * h, 1e-300)) // 2)
+            check_in -= 1
+            tau = min(h, T - s)
+            before = pose()
+            space.step(tau)
+            state["steps"] += 1
+            s += tau
+            t += tau
+            nominal = (a[0] + v[0] * s, a[1] + v[1] * s, a[2] + v[2] * s)
+            after = pose()
+            found = contacts()
+            if found:
+                state["contact_time"] += tau
+            now = set(found)
+            for name in sorted(now - state["touching"]):
+                events.append(Event("contact", t, after, name))
+            for name in sorted(state["touching"] - now):
+                events.append(Event("separation", t, after, name))
+            state["touching"] = now
+            if now:
+                check_in = 0
+            depth = max(found.values(), default=0.0)
+            state["max_pen"] = max(state["max_pen"], depth)
+            if depth > tol.penetration:
+                name = max(found, key=found.get)
+                events.append(Event("penetration", t, after, name, depth))
+                failure[:] = ["penetration", f"penetration: depth {depth:.3g} into '{name}' "
+                              f"exceeds the tolerance {tol.penetration:.3g} at t = {t:.4g}"]
+            dev = deviation(nominal)
+            state["max_dev"] = max(state["max_dev"], dev)
+            moved = math.sqrt((after[0] - before[0]) ** 2 + (after[1] - before[1]) ** 2
+                              + L2 * (after[2] - before[2]) ** 2)
+            ratio = moved / (vnorm * tau) if vnorm * tau > 0 else 1.0
+            if ratio < tol.jam_speed:
+                state["slow"] += speed_bound * tau
+                if state["slow"] >= tol.jam_distance and failure[0] is None:
+                    events.append(Event("jam", t, after, next(iter(sorted(now)), None), ratio))
+                    failure[:] = ["jam", f"jam: the object moved at {ratio:.2g} of the "
+                                  f"commanded speed over {state['slow']:.3g} of commanded "
+                                  f"motion, at t = {t:.4g} near {after_str(after)}"]
+            else:
+                state["slow"] = 0.0
+            since_record += 1
+            if since_record >= record or len(events) and events[-1].time == t:
+                rows.append((t,) + after)
+                since_record = 0
+        if failure[0] is not None:
+            break
+    if rows[-1][0] != t:
+        rows.append((t,) + pose())
+    end = cs[-1]
+    if failure[0] is None:
+        nominal_now = end
+    else:
+        nominal_now = _nominal_at(segs, t, cs)
+    final_dev = deviation(nominal_now)
+    if failure[0] is None and final_dev > tol.goal:
+        failure[:] = ["goal missed", f"goal missed: the object ends {final_dev:.3g} from the "
+                      f"nominal goal, more than the goal tolerance {tol.goal:.3g}"]
+    return Rollout(failure[0] is None, failure[1], realization, tol, np.array(rows, float),
+                   tuple(events), state["max_dev"], final_dev, state["max_pen"],
+                   state["steps"], state["free"], state["contact_time"], failure[0])
+
+
+def _base_dt(tol) -> float:
+    return tol.base_dt if tol.base_dt else tol.dt
+
+
+def after_str(p) -> str:
+    return "(" + ", ".join(f"{x:.4g}" for x in p) + ")"
+
+
+def _compose(p, q):
+    c, s = math.cos(p[2]), math.sin(p[2])
+    return (p[0] + c * q[0] - s * q[1], p[1] + s * q[0] + c * q[1], p[2] + q[2])
+
+
+def _nominal_at(segs, t, cs):
+    for a, v, T in segs:
+        if t <= T:
+            return (a[0] + v[0] * t, a[1] + v[1] * t, a[2] + v[2] * t)
+        t -= T
+    return cs[-1]

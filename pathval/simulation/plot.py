@@ -1,0 +1,94 @@
+"""The figure of ``pathval simulate --plot``: rollouts over the scene (matplotlib).
+
+Drawing only (floats). Two panels: the scene with the nominal path, the traces of the
+object's reference point in every kept rollout (grey: succeeded, red: failed) and the
+realized object outlines at the end of a few rollouts; and a zoom on the traces, with the
+places where a rollout started touching an obstacle (orange dots).
+"""
+
+from __future__ import annotations
+
+from ..report.plot import require_matplotlib
+from .realization import compose_pose, place_points
+
+__all__ = ["plot_rollouts"]
+
+
+def _bbox(pts):
+    xs = [p[0] for p in pts]
+    ys = [p[1] for p in pts]
+    return min(xs), max(xs), min(ys), max(ys)
+
+
+def _view(ax, pts, pad_frac=0.12, min_pad=0.5):
+    x0, x1, y0, y1 = _bbox(pts)
+    pad = max(min_pad, pad_frac * max(x1 - x0, y1 - y0))
+    ax.set_xlim(x0 - pad, x1 + pad)
+    ax.set_ylim(y0 - pad, y1 + pad)
+    ax.set_aspect("equal", adjustable="box")
+
+
+def _panel(ax, task, report, outlines, dots=False):
+    from matplotlib.patches import Polygon
+
+    for ob in task.obstacles:
+        ax.add_patch(Polygon([(float(x), float(y)) for x, y in ob.vertices], closed=True,
+                             facecolor="#c8c8c8", edgecolor="#505050", lw=1.0, zorder=1))
+    nominal = [(float(c[0]), float(c[1])) for c in task.path.configurations]
+    ax.plot([p[0] for p in nominal], [p[1] for p in nominal], "--", color="#1f77b4", lw=1.2,
+            zorder=4, label="nominal path (reference point)")
+    ok_label = fail_label = True
+    for r in report.kept:
+        tr = r.trajectory
+        # the actual object's reference point: measured configuration ∘ grasp error
+        pts = [compose_pose(row[1:], r.realization.grasp) for row in tr]
+        color, z = ("#d62728", 6) if not r.succeeded else ("#707070", 3)
+        lab = None
+        if r.succeeded and ok_label:
+            lab, ok_label = "rollout (succeeded)", False
+        elif not r.succeeded and fail_label:
+            lab, fail_label = "rollout (failed)", False
+        ax.plot([p[0] for p in pts], [p[1] for p in pts], color=color, lw=0.7, alpha=0.6,
+                zorder=z, label=lab)
+    if dots:
+        pts = [compose_pose(ev.configuration, r.realization.grasp) for r in report.kept
+               for ev in r.events if ev.kind == "contact"]
+        if pts:
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], "o", ms=3, color="#ff7f0e",
+                    zorder=7, label="contact begins")
+    for r in report.kept[:outlines]:
+        end = tuple(r.trajectory[-1, 1:])
+        poly = place_points(end, r.realization.body_vertices())
+        ax.add_patch(Polygon(poly, closed=True, fill=False, lw=0.6, alpha=0.5,
+                             edgecolor="#d62728" if not r.succeeded else "#2ca02c", zorder=5))
+
+
+def plot_rollouts(report, filename, *, outlines: int = 12) -> str:
+    """Draw the kept rollouts of ``report`` (a :class:`SimulationReport`) over the scene
+    to ``filename``; returns ``filename``."""
+    plt = require_matplotlib()
+    task = report.task
+    scene = [(float(x), float(y)) for c in task.path.configurations
+             for x, y in place_points(tuple(float(v) for v in c),
+                                      [(float(a), float(b)) for a, b in task.object.vertices])]
+    focus = [(float(c[0]), float(c[1])) for c in task.path.configurations]
+    for r in report.kept:
+        focus.extend((float(row[1]), float(row[2])) for row in r.trajectory)
+    fig, (ax, az) = plt.subplots(1, 2, figsize=(13, 6.2), dpi=100,
+                                 gridspec_kw={"width_ratios": [1, 1.2]})
+    try:
+        _panel(ax, task, report, outlines)
+        _view(ax, scene)
+        ax.set_title("scene, nominal path and rollouts", fontsize=9)
+        _panel(az, task, report, 0, dots=True)
+        _view(az, focus, pad_frac=0.08, min_pad=0.05)
+        az.set_title("zoom on the reference point's traces", fontsize=9)
+        az.legend(loc="best", fontsize=8)
+        failed = report.rollouts - report.succeeded
+        fig.suptitle(f"{task.name}: {report.rollouts} rollouts, {report.succeeded} succeeded, "
+                     f"{failed} failed; certified {report.path_class}", fontsize=11)
+        fig.tight_layout()
+        fig.savefig(filename)
+    finally:
+        plt.close(fig)
+    return str(filename)

@@ -1,0 +1,208 @@
+"""``pathval simulate`` with the real engine (pymunk): the damping law against its closed
+form, jams and penetrations reported as failures, the halved-step check, the JSON shape,
+reproduction of a rollout from its seed and index, and bad input.
+
+What would make these fail: an engine whose mass matrix is not proportional to B (the
+sliding speed would not be 1 - µ), a friction coefficient not taken from the
+realization, a jam or a start inside an obstacle counted as a success, a report whose
+counts do not add up, an ``--index`` that draws a different realization than the one a
+failure names, a traceback on bad input.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import pytest
+
+from pathval.cli import main
+from pathval.simulation import Realization, default_tolerances, rollout, sample_realization
+from pathval.simulation.montecarlo import is_defect, simulate
+from pathval.simulation.realization import realization_rng
+from pathval.task.loader import load_task, parse_task
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+COMPLIANT = EXAMPLES / "peg_in_hole_compliant.toml"
+GUARDED = EXAMPLES / "guarded_wedge_on_floor.toml"
+
+BOX_ON_FLOOR = """
+name = "box-pushed-into-floor"
+[object]
+vertices = [[-1, 0], [1, 0], [1, 2], [-1, 2]]
+tolerance = "0.01"
+[[obstacle]]
+name = "floor"
+vertices = [[-50, -5], [50, -5], [50, 0], [-50, 0]]
+[uncertainty]
+gripper = {{ x = "0.01", y = "0.01", theta = "0.001" }}
+[control]
+damping = {{ b = 1, b_theta = 4 }}
+friction = "{mu}"
+[path]
+configurations = [[0, {y0}, 0], [4, -4, 0]]
+step = "0.1"
+"""
+
+
+def _box(mu, path=((0, 0, 0), (4, -4, 0))):
+    return parse_task({"object": {"vertices": [[-1, 0], [1, 0], [1, 2], [-1, 2]]},
+                       "obstacle": [{"name": "floor",
+                                     "vertices": [[-50, -5], [50, -5], [50, 0], [-50, 0]]}],
+                       "control": {"damping": {"b": 1, "b_theta": 4}, "friction": mu},
+                       "path": {"configurations": [list(c) for c in path], "step": "0.1"}})
+
+
+def run(capsys, *argv):
+    code = main(list(map(str, argv)))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+@pytest.mark.parametrize("mu", ["0.3", "0.6"])
+def test_sliding_on_the_floor_follows_the_damping_law(mu):
+    # box resting on the floor, command (1, -1) per unit: B v = B v_c + w_R gives
+    # f_n = b, sliding v = (1 - µ, 0) (torque arm 0: r is on the bottom edge)
+    task = _box(mu)
+    r = rollout(task, Realization.nominal(task))
+    x, y, th = r.final_configuration
+    assert abs(x - 4 * (1 - float(mu))) < 0.02
+    assert abs(y) < 0.01 and abs(th) < 1e-6
+    assert r.failure == "goal missed"  # the path ends 4 below the floor
+
+
+def test_sticking_on_the_floor_is_a_jam():
+    task = _box("1.5")  # µ >= 1: the command is inside the friction cone: stick
+    r = rollout(task, Realization.nominal(task))
+    assert not r.succeeded and r.failure == "jam"
+    assert any(e.kind == "jam" for e in r.events)
+
+
+def test_a_start_inside_an_obstacle_is_a_penetration():
+    task = _box("0.3", path=((0, -1, 0), (4, -1, 0)))
+    r = rollout(task, Realization.nominal(task))
+    assert r.failure == "penetration" and r.max_penetration > 0.9
+
+
+def test_free_motion_keeps_the_grasp_error():
+    # no contact: the deviation from the nominal path is the grasp error |δ| throughout
+    task = load_task(EXAMPLES / "free_cluttered.toml")
+    real = sample_realization(task, realization_rng(3, 0))
+    r = rollout(task, real)
+    g = real.grasp
+    L2 = float(task.control.b_theta / task.control.b)
+    want = math.sqrt(g[0] ** 2 + g[1] ** 2 + L2 * g[2] ** 2)
+    assert r.succeeded
+    assert r.max_deviation == pytest.approx(want, abs=1e-6)
+    assert r.final_deviation == pytest.approx(want, abs=1e-6)
+
+
+def test_realizations_stay_within_the_bounds():
+    task = load_task(COMPLIANT)
+    lo, hi = float(task.control.mu_lo), float(task.control.mu_hi)
+    g = task.uncertainty.gripper
+    for i in range(30):
+        real = sample_realization(task, realization_rng(1, i), seed=1, index=i)
+        assert lo <= real.friction <= hi
+        assert abs(real.gripper[0]) <= float(g.x) and abs(real.gripper[2]) <= float(g.theta)
+        for (x, y), (bx, by) in zip(real.object_vertices, task.object.vertices):
+            assert math.hypot(x - float(bx), y - float(by)) <= float(task.object.tolerance)
+        assert abs(real.force_sensor[2]) <= float(task.uncertainty.force_sensor.torque)
+
+
+def test_halving_the_step_keeps_the_outcome_on_the_wedge():
+    task = load_task(GUARDED)
+    tol = default_tolerances(task)
+    L2 = float(task.control.b_theta / task.control.b)
+    checked = 0
+    for i in range(12):
+        real = sample_realization(task, realization_rng(0, i))
+        a = rollout(task, real, tolerances=tol)
+        if a.contact_time == 0:
+            continue  # the tip stays above the floor: nothing to compare
+        checked += 1
+        b = rollout(task, real, tolerances=tol.halved())
+        assert b.contact_time > 0
+        assert a.failure == b.failure
+        fa, fb = a.final_configuration, b.final_configuration
+        assert math.sqrt((fa[0] - fb[0]) ** 2 + (fa[1] - fb[1]) ** 2
+                         + L2 * (fa[2] - fb[2]) ** 2) < tol.goal / 10
+    assert checked >= 3
+
+
+def test_simulate_json_shape_and_counts(capsys, tmp_path):
+    png = tmp_path / "rollouts.png"
+    code, out, err = run(capsys, "simulate", COMPLIANT, "--rollouts", 12, "--format", "json",
+                         "--plot", png)
+    d = json.loads(out)
+    assert d["rollouts"] == 12
+    assert d["succeeded"] + len(d["failures"]) == 12
+    assert d["path_class"] == "compliant" and d["feasible"] is True
+    assert d["succeeded"] == 12 and d["defects"] == [] and code == 0 == d["exit_code"]
+    sc = d["step_check"]
+    assert sc["checked"] == 10 and sc["agree"] == sc["checked"]
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_a_task_that_certainly_jams_fails_in_simulation(capsys, tmp_path):
+    f = tmp_path / "jam.toml"
+    f.write_text(BOX_ON_FLOOR.format(mu="1.5", y0="0.001"))
+    code, out, err = run(capsys, "simulate", f, "--rollouts", 5, "--format", "json",
+                         "--step-check", 2)
+    d = json.loads(out)
+    assert code == 1 == d["exit_code"]
+    assert d["succeeded"] == 0 and len(d["failures"]) == 5
+    assert {x["failure"] for x in d["failures"]} == {"jam"}
+    assert d["path_class"] in ("ambiguous", "colliding")  # not certified: not a defect
+    assert d["defects"] == []
+    assert d["step_check"]["agree"] == d["step_check"]["checked"] == 5
+    # the failure's seed and index reproduce the same realization
+    fail = d["failures"][3]
+    code, out, _ = run(capsys, "simulate", f, "--seed", fail["seed"], "--index",
+                       fail["index"], "--format", "json", "--no-verify")
+    again = json.loads(out)
+    assert again["rollouts"] == 1
+    assert again["failures"][0]["realization"] == fail["realization"]
+
+
+def test_a_task_that_starts_inside_an_obstacle_fails(capsys, tmp_path):
+    f = tmp_path / "inside.toml"
+    f.write_text(BOX_ON_FLOOR.format(mu="0.3", y0="-1"))
+    code, out, _ = run(capsys, "simulate", f, "--rollouts", 3, "--format", "json",
+                       "--step-check", 0)
+    d = json.loads(out)
+    assert code == 1 and {x["failure"] for x in d["failures"]} == {"penetration"}
+
+
+def test_defects_follow_the_certified_promise():
+    task = _box("1.5")
+    r = rollout(task, Realization.nominal(task))
+    assert r.failure == "jam"
+    assert is_defect("compliant", r) and is_defect("free", r)
+    assert not is_defect("guarded", r) and not is_defect("ambiguous", r)
+
+
+def test_library_simulate_counts():
+    rep = simulate(load_task(GUARDED), 6, seed=2, step_check=1)
+    assert rep.rollouts == 6 and rep.path_class == "guarded"
+    assert rep.succeeded + len(rep.failures) == 6
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["--rollouts", "0"], "--rollouts"),
+    (["--rollouts", "x"], "--rollouts"),
+    (["--dt", "-1"], "--dt"),
+    (["--dt", "nan"], "--dt"),
+    (["--plot", "out.txt"], "--plot"),
+])
+def test_bad_input_is_one_line_and_exit_2(capsys, argv, needle):
+    code, out, err = run(capsys, "simulate", COMPLIANT, *argv)
+    assert code == 2 and out == ""
+    lines = [ln for ln in err.splitlines() if ln.strip()]
+    assert len(lines) == 1 and lines[0].startswith("pathval: error: ") and needle in lines[0]
+
+
+def test_missing_task_file_is_exit_2(capsys, tmp_path):
+    code, out, err = run(capsys, "simulate", tmp_path / "nope.toml")
+    assert code == 2 and "Traceback" not in err and err.startswith("pathval: error: ")
