@@ -1,14 +1,15 @@
 """Motion analysis: motion regions, witnesses, the Error-Corrective test, the dual plane.
 
 Holds the motion region with bisection (``regions``), the proof that a witness contact
-occurs (``witness``), the Error-Corrective margin of §3.3 (``corrective``) and the exact
+occurs (``witness``), the Error-Corrective margin of §3.3 (``corrective``) with the test of
+constrained motion (``constrained``) and the exact
 dual-plane construction of §4 with its figure (``decomposition``, ``dualplane``).
 
 May use: :mod:`pathval.contacts`, :mod:`pathval.task`, :mod:`pathval.errors`,
 :mod:`pathval.limits`, :mod:`exactgeo`.
 """
 
-from . import regions, witness, corrective, decomposition, dualplane
+from . import regions, witness, constrained, corrective, decomposition, dualplane
 from .regions import (
     MotionRegion,
     motion_region,
@@ -27,7 +28,9 @@ from .witness import (
     ContactRealization,
     prove_occurrence,
 )
+from .constrained import Differences, constrained_margins, reference_shift
 from .corrective import (
+    CORRECTIVE_METHODS,
     CorrectiveResult,
     error_corrective,
     corrective_verdict,
@@ -77,6 +80,10 @@ __all__ = [
     "Realization",
     "ContactRealization",
     "prove_occurrence",
+    "Differences",
+    "constrained_margins",
+    "reference_shift",
+    "CORRECTIVE_METHODS",
     "CorrectiveResult",
     "error_corrective",
     "corrective_verdict",

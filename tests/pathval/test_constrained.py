@@ -210,3 +210,38 @@ def test_rotation_error_is_never_certified_when_pressing():
             r = error_corrective(task, (Q(0), Q(cy), 0), TIP, tuple(Q(x) for x in v),
                                  T=0, method="constrained")
             assert r.value is not Truth.TRUE, (cy, v, r)
+
+
+# ------------------------------------------------------------------ the choice of the test
+from pathlib import Path  # noqa: E402
+
+from pathval.cli import main  # noqa: E402
+from pathval.errors import TaskError  # noqa: E402
+from pathval.motion.corrective import CORRECTIVE_METHODS  # noqa: E402
+from pathval.task.loader import CORRECTIVE_CHOICES, task_to_dict  # noqa: E402
+
+WALL = Path(__file__).resolve().parents[2] / "examples" / "peg_along_wall.toml"
+
+
+def test_the_task_key_chooses_the_test():
+    assert CORRECTIVE_CHOICES == CORRECTIVE_METHODS
+    base = spec("0", "0")
+    assert parse_task(base).corrective == "constrained"  # the default
+    t = parse_task({**base, "method": {"corrective": "paper"}})
+    assert t.corrective == "paper" and parse_task(task_to_dict(t)) == t
+    assert parse_task(task_to_dict(parse_task(base))) == parse_task(base)
+    for bad, why in (("papers", "expected one of constrained, paper"), (3, "expected a string")):
+        with pytest.raises(TaskError, match=why):
+            parse_task({**base, "method": {"corrective": bad}})
+    with pytest.raises(TaskError, match="unknown key 'test'"):
+        parse_task({**base, "method": {"test": "paper"}})
+
+
+def test_cli_option_chooses_the_test(capsys):
+    assert main(["verify", str(WALL), "-q"]) == 0
+    assert capsys.readouterr().out.strip().lower().startswith("compliant")
+    assert main(["verify", str(WALL), "-q", "--corrective", "paper"]) == 1
+    assert capsys.readouterr().out.strip().lower().startswith("ambiguous")
+    assert main(["verify", str(WALL), "--corrective", "strict"]) == 2
+    err = capsys.readouterr().err
+    assert "invalid choice: 'strict'" in err and "Traceback" not in err
