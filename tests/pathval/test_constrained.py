@@ -245,3 +245,35 @@ def test_cli_option_chooses_the_test(capsys):
     assert main(["verify", str(WALL), "--corrective", "strict"]) == 2
     err = capsys.readouterr().err
     assert "invalid choice: 'strict'" in err and "Traceback" not in err
+
+
+def test_flush_face_joint_motion_is_unique_and_slides_without_turning():
+    """A face flush on a wall is two corner contacts (issue 11's joint motion,
+    pathval.contacts.joint.joint_motion, exact). Without rotation error, a contact
+    configuration c_A and the constrained reference c_P have the same contact points
+    relative to r and the same normals, so their joint motions are one and the same
+    exactly when that motion is unique. Checked at exact realizations of the flush wall
+    example with vertex tolerances added (both corners displaced within 0.02, friction
+    over its interval): the joint solution is unique, both corners slide up the wall and
+    the peg does not turn (each corner alone, as the single-contact test sees it, would
+    also turn: region 3, S-R+). Fails if the pair could jam, turn or had several
+    solutions. Sampled realizations only: the certified joint test over the whole domain
+    (interval joint motion) is not built here."""
+    from pathval import load_task
+    from pathval.contacts.joint import joint_motion
+    from pathval.evaluation.evaluate import discretize_path
+
+    task = load_task(WALL)
+    _, v = discretize_path(task)[40]
+    rng = random.Random(12)
+    nu = (F(80), F(0))  # the wall's edge (0, 80) turned: (a_y, -a_x)
+    for _ in range(12):
+        e0, e3 = _disc(rng, TOL), _disc(rng, TOL)
+        d0 = (F(-5) + e0[0], F(-5) + e0[1])
+        d3 = (F(-5) + e3[0], F(5) + e3[1])
+        mu = F(rng.randint(200, 400), 1000)
+        jm = joint_motion([(d0, nu), (d3, nu)], tuple(F(str(x)) for x in v), 1, 400, mu)
+        assert jm.unique, jm
+        vx, vy, w = jm.velocity
+        assert vx == 0 and vy > 0 and w == 0, jm.velocity
+        assert set(jm.modes) == {"slide-"}, jm.modes
