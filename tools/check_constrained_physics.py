@@ -21,9 +21,9 @@ maintained: from when both are in their last, maintained contact and settled (``
 later start of it plus 20 engine steps) to the end;
 the check fails when ``max e(t) − e(t0)`` exceeds the simulation's own error: twice the
 deeper penetration of the two rollouts (how far the engine lets a contact configuration
-sink off the surface) plus the largest difference of ``e`` between the rollout pair at the
-time step and at half of it, measured on the first ``--halve`` pairs (the engine's
-integration error). Nothing of pathval's certified code is used by the oracle.
+sink off the surface) plus the largest difference of the growth between the rollout pair
+at the time step and at half of it, measured on the first ``--halve`` pairs (the engine's
+integration error of the measured quantity). Nothing of pathval's certified code is used by the oracle.
 
 ``--break rigid`` makes the test treat every contact as free of rotation error
 (``D = 0``: the margin is 0 wherever the mode is certain), ``--break sign`` flips the sign
@@ -262,11 +262,8 @@ def run(tasks=60, rollouts=500, seed=1, brk=None, halve=10, first=0, quiet=False
             if len(checks) <= halve:
                 ha, hp = pair(task, real, tol.halved(), compliance)
                 g2 = growth(task, ha, hp, L2, tol.dt / 2)
-                if g2 is not None:
-                    e2 = g2[2]
-                    common = e[e[:, 0] >= t_0]
-                    diff = max(abs(float(np.interp(t, e2[:, 0], e2[:, 1])) - v) for t, v in common)
-                    halve_err = max(halve_err, diff)
+                if g2 is not None:  # the integration error of the measured growth
+                    halve_err = max(halve_err, abs(g2[0] - gr))
     for task, real, gr, pen, t_0, e in checks:
         allowed = 2 * pen + halve_err
         worst = max(worst, gr - allowed)

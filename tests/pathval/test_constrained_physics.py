@@ -8,7 +8,7 @@ object and for the nominal constrained motion of the same realization (its pose 
 to zero), with the damping law about the object's reference point (pathval's model). The
 deviation between the two, once both are in their maintained contact, must not grow by
 more than the simulation's own error (twice the deeper penetration, plus the difference
-between the pair rolled out at the time step and at half of it).
+of the growth between the pair rolled out at the time step and at half of it).
 
 What makes it fail: a certified path whose realizations drift apart from the constrained
 nominal motion. The second test breaks the test on purpose (every contact treated as free
@@ -52,11 +52,9 @@ def _growths(task, indices):
         if g is None:
             continue
         gr, t0, e = g
-        if halving is None:  # the integration error, from the first pair
+        if halving is None:  # the integration error of the growth, from the first pair
             ha, hp = check.pair(task, real, tol.halved())
-            e2 = check.growth(task, ha, hp, L2, tol.dt / 2)[2]
-            common = e[e[:, 0] >= t0]
-            halving = max(abs(float(np.interp(t, e2[:, 0], e2[:, 1])) - v) for t, v in common)
+            halving = abs(check.growth(task, ha, hp, L2, tol.dt / 2)[0] - gr)
         pen = max(ra.max_penetration, rp.max_penetration)
         out.append((gr, pen))
     return [(gr, 2 * pen + halving) for gr, pen in out]
