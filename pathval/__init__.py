@@ -60,6 +60,10 @@ from .report.path_report import (
     evaluate_path,
 )
 
+from .simulation.montecarlo import simulate
+from .simulation import rollout, sample_realization
+from .planning.planner import plan
+
 __version__ = "0.1.0"
 
 __all__ = sorted(
@@ -97,6 +101,10 @@ __all__ = sorted(
             "evaluate_path",
             "evaluate_samples",
             "identify_samples",
+            "simulate",
+            "rollout",
+            "sample_realization",
+            "plan",
         ]
     )
 )

@@ -215,6 +215,9 @@ def _build_parser() -> argparse.ArgumentParser:
     from .simulation.command import add_simulate_parser
 
     add_simulate_parser(sub, _int_option)
+    from .planning.command import add_plan_parser
+
+    add_plan_parser(sub, _int_option)
     return p
 
 
@@ -234,7 +237,7 @@ def _glue_value_options(argv: list[str]) -> list[str]:
     i = 0
     while i < len(argv):
         a = argv[i]
-        if a in ("--at", "--velocity") and i + 1 < len(argv):
+        if a in ("--at", "--velocity", "--goal", "--start", "--bounds") and i + 1 < len(argv):
             out.append(f"{a}={argv[i + 1]}")
             i += 2
             continue
@@ -510,7 +513,7 @@ def main(argv: list[str] | None = None) -> int:
         return int(e.code) if isinstance(e.code, int) else EXIT_USAGE
     debug = debug or args.debug
     if args.command is None:
-        err.write("pathval: error: a command is required (verify, margin, explain or simulate; see "
+        err.write("pathval: error: a command is required (verify, margin, explain, simulate or plan; see "
                   "'pathval --help')\n")
         return EXIT_USAGE
     ctx: dict = {"task": getattr(args, "task", None)}
@@ -526,6 +529,12 @@ def main(argv: list[str] | None = None) -> int:
 
             ctx["task"] = args.task
             return cmd_simulate(args, out, err, _check_plot_target, load_task, _write_plot)
+        if args.command == "plan":
+            from .planning.command import cmd_plan
+
+            ctx["task"] = args.task
+            return cmd_plan(args, out, err, _check_plot_target, load_task, _write_plot,
+                            parse_triple)
         return _cmd_explain(args, out, err, ctx)
     except BrokenPipeError:
         # the reader of our output went away (e.g. `pathval verify --format json | head`)

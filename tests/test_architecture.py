@@ -21,10 +21,12 @@ FOUNDATION = ['errors', 'limits']
 #: (matplotlib, the command line and its helpers), not cycles; and two kernel modules
 #: another change owns (numpy imported lazily in exactgeo.numbers; exactgeo.hulls).
 OPTIONAL = {"pathval.report.plot", "exactgeo.hulls", "exactgeo.numbers",
-            # pymunk, tqdm and matplotlib are the optional extra pathval[sim]/[plot]:
-            # imported when a rollout, a progress bar or a figure is made
+            # pymunk, tqdm, OMPL and matplotlib are the optional extras pathval[sim],
+            # [plan], [plot]: imported when a rollout, a plan, a progress bar or a figure
+            # is made
             "pathval.simulation.engine", "pathval.simulation.montecarlo",
-            "pathval.simulation.command", "pathval.simulation.plot"}
+            "pathval.simulation.command", "pathval.simulation.plot",
+            "pathval.planning.planner", "pathval.planning.command", "pathval.planning.plot"}
 
 #: Modules allowed over 600 lines, with the reason.
 LONG_MODULES = {'pathval.margin': "issue 16's margin search, merged as one module; split pending"}

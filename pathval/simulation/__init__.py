@@ -8,6 +8,8 @@ an optional dependency (``pathval[sim]``), imported when a rollout runs.
 
 from .realization import Realization, sample_realization, realization_rng
 from .engine import Rollout, Event, Tolerances, default_tolerances, rollout
+from .montecarlo import SimulationReport, simulate, is_defect
 
 __all__ = ["Realization", "sample_realization", "realization_rng", "Rollout", "Event",
-           "Tolerances", "default_tolerances", "rollout"]
+           "Tolerances", "default_tolerances", "rollout", "SimulationReport", "simulate",
+           "is_defect"]
