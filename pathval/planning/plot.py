@@ -13,53 +13,72 @@ from ..report.plot import CLASS_COLORS, object_outline, require_matplotlib
 __all__ = ["plot_plan"]
 
 
-def plot_plan(result, filename, *, outlines: int = 8) -> str:
-    """Draw ``result`` (a :class:`~pathval.planning.planner.PlanResult`) to ``filename``."""
+def _panel(ax, result, cs, outlines, legend):
     from matplotlib.patches import Polygon
 
-    plt = require_matplotlib()
     task = result.task
     verts, edges = result.tree
-    cs = [tuple(float(v) for v in c) for c in task.path.configurations]
-    pts = [p for c in cs for p in object_outline(task, c)] + [(v[0], v[1]) for v in verts]
-    xs, ys = [p[0] for p in pts], [p[1] for p in pts]
-    pad = 0.08 * max(max(xs) - min(xs), max(ys) - min(ys), 1e-3)
-    fig, ax = plt.subplots(figsize=(8.5, 7), dpi=100)
-    try:
-        for ob in task.obstacles:
-            ax.add_patch(Polygon([(float(x), float(y)) for x, y in ob.vertices], closed=True,
-                                 facecolor="#c8c8c8", edgecolor="#505050", lw=1.0, zorder=1))
-        for k, (i, j) in enumerate(edges):
-            a, b = verts[i], verts[j]
-            ax.plot([a[0], b[0]], [a[1], b[1]], color="#9ecae1", lw=0.6, zorder=2,
-                    label="planner tree (reference point)" if k == 0 else None)
-        ax.plot([c[0] for c in cs], [c[1] for c in cs], "-", color="#303030", lw=1.0, zorder=3,
-                label="certified path" if result.certified else "best path found")
-        seen = set()
-        for r in result.report.configurations:
-            c = r.configuration
-            lab = r.cls if r.cls not in seen else None
-            seen.add(r.cls)
-            ax.plot([float(c[0])], [float(c[1])], "o", ms=2.5, color=CLASS_COLORS.get(r.cls, "k"),
-                    zorder=4, label=lab)
-        for b in result.blocking:
-            if b["kind"] == "piece":
-                ax.plot([b["start"][0], b["end"][0]], [b["start"][1], b["end"][1]], color="#d62728",
-                        lw=2.5, zorder=5)
-        step = max(1, len(cs) // max(1, outlines))
+    for ob in task.obstacles:
+        ax.add_patch(Polygon([(float(x), float(y)) for x, y in ob.vertices], closed=True,
+                             facecolor="#c8c8c8", edgecolor="#505050", lw=1.0, zorder=1))
+    for k, (i, j) in enumerate(edges):
+        a, b = verts[i], verts[j]
+        ax.plot([a[0], b[0]], [a[1], b[1]], color="#9ecae1", lw=0.6, zorder=2,
+                label="planner tree (reference point)" if k == 0 else None)
+    ax.plot([c[0] for c in cs], [c[1] for c in cs], "-", color="#303030", lw=1.0, zorder=3,
+            label="certified path" if result.certified else "best path found")
+    seen = set()
+    for r in result.report.configurations:
+        c = r.configuration
+        lab = r.cls if r.cls not in seen else None
+        seen.add(r.cls)
+        ax.plot([float(c[0])], [float(c[1])], "o", ms=2.5, color=CLASS_COLORS.get(r.cls, "k"),
+                zorder=4, label=lab)
+    for k, b in enumerate(x for x in result.blocking if x["kind"] == "piece"):
+        ax.plot([b["start"][0], b["end"][0]], [b["start"][1], b["end"][1]], color="#d62728",
+                lw=3, zorder=5, label="blocking piece" if k == 0 else None)
+    if outlines:
+        step = max(1, len(cs) // outlines)
         for c in cs[::step] + cs[-1:]:
             ax.add_patch(Polygon(object_outline(task, c), closed=True, fill=False, lw=0.8,
                                  edgecolor="#1f77b4", alpha=0.7, zorder=4))
-        ax.plot([cs[0][0]], [cs[0][1]], "s", color="k", ms=6, zorder=6, label="start")
-        ax.plot([cs[-1][0]], [cs[-1][1]], "*", color="k", ms=10, zorder=6, label="goal")
-        ax.set_xlim(min(xs) - pad, max(xs) + pad)
-        ax.set_ylim(min(ys) - pad, max(ys) + pad)
-        ax.set_aspect("equal", adjustable="box")
+    ax.plot([cs[0][0]], [cs[0][1]], "s", color="k", ms=6, zorder=6, label="start")
+    ax.plot([cs[-1][0]], [cs[-1][1]], "*", color="k", ms=10, zorder=6, label="goal")
+    if legend:
         ax.legend(loc="best", fontsize=8)
+
+
+def _view(ax, pts, frac=0.08):
+    xs, ys = [p[0] for p in pts], [p[1] for p in pts]
+    pad = frac * max(max(xs) - min(xs), max(ys) - min(ys), 1e-3)
+    ax.set_xlim(min(xs) - pad, max(xs) + pad)
+    ax.set_ylim(min(ys) - pad, max(ys) + pad)
+    ax.set_aspect("equal", adjustable="box")
+
+
+def plot_plan(result, filename, *, outlines: int = 4) -> str:
+    """Draw ``result`` (a :class:`~pathval.planning.planner.PlanResult`) to ``filename``:
+    the scene with the path and the object outline along it, and a zoom on the
+    planner's tree; returns ``filename``."""
+    plt = require_matplotlib()
+    task = result.task
+    verts = result.tree[0]
+    cs = [tuple(float(v) for v in c) for c in task.path.configurations]
+    scene = [p for c in cs for p in object_outline(task, c)]
+    tree = [(c[0], c[1]) for c in cs] + [(v[0], v[1]) for v in verts]
+    fig, (ax, az) = plt.subplots(1, 2, figsize=(13, 6.2), dpi=100)
+    try:
+        _panel(ax, result, cs, outlines, legend=False)
+        _view(ax, scene)
+        ax.set_title("scene: the path and the object along it", fontsize=9)
+        _panel(az, result, cs, 0, legend=True)
+        _view(az, tree)
+        az.set_title("zoom: the planner's tree and the path of the reference point "
+                     "(samples coloured by class)", fontsize=9)
         verdict = (f"certified {result.report.path_class}" if result.certified
                    else "NO certified path")
-        ax.set_title(f"{task.name}: {result.planner}, {len(verts)} tree states, {verdict} "
-                     f"({result.time:.1f} s)", fontsize=10)
+        fig.suptitle(f"{task.name}: {result.planner}, {len(verts)} tree states, {verdict} "
+                     f"({result.time:.1f} s)", fontsize=11)
         fig.tight_layout()
         fig.savefig(filename)
     finally:

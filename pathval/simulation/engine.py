@@ -125,10 +125,12 @@ class Event:
     configuration: tuple
     obstacle: str | None = None
     value: float | None = None
+    point: tuple | None = None  # a contact point (world), for contact and penetration
 
     def as_dict(self) -> dict:
         return {"kind": self.kind, "time": self.time, "configuration": list(self.configuration),
-                "obstacle": self.obstacle, "value": self.value}
+                "obstacle": self.obstacle, "value": self.value,
+                "point": list(self.point) if self.point else None}
 
 
 @dataclass(frozen=True)
@@ -154,6 +156,12 @@ class Rollout:
     free_advances: int
     contact_time: float = 0.0
     failure: str | None = field(default=None)  # "jam", "penetration", "goal missed"
+    initial_deviation: float = 0.0
+
+    @property
+    def deviation_growth(self) -> float:
+        """How much the deviation grew beyond its start value |δ| (0 when it never did)."""
+        return max(0.0, self.max_deviation - self.initial_deviation)
 
     @property
     def final_configuration(self) -> tuple:
@@ -162,6 +170,7 @@ class Rollout:
     def as_dict(self, trajectory: bool = False) -> dict:
         d = {"succeeded": self.succeeded, "failure": self.failure, "reason": self.reason,
              "max_deviation": self.max_deviation, "final_deviation": self.final_deviation,
+             "deviation_growth": self.deviation_growth,
              "max_penetration": self.max_penetration, "steps": self.steps,
              "contact_time": self.contact_time,
              "final_configuration": list(self.final_configuration),
@@ -334,19 +343,26 @@ def rollout(task, realization: Realization, *, tolerances: Tolerances | None = N
         d2 = _point_segment_min(OV, W, Wd, np.maximum((Wd * Wd).sum(1), 1e-300))
         return min(d1, d2)
 
+    where = {}
+
     def contacts():
         found = {}
 
         def visit(arb):
             other = arb.shapes[1] if arb.shapes[0].body is body else arb.shapes[0]
             name = names.get(other)
-            depth = max((-p.distance for p in arb.contact_point_set.points), default=0.0)
+            pts = arb.contact_point_set.points
+            depth = max((-p.distance for p in pts), default=0.0)
             found[name] = max(found.get(name, 0.0), depth)
+            if pts:
+                where[name] = (float(pts[0].point_a.x), float(pts[0].point_a.y))
         body.each_arbiter(visit)
         return found
 
     t = 0.0
     rows.append((t,) + pose())
+    dev0 = deviation(c0)
+    state["max_dev"] = dev0
     # the start: the object may already overlap an obstacle (the free-flight advance
     # below relies on a start that does not)
     start = {}
@@ -405,7 +421,7 @@ def rollout(task, realization: Realization, *, tolerances: Tolerances | None = N
                 state["contact_time"] += tau
             now = set(found)
             for name in sorted(now - state["touching"]):
-                events.append(Event("contact", t, after, name))
+                events.append(Event("contact", t, after, name, point=where.get(name)))
             for name in sorted(state["touching"] - now):
                 events.append(Event("separation", t, after, name))
             state["touching"] = now
@@ -415,7 +431,7 @@ def rollout(task, realization: Realization, *, tolerances: Tolerances | None = N
             state["max_pen"] = max(state["max_pen"], depth)
             if depth > tol.penetration:
                 name = max(found, key=found.get)
-                events.append(Event("penetration", t, after, name, depth))
+                events.append(Event("penetration", t, after, name, depth, where.get(name)))
                 failure[:] = ["penetration", f"penetration: depth {depth:.3g} into '{name}' "
                               f"exceeds the tolerance {tol.penetration:.3g} at t = {t:.4g}"]
             dev = deviation(nominal)
@@ -451,7 +467,7 @@ def rollout(task, realization: Realization, *, tolerances: Tolerances | None = N
                       f"nominal goal, more than the goal tolerance {tol.goal:.3g}"]
     return Rollout(failure[0] is None, failure[1], realization, tol, np.array(rows, float),
                    tuple(events), state["max_dev"], final_dev, state["max_pen"],
-                   state["steps"], state["free"], state["contact_time"], failure[0])
+                   state["steps"], state["free"], state["contact_time"], failure[0], dev0)
 
 
 def _base_dt(tol) -> float:

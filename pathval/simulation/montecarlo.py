@@ -58,6 +58,7 @@ class SimulationReport:
     failures: list = field(default_factory=list)
     kinds: dict = field(default_factory=dict)
     max_deviation: float = 0.0
+    max_growth: float = 0.0
     with_contact: int = 0
     path_class: str | None = None
     feasible: bool | None = None
@@ -88,6 +89,7 @@ class SimulationReport:
             "failures": self.failures,
             "failure_kinds": self.kinds,
             "max_deviation": self.max_deviation,
+            "max_deviation_growth": self.max_growth,
             "rollouts_with_contact": self.with_contact,
             "path_class": self.path_class,
             "feasible": self.feasible,
@@ -108,7 +110,8 @@ class SimulationReport:
                  f"rollouts: {self.rollouts} ({self.engine}, seed {self.seed}, dt "
                  f"{self.tolerances.dt:.3g}): succeeded {self.succeeded}, failed {failed} "
                  f"({kinds}); {self.with_contact} touched an obstacle",
-                 f"worst deviation from the nominal path: {self.max_deviation:.4g} (goal "
+                 f"worst deviation from the nominal path: {self.max_deviation:.4g}, largest "
+                 f"growth beyond the start's grasp error: {self.max_growth:.3g} (goal "
                  f"tolerance {self.tolerances.goal:.3g}, penetration tolerance "
                  f"{self.tolerances.penetration:.3g})"]
         sc = self.step_check
@@ -166,6 +169,7 @@ def simulate(task, rollouts: int = 100, *, seed: int = 0, dt: float | None = Non
         results.append((i, r))
         rep.rollouts += 1
         rep.max_deviation = max(rep.max_deviation, r.max_deviation)
+        rep.max_growth = max(rep.max_growth, r.deviation_growth)
         rep.with_contact += bool(r.contact_time > 0)
         if r.succeeded:
             rep.succeeded += 1

@@ -2,8 +2,9 @@
 
 Drawing only (floats). Two panels: the scene with the nominal path, the traces of the
 object's reference point in every kept rollout (grey: succeeded, red: failed) and the
-realized object outlines at the end of a few rollouts; and a zoom on the traces, with the
-places where a rollout started touching an obstacle (orange dots).
+realized object outlines at the end of a few rollouts; and a zoom on the places where
+rollouts started touching an obstacle (orange dots: the contact points), with the
+realized object outlines there (or on the path's end when no rollout touched).
 """
 
 from __future__ import annotations
@@ -28,7 +29,7 @@ def _view(ax, pts, pad_frac=0.12, min_pad=0.5):
     ax.set_aspect("equal", adjustable="box")
 
 
-def _panel(ax, task, report, outlines, dots=False):
+def _panel(ax, task, report, outlines, dots=False, at_contact=False):
     from matplotlib.patches import Polygon
 
     for ob in task.obstacles:
@@ -51,13 +52,20 @@ def _panel(ax, task, report, outlines, dots=False):
         ax.plot([p[0] for p in pts], [p[1] for p in pts], color=color, lw=0.7, alpha=0.6,
                 zorder=z, label=lab)
     if dots:
-        pts = [compose_pose(ev.configuration, r.realization.grasp) for r in report.kept
-               for ev in r.events if ev.kind == "contact"]
+        pts = [ev.point for r in report.kept for ev in r.events
+               if ev.kind == "contact" and ev.point]
         if pts:
             ax.plot([p[0] for p in pts], [p[1] for p in pts], "o", ms=3, color="#ff7f0e",
-                    zorder=7, label="contact begins")
-    for r in report.kept[:outlines]:
-        end = tuple(r.trajectory[-1, 1:])
+                    zorder=7, label="contact point (contact begins)")
+    drawn = 0
+    for r in report.kept:
+        if drawn >= outlines:
+            break
+        firsts = [ev for ev in r.events if ev.kind == "contact"]
+        if at_contact and not firsts and any(x.events for x in report.kept):
+            continue
+        drawn += 1
+        end = firsts[0].configuration if (at_contact and firsts) else tuple(r.trajectory[-1, 1:])
         poly = place_points(end, r.realization.body_vertices())
         ax.add_patch(Polygon(poly, closed=True, fill=False, lw=0.6, alpha=0.5,
                              edgecolor="#d62728" if not r.succeeded else "#2ca02c", zorder=5))
@@ -71,18 +79,24 @@ def plot_rollouts(report, filename, *, outlines: int = 12) -> str:
     scene = [(float(x), float(y)) for c in task.path.configurations
              for x, y in place_points(tuple(float(v) for v in c),
                                       [(float(a), float(b)) for a, b in task.object.vertices])]
-    focus = [(float(c[0]), float(c[1])) for c in task.path.configurations]
-    for r in report.kept:
-        focus.extend((float(row[1]), float(row[2])) for row in r.trajectory)
+    focus = [ev.point for r in report.kept for ev in r.events
+             if ev.kind in ("contact", "penetration") and ev.point]
+    if not focus:
+        last = tuple(float(v) for v in task.path.configurations[-1])
+        focus = place_points(last, [(float(a), float(b)) for a, b in task.object.vertices])
     fig, (ax, az) = plt.subplots(1, 2, figsize=(13, 6.2), dpi=100,
                                  gridspec_kw={"width_ratios": [1, 1.2]})
     try:
         _panel(ax, task, report, outlines)
         _view(ax, scene)
         ax.set_title("scene, nominal path and rollouts", fontsize=9)
-        _panel(az, task, report, 0, dots=True)
-        _view(az, focus, pad_frac=0.08, min_pad=0.05)
-        az.set_title("zoom on the reference point's traces", fontsize=9)
+        _panel(az, task, report, outlines, dots=True, at_contact=True)
+        x0, x1, y0, y1 = _bbox(focus)
+        span = max(x1 - x0, y1 - y0, 8 * report.tolerances.goal)
+        cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+        _view(az, [(cx - span / 2, cy - span / 2), (cx + span / 2, cy + span / 2)],
+              pad_frac=0.1, min_pad=0.0)
+        az.set_title("zoom on the contacts (object outlines where contact begins)", fontsize=9)
         az.legend(loc="best", fontsize=8)
         failed = report.rollouts - report.succeeded
         fig.suptitle(f"{task.name}: {report.rollouts} rollouts, {report.succeeded} succeeded, "
