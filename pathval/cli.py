@@ -12,7 +12,11 @@ uncertainty bounds can be scaled before the path fails (:mod:`pathval.margin`).
 Exit codes: ``verify`` 0 when the path is feasible (free, compliant or guarded), 1 when
 not (ambiguous or colliding), with several tasks the worst of the tasks (3 internal
 failure > 2 > 1 > 0); ``explain`` 0 when the configuration is feasible, 1 when not;
-``margin`` the code ``verify`` gives the task as given; 2 for bad input or usage,
+``margin`` the code ``verify`` gives the task as given; ``simulate``
+(:mod:`pathval.simulation.command`) 0 every rollout succeeded, 1 some failed, 3 a DEFECT
+(a failed rollout of a path certified free or compliant); ``plan``
+(:mod:`pathval.planning.command`) 0 a certified path was written, 1 none found in time;
+2 for bad input or usage,
 including input beyond a documented limit (:mod:`pathval.limits`); 3 for an internal
 failure, a defect of pathval (:mod:`pathval.failures`). Bad input never gives a
 traceback: one line ``pathval: error: <message>`` on stderr. An internal failure gives

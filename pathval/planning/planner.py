@@ -41,6 +41,7 @@ from exactgeo import Q
 from ..errors import InputError
 from ..evaluation.evaluate import identify_samples, object_reach
 from ..report.path_report import evaluate_path
+from ..simulation.engine import check_float_task
 from ..task.model import PathSpec, Pose
 
 __all__ = ["PlanResult", "plan", "PLANNERS", "DEFAULT_PLANNER", "PlannerUnavailable",
@@ -135,8 +136,13 @@ def plan(task, goal, *, start=None, planner: str = DEFAULT_PLANNER, time_limit: 
         raise InputError(f"--planner: expected one of {', '.join(PLANNERS)}, got {planner!r}")
     if not (isinstance(time_limit, (int, float)) and math.isfinite(time_limit) and time_limit > 0):
         raise InputError(f"--time: expected a positive number of seconds, got {time_limit!r}")
+    check_float_task(task, "plan")
     goal = tuple(Q(v) for v in goal)
     start = tuple(task.path.configurations[0]) if start is None else tuple(Q(v) for v in start)
+    for name, c in (("--goal", goal), ("--start", start)):
+        if any(abs(v) > 10 ** 9 for v in c):
+            raise InputError(f"{name}: pathval plan computes in floats: expected coordinates "
+                             f"within 1e9 in magnitude, got {tuple(str(v) for v in c)}")
     fstart, fgoal = tuple(float(v) for v in start), tuple(float(v) for v in goal)
     x0, x1, y0, y1 = _bounds(task, start, goal, bounds)
     th0 = min(fstart[2], fgoal[2]) - float(theta_range)
@@ -182,11 +188,14 @@ def plan(task, goal, *, start=None, planner: str = DEFAULT_PLANNER, time_limit: 
         return (s[0][0], s[0][1], s[1][0])
 
     t0 = time.perf_counter()
-    result = _run(ob, og, planner, (x0, x1, y0, y1, th0, th1), reach, fstart, fgoal,
-                  lambda s: state_ok(exact(floats(s))),
-                  lambda s1, s2: motion_ok(exact(floats(s1)), exact(floats(s2))),
-                  floats, time_limit, simplify)
-    raw, tree, solved = result
+    colliding = [name for name, c in (("start", start), ("goal", goal)) if not state_ok(c)]
+    if colliding:
+        raw, tree, solved = None, ((), ()), False
+    else:
+        raw, tree, solved = _run(ob, og, planner, (x0, x1, y0, y1, th0, th1), reach, fstart,
+                                 fgoal, lambda s: state_ok(exact(floats(s))),
+                                 lambda s1, s2: motion_ok(exact(floats(s1)), exact(floats(s2))),
+                                 floats, time_limit, simplify)
     path = [exact(s) for s in raw] if raw else [start, goal]
     # drop repeated states (a shortcut may leave two equal consecutive ones)
     cleaned = [path[0]]
@@ -202,6 +211,9 @@ def plan(task, goal, *, start=None, planner: str = DEFAULT_PLANNER, time_limit: 
     if certified:
         msg = (f"certified path found: {len(cleaned)} configurations, verified "
                f"{report.path_class}")
+    elif colliding:
+        msg = (f"no certified path: the {' and the '.join(colliding)} "
+               f"{'is' if len(colliding) == 1 else 'are'} certainly colliding")
     elif solved:
         msg = ("the planner's path did not verify free or compliant as a whole (a defect: "
                "every motion of it was certified)")

@@ -41,13 +41,43 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from exactgeo import Q
+from exactgeo.numbers import format_number
+
 from ..errors import InputError
 from ..evaluation.evaluate import motion_bound, object_reach
 from ..contacts.features import body_pose_error_bound
 from .realization import Realization
 
 __all__ = ["Rollout", "Event", "Tolerances", "default_tolerances", "rollout",
-           "SimulatorUnavailable", "require_pymunk", "triangulate"]
+           "SimulatorUnavailable", "require_pymunk", "triangulate", "check_float_task",
+           "FLOAT_TASK_MAGNITUDE"]
+
+#: Largest magnitude of a length or angle the float engines (pymunk, OMPL) are given.
+FLOAT_TASK_MAGNITUDE = 10 ** 9
+
+
+def check_float_task(task, command: str) -> None:
+    """Refuse (one line, :class:`~pathval.errors.InputError`) a task with a coordinate,
+    tolerance, bound or step beyond :data:`FLOAT_TASK_MAGNITUDE` in magnitude, or a
+    non-zero one below its inverse: the engines compute in float64."""
+    def numbers():
+        yield from (x for p in task.object.vertices for x in p)
+        yield task.object.tolerance
+        for ob in task.obstacles:
+            yield from (x for p in ob.vertices for x in p)
+            yield from ob.origin
+            yield from (ob.tolerance, ob.placement.x, ob.placement.y, ob.placement.theta)
+        for c in task.path.configurations:
+            yield from c
+        yield task.path.step
+        yield from (task.control.b, task.control.b_theta, task.control.mu_lo, task.control.mu_hi)
+    for x in numbers():
+        if abs(x) > FLOAT_TASK_MAGNITUDE or (x != 0 and abs(x) < Q(f"1e-9")):
+            raise InputError(f"{task.source or 'task'}: pathval {command} computes in floats: "
+                             f"every number of the task must lie within 1e-9..1e9 in magnitude "
+                             f"(or be 0), got {format_number(x)}")
+
 
 
 class SimulatorUnavailable(InputError):

@@ -27,7 +27,8 @@ from dataclasses import dataclass, field
 
 from ..errors import InputError
 from ..report.path_report import evaluate_path
-from .engine import Rollout, Tolerances, default_tolerances, require_pymunk, rollout
+from .engine import (Rollout, Tolerances, check_float_task, default_tolerances,
+                     require_pymunk, rollout)
 from .realization import realization_rng, sample_realization
 
 __all__ = ["SimulationReport", "simulate", "is_defect"]
@@ -152,6 +153,7 @@ def simulate(task, rollouts: int = 100, *, seed: int = 0, dt: float | None = Non
 
     if isinstance(rollouts, bool) or not isinstance(rollouts, int) or rollouts < 1:
         raise InputError(f"rollouts: expected a positive integer, got {rollouts!r}")
+    check_float_task(task, "simulate")
     tol = default_tolerances(task, dt)
     rep = SimulationReport(task, seed, tol, 0, 0, engine=f"pymunk {pymunk.version}")
     if verify:

@@ -98,3 +98,9 @@ def test_plan_refuses_to_write_over_the_task_file(capsys, tmp_path):
     code, out, err = run(capsys, "plan", f, "--goal=0,-3.25,0", "-o", f)
     assert code == 2 and "refusing to overwrite" in err
     assert f.read_bytes() == COMPLIANT.read_bytes()
+
+
+def test_a_goal_inside_an_obstacle_is_refused_honestly(capsys):
+    code, out, err = run(capsys, "plan", COMPLIANT, "--goal=-20,-10,0", "--format", "json")
+    d = json.loads(out)
+    assert code == 1 and not d["certified"] and "goal is certainly colliding" in d["message"]

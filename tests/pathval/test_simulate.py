@@ -206,3 +206,10 @@ def test_bad_input_is_one_line_and_exit_2(capsys, argv, needle):
 def test_missing_task_file_is_exit_2(capsys, tmp_path):
     code, out, err = run(capsys, "simulate", tmp_path / "nope.toml")
     assert code == 2 and "Traceback" not in err and err.startswith("pathval: error: ")
+
+
+def test_numbers_beyond_the_float_engines_are_bad_input(capsys, tmp_path):
+    f = tmp_path / "huge.toml"
+    f.write_text(BOX_ON_FLOOR.format(mu="0.3", y0="0").replace("[-50, -5]", '["-1e50", -5]'))
+    code, out, err = run(capsys, "simulate", f)
+    assert code == 2 and "computes in floats" in err and "Traceback" not in err
