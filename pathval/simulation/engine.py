@@ -30,6 +30,12 @@ goal exceeds ``goal_tolerance``; otherwise success. The deviation is the distanc
 ``|(dx, dy, L dθ)|`` between the actual object pose ``c_m ∘ δ`` and the nominal pose at the
 same time (at the start it is ``|δ|``).
 
+The force-sensor error (e) of the realization is drawn and reported but does not enter
+the motion: pathval's model uses it only to identify contacts from the sensed force
+(``docs/model.md``), and the damping law above is written with the actual reaction
+``w_R``. A controller that fed the measured wrench back would move by ``B⁻¹ e`` more; that
+is not the model pathval certifies.
+
 The engine is an optional dependency (``pip install 'pathval[sim]'``): pymunk is imported
 when a rollout is built.
 """

@@ -21,6 +21,7 @@ final configurations.
 
 from __future__ import annotations
 
+import heapq
 import math
 import time
 from dataclasses import dataclass, field
@@ -121,6 +122,9 @@ class SimulationReport:
                          f"{sc['checked']} rollouts ({sc['with_contact']} with contact) give "
                          "the same outcome; final "
                          f"configurations differ by at most {sc['max_final_difference']:.3g}")
+            for d in sc["disagreements"][:5]:
+                lines.append(f"  NOT quasi-static: rollout {d['index']} gives {d['dt']} at dt and "
+                             f"{d['dt/2']} at dt/2 (try a smaller --dt)")
         for f in self.failures[:5]:
             lines.append(f"  failed rollout {f['index']} (seed {f['seed']}): {f['reason']}")
         if len(self.failures) > 5:
@@ -162,13 +166,21 @@ def simulate(task, rollouts: int = 100, *, seed: int = 0, dt: float | None = Non
         rep.time_verification = time.perf_counter() - t0
         rep.path_class, rep.feasible = pr.path_class, pr.feasible
     L2 = float(task.control.b_theta / task.control.b)
-    indices = [index] if index is not None else list(range(rollouts))
-    results = []
+    indices = [index] if index is not None else range(rollouts)
+    longest: list = []   # heap of the step_check rollouts with the longest contact
+    failed: list = []    # the first 20 failed rollouts (for the step check)
     t0 = time.perf_counter()
     for k, i in enumerate(indices):
         real = sample_realization(task, realization_rng(seed, i), seed=seed, index=i)
         r = rollout(task, real, tolerances=tol)
-        results.append((i, r))
+        if step_check > 0:
+            item = (r.contact_time, -i, i, r)
+            if len(longest) < step_check:
+                heapq.heappush(longest, item)
+            elif item[:2] > longest[0][:2]:
+                heapq.heapreplace(longest, item)
+        if not r.succeeded and len(failed) < 20:
+            failed.append((i, r))
         rep.rollouts += 1
         rep.max_deviation = max(rep.max_deviation, r.max_deviation)
         rep.max_growth = max(rep.max_growth, r.deviation_growth)
@@ -189,10 +201,10 @@ def simulate(task, rollouts: int = 100, *, seed: int = 0, dt: float | None = Non
     rep.time_rollouts = time.perf_counter() - t0
     if step_check > 0:
         # the rollouts with the most contact first (free flight trivially agrees), then
-        # every failed one (up to 20)
-        ranked = sorted(results, key=lambda x: -x[1].contact_time)[:step_check]
+        # the failed ones (up to 20)
+        ranked = [(i, r) for _, _, i, r in sorted(longest, key=lambda x: (-x[0], x[2]))]
         chosen = {i for i, _ in ranked}
-        check = ranked + [x for x in results if not x[1].succeeded and x[0] not in chosen][:20]
+        check = ranked + [x for x in failed if x[0] not in chosen]
         agree, worst = 0, 0.0
         disagree = []
         for i, r in check:

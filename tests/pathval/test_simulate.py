@@ -72,6 +72,23 @@ def test_sliding_on_the_floor_follows_the_damping_law(mu):
     assert r.failure == "goal missed"  # the path ends 4 below the floor
 
 
+def test_a_sticking_tip_rotates_as_the_damping_law_says():
+    # a wedge's tip (d = (-2, -5) from r) on a floor, command (0, -1), B = diag(1, 1, 100),
+    # µ = 0.5: the closed form of the stick mode (docs/conventions.md; mechanics notes)
+    # gives f_n = 0.969, f_t = 0.0775 (inside the cone) and v = (0.0775, -0.031, -0.0155)
+    # per unit of command, a rotation about the tip. A moment of inertia not in the ratio
+    # b_theta / b would turn it at another rate.
+    task = parse_task({"object": {"vertices": [[-2, -5], [5, 5], [-5, 5]]},
+                       "obstacle": [{"name": "floor",
+                                     "vertices": [[-30, -10], [30, -10], [30, 0], [-30, 0]]}],
+                       "control": {"damping": {"b": 1, "b_theta": 100}, "friction": "0.5"},
+                       "path": {"configurations": [[0, 5, 0], [0, 4, 0]], "step": "0.1"}})
+    x, y, th = rollout(task, Realization.nominal(task), dt=0.002).final_configuration
+    assert th == pytest.approx(-0.0155, rel=0.05)
+    assert x == pytest.approx(0.0775, rel=0.05)
+    assert y == pytest.approx(5 - 0.031, abs=0.004)
+
+
 def test_sticking_on_the_floor_is_a_jam():
     task = _box("1.5")  # µ >= 1: the command is inside the friction cone: stick
     r = rollout(task, Realization.nominal(task))
