@@ -1,8 +1,9 @@
 """Benchmark: 1,000 Monte-Carlo rollouts (``pathval simulate``) beside the certified
 verification (``pathval verify``) of the same task, as a ratio measured in one run.
 
-Run ``python bench/simulate.py [--rollouts N] [--clock cpu|wall] [TASK ...]`` (default:
-examples/*.toml, 1,000 rollouts). Not a test: it prints, per task, the certified verdict,
+Run ``python bench/simulate.py [--rollouts N] [--clock cpu|wall] [--scale S] [TASK ...]``
+(default: examples/*.toml, 1,000 rollouts; ``--scale`` adds each task with its
+uncertainty bounds scaled by S, so that more rollouts reach the contacts). Not a test: it prints, per task, the certified verdict,
 the rollouts' counts, the time of the rollouts (:func:`pathval.simulation.simulate` with
 no verification and no halved-step check: the engine only), the time of the certified
 verification (:func:`pathval.report.path_report.evaluate_path`; ``cold``: the first call,
@@ -32,6 +33,9 @@ def main() -> None:
     ap.add_argument("--rollouts", type=int, default=1000)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--clock", choices=("cpu", "wall"), default="cpu")
+    ap.add_argument("--scale", default=None,
+                    help="also run each task with its uncertainty bounds scaled by this "
+                         "exact factor (more rollouts reach the contacts)")
     args = ap.parse_args()
     clock = time.process_time if args.clock == "cpu" else time.perf_counter
     files = [Path(t) for t in args.tasks] or sorted((ROOT / "examples").glob("*.toml"))
@@ -39,8 +43,13 @@ def main() -> None:
     head = (f"{'task':34} {'class':10} {'ok':>5} {'fail':>5} {'contact':>7} "
             f"{'rollouts s':>10} {'verify cold s':>13} {'verify warm s':>13} {'ratio':>8}")
     print(head)
+    runs = []
     for f in files:
-        task = load_task(f)
+        runs.append((f.name, load_task(f)))
+        if args.scale:
+            runs.append((f"{f.name} x{args.scale}",
+                         load_task(f).with_uncertainty_scaled(args.scale)))
+    for name, task in runs:
         t0 = clock()
         rep = evaluate_path(task)
         cold = clock() - t0
@@ -52,7 +61,7 @@ def main() -> None:
         t0 = clock()
         sim = simulate(task, args.rollouts, seed=args.seed, step_check=0, verify=False, keep=0)
         roll = clock() - t0
-        print(f"{f.name:34} {rep.path_class:10} {sim.succeeded:5d} "
+        print(f"{name:34} {rep.path_class:10} {sim.succeeded:5d} "
               f"{sim.rollouts - sim.succeeded:5d} {sim.with_contact:7d} {roll:10.2f} "
               f"{cold:13.3f} {warm:13.3f} {roll / cold:8.1f}")
 
