@@ -27,7 +27,7 @@ The path is simplified with OMPL's ``PathSimplifier`` (shortcuts and vertex redu
 each shortcut is a motion, re-certified by the motion validator. The default planner is
 RRTConnect: bidirectional, so the goal tree grows out of a narrow opening (a hole) while
 the start tree explores the free space, and it needs no tuning; ``planner`` chooses
-another (RRT, PRM, LBKPIECE1, BITstar, ...).
+another (:data:`PLANNERS`: RRT, PRM, RRT*).
 """
 
 from __future__ import annotations
@@ -48,9 +48,10 @@ __all__ = ["PlanResult", "plan", "PLANNERS", "DEFAULT_PLANNER", "PlannerUnavaila
            "require_ompl", "canonical"]
 
 DEFAULT_PLANNER = "RRTConnect"
-#: Planners of ``ompl.geometric`` offered by ``--planner``.
-PLANNERS = ("RRTConnect", "RRT", "PRM", "LBKPIECE1", "KPIECE1", "BKPIECE1", "BITstar",
-            "RRTstar")
+#: Planners of ``ompl.geometric`` offered by ``--planner``. (The KPIECE family needs a
+#: projection of the state space, and BIT*'s informed sampler supports no compound space,
+#: so they are not offered.)
+PLANNERS = ("RRTConnect", "RRT", "PRM", "RRTstar")
 _MOTION_OK = ("free", "compliant")
 
 
