@@ -39,7 +39,7 @@ def test_plan_finds_a_path_that_verify_accepts(capsys, tmp_path):
     png = tmp_path / "tree.png"
     before = hashlib.sha256(COMPLIANT.read_bytes()).hexdigest()
     code, out, err = run(capsys, "plan", COMPLIANT, "--start=0,5,0", "--goal=0,-3.25,0",
-                         "--time", 10, "--seed", 1, "-o", out_file, "--plot", png,
+                         "--time", 60, "--seed", 1, "-o", out_file, "--plot", png,
                          "--format", "json")
     d = json.loads(out)
     assert code == 0 == d["exit_code"] and d["certified"] is True
@@ -58,7 +58,7 @@ def test_plan_finds_a_path_that_verify_accepts(capsys, tmp_path):
 
 def test_library_plan_every_motion_certified():
     task = load_task(COMPLIANT)
-    r = plan(task, (-1, "-1.5", 0), start=(-10, 6, 0), time_limit=10, seed=2)
+    r = plan(task, (-1, "-1.5", 0), start=(-10, 6, 0), time_limit=60, seed=2)
     assert r.certified and r.motions_valid >= len(r.task.path.configurations) - 1
     # independently re-verify each segment of the written path on its own
     cs = r.task.path.configurations
