@@ -12,7 +12,11 @@ uncertainty bounds can be scaled before the path fails (:mod:`pathval.margin`).
 Exit codes: ``verify`` 0 when the path is feasible (free, compliant or guarded), 1 when
 not (ambiguous or colliding), with several tasks the worst of the tasks (3 internal
 failure > 2 > 1 > 0); ``explain`` 0 when the configuration is feasible, 1 when not;
-``margin`` the code ``verify`` gives the task as given; 2 for bad input or usage,
+``margin`` the code ``verify`` gives the task as given; ``simulate``
+(:mod:`pathval.simulation.command`) 0 every rollout succeeded, 1 some failed, 3 a DEFECT
+(a failed rollout of a path certified free or compliant); ``plan``
+(:mod:`pathval.planning.command`) 0 a certified path was written, 1 none found in time;
+2 for bad input or usage,
 including input beyond a documented limit (:mod:`pathval.limits`); 3 for an internal
 failure, a defect of pathval (:mod:`pathval.failures`). Bad input never gives a
 traceback: one line ``pathval: error: <message>`` on stderr. An internal failure gives
@@ -217,6 +221,9 @@ def _build_parser() -> argparse.ArgumentParser:
     from .simulation.command import add_simulate_parser
 
     add_simulate_parser(sub, _int_option)
+    from .planning.command import add_plan_parser
+
+    add_plan_parser(sub, _int_option)
     return p
 
 
@@ -244,7 +251,7 @@ def _glue_value_options(argv: list[str]) -> list[str]:
     i = 0
     while i < len(argv):
         a = argv[i]
-        if a in ("--at", "--velocity") and i + 1 < len(argv):
+        if a in ("--at", "--velocity", "--goal", "--start", "--bounds") and i + 1 < len(argv):
             out.append(f"{a}={argv[i + 1]}")
             i += 2
             continue
@@ -524,7 +531,7 @@ def main(argv: list[str] | None = None) -> int:
         return int(e.code) if isinstance(e.code, int) else EXIT_USAGE
     debug = debug or args.debug
     if args.command is None:
-        err.write("pathval: error: a command is required (verify, margin, explain or simulate; see "
+        err.write("pathval: error: a command is required (verify, margin, explain, simulate or plan; see "
                   "'pathval --help')\n")
         return EXIT_USAGE
     ctx: dict = {"task": getattr(args, "task", None)}
@@ -540,6 +547,12 @@ def main(argv: list[str] | None = None) -> int:
 
             ctx["task"] = args.task
             return cmd_simulate(args, out, err, _check_plot_target, load_task, _write_plot)
+        if args.command == "plan":
+            from .planning.command import cmd_plan
+
+            ctx["task"] = args.task
+            return cmd_plan(args, out, err, _check_plot_target, load_task, _write_plot,
+                            parse_triple)
         return _cmd_explain(args, out, err, ctx)
     except BrokenPipeError:
         # the reader of our output went away (e.g. `pathval verify --format json | head`)

@@ -30,6 +30,12 @@ goal exceeds ``goal_tolerance``; otherwise success. The deviation is the distanc
 ``|(dx, dy, L dθ)|`` between the actual object pose ``c_m ∘ δ`` and the nominal pose at the
 same time (at the start it is ``|δ|``).
 
+The force-sensor error (e) of the realization is drawn and reported but does not enter
+the motion: pathval's model uses it only to identify contacts from the sensed force
+(``docs/model.md``), and the damping law above is written with the actual reaction
+``w_R``. A controller that fed the measured wrench back would move by ``B⁻¹ e`` more; that
+is not the model pathval certifies.
+
 The engine is an optional dependency (``pip install 'pathval[sim]'``): pymunk is imported
 when a rollout is built.
 """
@@ -41,13 +47,43 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from exactgeo import Q
+from exactgeo.numbers import format_number
+
 from ..errors import InputError
 from ..evaluation.evaluate import motion_bound, object_reach
 from ..contacts.features import body_pose_error_bound
 from .realization import Realization
 
 __all__ = ["Rollout", "Event", "Tolerances", "default_tolerances", "rollout",
-           "SimulatorUnavailable", "require_pymunk", "triangulate"]
+           "SimulatorUnavailable", "require_pymunk", "triangulate", "check_float_task",
+           "FLOAT_TASK_MAGNITUDE"]
+
+#: Largest magnitude of a length or angle the float engines (pymunk, OMPL) are given.
+FLOAT_TASK_MAGNITUDE = 10 ** 9
+
+
+def check_float_task(task, command: str) -> None:
+    """Refuse (one line, :class:`~pathval.errors.InputError`) a task with a coordinate,
+    tolerance, bound or step beyond :data:`FLOAT_TASK_MAGNITUDE` in magnitude, or a
+    non-zero one below its inverse: the engines compute in float64."""
+    def numbers():
+        yield from (x for p in task.object.vertices for x in p)
+        yield task.object.tolerance
+        for ob in task.obstacles:
+            yield from (x for p in ob.vertices for x in p)
+            yield from ob.origin
+            yield from (ob.tolerance, ob.placement.x, ob.placement.y, ob.placement.theta)
+        for c in task.path.configurations:
+            yield from c
+        yield task.path.step
+        yield from (task.control.b, task.control.b_theta, task.control.mu_lo, task.control.mu_hi)
+    for x in numbers():
+        if abs(x) > FLOAT_TASK_MAGNITUDE or (x != 0 and abs(x) < Q(f"1e-9")):
+            raise InputError(f"{task.source or 'task'}: pathval {command} computes in floats: "
+                             f"every number of the task must lie within 1e-9..1e9 in magnitude "
+                             f"(or be 0), got {format_number(x)}")
+
 
 
 class SimulatorUnavailable(InputError):
@@ -125,10 +161,12 @@ class Event:
     configuration: tuple
     obstacle: str | None = None
     value: float | None = None
+    point: tuple | None = None  # a contact point (world), for contact and penetration
 
     def as_dict(self) -> dict:
         return {"kind": self.kind, "time": self.time, "configuration": list(self.configuration),
-                "obstacle": self.obstacle, "value": self.value}
+                "obstacle": self.obstacle, "value": self.value,
+                "point": list(self.point) if self.point else None}
 
 
 @dataclass(frozen=True)
@@ -154,6 +192,12 @@ class Rollout:
     free_advances: int
     contact_time: float = 0.0
     failure: str | None = field(default=None)  # "jam", "penetration", "goal missed"
+    initial_deviation: float = 0.0
+
+    @property
+    def deviation_growth(self) -> float:
+        """How much the deviation grew beyond its start value |δ| (0 when it never did)."""
+        return max(0.0, self.max_deviation - self.initial_deviation)
 
     @property
     def final_configuration(self) -> tuple:
@@ -162,6 +206,7 @@ class Rollout:
     def as_dict(self, trajectory: bool = False) -> dict:
         d = {"succeeded": self.succeeded, "failure": self.failure, "reason": self.reason,
              "max_deviation": self.max_deviation, "final_deviation": self.final_deviation,
+             "deviation_growth": self.deviation_growth,
              "max_penetration": self.max_penetration, "steps": self.steps,
              "contact_time": self.contact_time,
              "final_configuration": list(self.final_configuration),
@@ -334,19 +379,26 @@ def rollout(task, realization: Realization, *, tolerances: Tolerances | None = N
         d2 = _point_segment_min(OV, W, Wd, np.maximum((Wd * Wd).sum(1), 1e-300))
         return min(d1, d2)
 
+    where = {}
+
     def contacts():
         found = {}
 
         def visit(arb):
             other = arb.shapes[1] if arb.shapes[0].body is body else arb.shapes[0]
             name = names.get(other)
-            depth = max((-p.distance for p in arb.contact_point_set.points), default=0.0)
+            pts = arb.contact_point_set.points
+            depth = max((-p.distance for p in pts), default=0.0)
             found[name] = max(found.get(name, 0.0), depth)
+            if pts:
+                where[name] = (float(pts[0].point_a.x), float(pts[0].point_a.y))
         body.each_arbiter(visit)
         return found
 
     t = 0.0
     rows.append((t,) + pose())
+    dev0 = deviation(c0)
+    state["max_dev"] = dev0
     # the start: the object may already overlap an obstacle (the free-flight advance
     # below relies on a start that does not)
     start = {}
@@ -405,7 +457,7 @@ def rollout(task, realization: Realization, *, tolerances: Tolerances | None = N
                 state["contact_time"] += tau
             now = set(found)
             for name in sorted(now - state["touching"]):
-                events.append(Event("contact", t, after, name))
+                events.append(Event("contact", t, after, name, point=where.get(name)))
             for name in sorted(state["touching"] - now):
                 events.append(Event("separation", t, after, name))
             state["touching"] = now
@@ -415,7 +467,7 @@ def rollout(task, realization: Realization, *, tolerances: Tolerances | None = N
             state["max_pen"] = max(state["max_pen"], depth)
             if depth > tol.penetration:
                 name = max(found, key=found.get)
-                events.append(Event("penetration", t, after, name, depth))
+                events.append(Event("penetration", t, after, name, depth, where.get(name)))
                 failure[:] = ["penetration", f"penetration: depth {depth:.3g} into '{name}' "
                               f"exceeds the tolerance {tol.penetration:.3g} at t = {t:.4g}"]
             dev = deviation(nominal)
@@ -451,7 +503,7 @@ def rollout(task, realization: Realization, *, tolerances: Tolerances | None = N
                       f"nominal goal, more than the goal tolerance {tol.goal:.3g}"]
     return Rollout(failure[0] is None, failure[1], realization, tol, np.array(rows, float),
                    tuple(events), state["max_dev"], final_dev, state["max_pen"],
-                   state["steps"], state["free"], state["contact_time"], failure[0])
+                   state["steps"], state["free"], state["contact_time"], failure[0], dev0)
 
 
 def _base_dt(tol) -> float:

@@ -21,13 +21,15 @@ final configurations.
 
 from __future__ import annotations
 
+import heapq
 import math
 import time
 from dataclasses import dataclass, field
 
 from ..errors import InputError
 from ..report.path_report import evaluate_path
-from .engine import Rollout, Tolerances, default_tolerances, require_pymunk, rollout
+from .engine import (Rollout, Tolerances, check_float_task, default_tolerances,
+                     require_pymunk, rollout)
 from .realization import realization_rng, sample_realization
 
 __all__ = ["SimulationReport", "simulate", "is_defect"]
@@ -58,6 +60,7 @@ class SimulationReport:
     failures: list = field(default_factory=list)
     kinds: dict = field(default_factory=dict)
     max_deviation: float = 0.0
+    max_growth: float = 0.0
     with_contact: int = 0
     path_class: str | None = None
     feasible: bool | None = None
@@ -88,6 +91,7 @@ class SimulationReport:
             "failures": self.failures,
             "failure_kinds": self.kinds,
             "max_deviation": self.max_deviation,
+            "max_deviation_growth": self.max_growth,
             "rollouts_with_contact": self.with_contact,
             "path_class": self.path_class,
             "feasible": self.feasible,
@@ -108,7 +112,8 @@ class SimulationReport:
                  f"rollouts: {self.rollouts} ({self.engine}, seed {self.seed}, dt "
                  f"{self.tolerances.dt:.3g}): succeeded {self.succeeded}, failed {failed} "
                  f"({kinds}); {self.with_contact} touched an obstacle",
-                 f"worst deviation from the nominal path: {self.max_deviation:.4g} (goal "
+                 f"worst deviation from the nominal path: {self.max_deviation:.4g}, largest "
+                 f"growth beyond the start's grasp error: {self.max_growth:.3g} (goal "
                  f"tolerance {self.tolerances.goal:.3g}, penetration tolerance "
                  f"{self.tolerances.penetration:.3g})"]
         sc = self.step_check
@@ -117,6 +122,9 @@ class SimulationReport:
                          f"{sc['checked']} rollouts ({sc['with_contact']} with contact) give "
                          "the same outcome; final "
                          f"configurations differ by at most {sc['max_final_difference']:.3g}")
+            for d in sc["disagreements"][:5]:
+                lines.append(f"  NOT quasi-static: rollout {d['index']} gives {d['dt']} at dt and "
+                             f"{d['dt/2']} at dt/2 (try a smaller --dt)")
         for f in self.failures[:5]:
             lines.append(f"  failed rollout {f['index']} (seed {f['seed']}): {f['reason']}")
         if len(self.failures) > 5:
@@ -149,6 +157,7 @@ def simulate(task, rollouts: int = 100, *, seed: int = 0, dt: float | None = Non
 
     if isinstance(rollouts, bool) or not isinstance(rollouts, int) or rollouts < 1:
         raise InputError(f"rollouts: expected a positive integer, got {rollouts!r}")
+    check_float_task(task, "simulate")
     tol = default_tolerances(task, dt)
     rep = SimulationReport(task, seed, tol, 0, 0, engine=f"pymunk {pymunk.version}")
     if verify:
@@ -157,15 +166,24 @@ def simulate(task, rollouts: int = 100, *, seed: int = 0, dt: float | None = Non
         rep.time_verification = time.perf_counter() - t0
         rep.path_class, rep.feasible = pr.path_class, pr.feasible
     L2 = float(task.control.b_theta / task.control.b)
-    indices = [index] if index is not None else list(range(rollouts))
-    results = []
+    indices = [index] if index is not None else range(rollouts)
+    longest: list = []   # heap of the step_check rollouts with the longest contact
+    failed: list = []    # the first 20 failed rollouts (for the step check)
     t0 = time.perf_counter()
     for k, i in enumerate(indices):
         real = sample_realization(task, realization_rng(seed, i), seed=seed, index=i)
         r = rollout(task, real, tolerances=tol)
-        results.append((i, r))
+        if step_check > 0:
+            item = (r.contact_time, -i, i, r)
+            if len(longest) < step_check:
+                heapq.heappush(longest, item)
+            elif item[:2] > longest[0][:2]:
+                heapq.heapreplace(longest, item)
+        if not r.succeeded and len(failed) < 20:
+            failed.append((i, r))
         rep.rollouts += 1
         rep.max_deviation = max(rep.max_deviation, r.max_deviation)
+        rep.max_growth = max(rep.max_growth, r.deviation_growth)
         rep.with_contact += bool(r.contact_time > 0)
         if r.succeeded:
             rep.succeeded += 1
@@ -183,10 +201,10 @@ def simulate(task, rollouts: int = 100, *, seed: int = 0, dt: float | None = Non
     rep.time_rollouts = time.perf_counter() - t0
     if step_check > 0:
         # the rollouts with the most contact first (free flight trivially agrees), then
-        # every failed one (up to 20)
-        ranked = sorted(results, key=lambda x: -x[1].contact_time)[:step_check]
+        # the failed ones (up to 20)
+        ranked = [(i, r) for _, _, i, r in sorted(longest, key=lambda x: (-x[0], x[2]))]
         chosen = {i for i, _ in ranked}
-        check = ranked + [x for x in results if not x[1].succeeded and x[0] not in chosen][:20]
+        check = ranked + [x for x in failed if x[0] not in chosen]
         agree, worst = 0, 0.0
         disagree = []
         for i, r in check:
