@@ -759,9 +759,10 @@ def check_write_target(target, task_path) -> None:
 
 def _decimals(d, key=None):
     """``task_to_dict``'s exact number strings rewritten as decimals where they have a finite
-    expansion (``"231/5000"`` -> ``"0.0462"``); names are left alone."""
+    expansion (``"231/5000"`` -> ``"0.0462"``); names and the test's name
+    (``method.corrective``) are left alone."""
     if isinstance(d, dict):
-        return {k: (v if k == "name" else _decimals(v, k)) for k, v in d.items()}
+        return {k: (v if k in ("name", "corrective") else _decimals(v, k)) for k, v in d.items()}
     if isinstance(d, list):
         return [_decimals(v, key) for v in d]
     if isinstance(d, str):

@@ -49,7 +49,7 @@ def check_output_target(target, task_path, option: str = "-o") -> None:
 
 def _decimals(d, key=None):
     if isinstance(d, dict):
-        return {k: (v if k == "name" else _decimals(v, k)) for k, v in d.items()}
+        return {k: (v if k in ("name", "corrective") else _decimals(v, k)) for k, v in d.items()}
     if isinstance(d, list):
         return [_decimals(v, key) for v in d]
     if isinstance(d, str):
