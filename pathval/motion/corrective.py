@@ -21,13 +21,19 @@ only when ``E <= 0`` holds on the whole domain, FALSE only when ``E > 0`` on the
 domain, UNDETERMINED otherwise (the claim fails there or the bound is not tight enough);
 a caller must treat anything but TRUE as "not error-corrective".
 
+Two tests (:data:`CORRECTIVE_METHODS`, the task's ``[method] corrective``): "paper" is the
+test above; "constrained" (the default of a task) also accepts a contact motion whose
+deviation from the nominal motion *as constrained by the contact* does not grow
+(:mod:`pathval.motion.constrained`, ``docs/model.md``): the margin is then an enclosure of
+min(E, E').
+
 The margin E (:func:`margins`) and the bisection (:func:`corrective_batch`) are written
 once, over batches of (sample, contact) items in any arithmetic of
 :mod:`exactgeo.arithmetics`; :func:`error_corrective` is the scalar form in exact rational
 intervals, and :func:`corrective_verdict` turns what the sub-boxes showed into the answer.
 
 May use: :mod:`exactgeo`, :mod:`pathval.contacts.enclosures`, :mod:`pathval.contacts.mechanics`,
-:mod:`pathval.contacts.scene`, :mod:`pathval.contacts.planar`.
+:mod:`pathval.contacts.scene`, :mod:`pathval.contacts.planar`, :mod:`pathval.motion.constrained`.
 """
 
 from __future__ import annotations
