@@ -8,7 +8,10 @@ and the bisection trees of the parameter boxes. :class:`Samples` holds a block o
 samples as arrays; :class:`Item` is one (sample, basic contact) of a bisection. Everything
 here is certified in the arithmetic it is built in (outward float or exact rational).
 
+Built from the task's canonical polygons (:mod:`pathval.contacts.canonical`).
+
 May use: :mod:`exactgeo`, :mod:`pathval.contacts.features`, :mod:`pathval.contacts.planar`,
+:mod:`pathval.contacts.canonical`,
 :mod:`pathval.errors`.
 """
 
@@ -30,6 +33,7 @@ from .features import (
     body_pose_error_bound,
     parameter_box,
 )
+from .canonical import canonical_task
 from .planar import cross, rotate, rotation, with_tolerance
 
 __all__ = ["SceneData", "scene_data", "clear_cache", "BisectionTree", "Samples", "Item",
@@ -369,11 +373,21 @@ _CACHE: dict = {}
 
 
 def scene_data(task, cls) -> SceneData:
-    """The (cached) :class:`SceneData` of ``task`` in arithmetic ``cls``."""
+    """The (cached) :class:`SceneData` of ``task`` in arithmetic ``cls``: of its canonical
+    polygons (:func:`pathval.contacts.canonical.canonical_task`: flat vertices removed,
+    abutting obstacles of one part fused), so ``SceneData.task`` is that canonical task
+    and the contacts' vertex and edge numbers refer to it."""
     key = (id(task), cls)
     hit = _CACHE.get(key)
     if hit is not None and hit[0] is task:
         return hit[1]
+    canon = canonical_task(task)
+    if canon is not task:
+        sd = scene_data(canon, cls)  # one SceneData for both: td.exact() finds it again
+        if len(_CACHE) > 32:
+            _CACHE.clear()
+        _CACHE[key] = (task, sd)
+        return sd
     sd = SceneData(task, cls)
     if len(_CACHE) > 32:
         _CACHE.clear()
