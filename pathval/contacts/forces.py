@@ -6,17 +6,32 @@ error (e) turns a measured wrench into a box of possible actual wrenches, and th
 is compatible with the measurement only if the box meets the cone
 (:func:`force_compatible`, exact Fourier–Motzkin elimination in three variables).
 
-May use: :mod:`exactgeo`, :mod:`pathval.contacts.features`, :mod:`pathval.contacts.mechanics`.
+**Distinguishability from the sensed configuration and force** (``docs/model.md``,
+"Distinguishability (d)"), written once over interval arrays of any arithmetic: the
+*sensed* force domain of a contact under the command (:func:`reaction_enclosures`: the
+reaction of the one-contact damping solution, enclosed over every realization; zero when
+the command breaks the contact), two contacts whose sensed force domains widened by the
+sensor bound e are certainly disjoint (:func:`forces_separated`), and two contacts that
+cannot occur together in any realization (:func:`co_occurrence_excluded`, a linear
+combination of their C-face equations ``N·Δ = −φ(c) + ρ``).
+
+May use: :mod:`exactgeo`, :mod:`pathval.contacts.features`, :mod:`pathval.contacts.mechanics`,
+:mod:`pathval.contacts.planar`.
 """
 
 from __future__ import annotations
 
+import numpy as np
+
 from exactgeo import Interval, Q, SignedCone, cone_of_wrenches
+from exactgeo.floatintervals import TRUTH_FALSE, TRUTH_TRUE
 
 from .features import ContactGeometry
-from .mechanics import contact_forms
+from .mechanics import MODE_NONE, contact_forms, modes_and_labels
+from .planar import inverse, rotate, rotation
 
-__all__ = ["force_domain", "force_domain_generators", "force_compatible", "box_meets_cone"]
+__all__ = ["force_domain", "force_domain_generators", "force_compatible", "box_meets_cone",
+           "reaction_enclosures", "forces_separated", "co_occurrence_excluded"]
 
 
 def force_domain_generators(task, geom: ContactGeometry):
@@ -96,3 +111,122 @@ def force_compatible(task, geom: ContactGeometry, measured) -> bool:
     force. True otherwise (sound over-approximation)."""
     fs = task.uncertainty.force_sensor
     return box_meets_cone(force_domain(task, geom), measured, (fs.force, fs.force, fs.torque))
+
+
+# ------------------------------------------------------------------ distinguishability
+_STICK, _SLIDE_POS, _SLIDE_NEG = 1, 2, 3
+
+
+def _sq(x):
+    return x.square()
+
+
+def reaction_enclosures(td, G, v):
+    """The sensed force domain of each item under its command ``v = (v_x, v_y, ω)``
+    (world axes): an enclosure ``(w_x, w_y, τ)`` (τ about the reference point, world axes)
+    of the reaction wrench of the one-contact damping solution
+    (``docs/mechanics``: break ``w = 0``; stick ``f_n = b P / det``, ``f_t = −b Q / det``;
+    slide σ ``f_n = −b n_c / (a − σμβ)``, ``f_t = −σ μ f_n``; ``w = f_n N + f_t T``) over
+    every realization of the items' enclosures ``G`` (``need="motion"``), and ``known``:
+    bool, the mode is certain over the whole box (else the enclosure means nothing).
+    The same formulas as the error-corrective margin (``proofs/corrective.py``), here in
+    world axes; certified in ``td``'s arithmetic."""
+    cls = td.cls
+    f = contact_forms((G.dx, G.dy), (G.nux, G.nuy), v, td.b, td.bt, td.inv_L2)
+    mu, b = G.mu, td.b
+    _, mode, _, _, _ = modes_and_labels(f, mu)
+    K = mode.shape[0]
+    fn, ft = cls.zeros(K), cls.zeros(K)
+    st = np.flatnonzero(mode == _STICK)
+    if st.size:
+        nx, ny, N3, T3 = f.N[0][st], f.N[1][st], f.N[2][st], f.T[2][st]
+        nn = _sq(nx) + _sq(ny)
+        det = nn * (nn + (_sq(N3) + _sq(T3)) * td.inv_L2)  # a γ − β² (proofs/corrective.py)
+        fn[st] = b * f.P[st] / det
+        ft[st] = -(b * f.Q[st]) / det
+    for code, sigma in ((_SLIDE_POS, 1), (_SLIDE_NEG, -1)):
+        sl = np.flatnonzero(mode == code)
+        if sl.size:
+            den = f.a[sl] - (mu[sl] * f.beta[sl])._scale(sigma)
+            fni = -(b * f.n_c[sl]) / den
+            fn[sl] = fni
+            ft[sl] = (-(fni * mu[sl]))._scale(sigma)
+    w = tuple((fn * f.N[i] + ft * f.T[i]).rounded(80) for i in range(3))
+    known = (mode != MODE_NONE) & w[0].finite & w[1].finite & w[2].finite
+    return w, known
+
+
+def forces_separated(w, known, a, b, e_force, e_torque, cls) -> np.ndarray:
+    """bool per pair ``(a[k], b[k])`` of items: are their sensed force domains, widened by
+    the sensor bound (``|f_x|, |f_y| <= e_force``, ``|τ| <= e_torque``), certainly
+    disjoint? True only when some component of the two reaction enclosures is apart by
+    more than twice its bound (then no sensed wrench is within e of a reaction of both).
+    A smaller bound can only keep True."""
+    ok = known[a] & known[b]
+    sep = np.zeros(a.size, dtype=bool)
+    for i, e in ((0, e_force), (1, e_force), (2, e_torque)):
+        diff = w[i][a] - w[i][b]
+        twice = cls.from_fmpq(2 * e)
+        sep |= ((diff - twice).is_positive() == TRUTH_TRUE) | \
+               ((-diff - twice).is_positive() == TRUTH_TRUE)
+    return ok & sep
+
+
+def _mid(x) -> np.ndarray:
+    lo, hi = np.asarray(x.lo, dtype=float), np.asarray(x.hi, dtype=float)
+    m = (lo + hi) * 0.5
+    return np.where(np.isfinite(m), m, 0.0)
+
+
+def co_occurrence_excluded(td, G, poses, params, obs, a, b) -> np.ndarray:
+    """bool per pair ``(a[k], b[k])`` of items (of one sample): can the two contacts
+    certainly not occur in one realization?
+
+    For a contact with obstacle o, ``Δ_o`` (the relative pose error, ``G.dt*``) is
+    ``R(−φ_o) δt + e_o`` with ``δt`` the world translation of the object's pose error
+    (common to every obstacle), ``e_o = −R(−φ_o) s_o + (R(−φ_o) − I)(c − origin_o)``
+    (obstacle o's own placement error ``(s_o, φ_o)``), and ``Δθ_o = ψ − φ_o``. On its
+    C-face ``N·Δ_o = −φ(c) + ρ``, ``|ρ| <= K`` (``proofs/corrective.py``), i.e.
+    ``ν_w·δt + m ψ + (ν·e_o − m φ_o) ∈ I = −φ(c) ± K`` with ν_w the world normal, ν the
+    normal in o's frame, ``m = d × ν``. For any fixed λ, a realization with both contacts
+    satisfies ``(ν_wa + λν_wb)·δt + (m_a + λm_b) ψ + (ν_a·e_a − m_a φ_a) + λ(ν_b·e_b −
+    m_b φ_b) ∈ I_a + λ I_b`` (written with weights ``(λ_a, λ_b)``); when the enclosures
+    of the two sides are disjoint, no realization has both (``proofs/distinguishable.py``).
+    The weights are fixed numbers tried from a half circle of 16 directions (scaled by
+    the normals' sizes): any fixed weights are sound; the δt box bounds the rest (the
+    certificate of an infeasible two-constraint linear system). ``G``: enclosures with ``need="all"``; ``params``: the items' (obj_rot,
+    obs_rot, mu); ``obs``: the items' obstacle indices."""
+    cls = td.cls
+    cx, cy, cth = poses
+    obj_rot, obs_rot, _ = params
+    dtx, dty = rotate(rotation(cth), td.XB, td.YB)  # δt, world axes
+    rot_o = G.rot_obs
+    sx, sy = td.pxB[obs], td.pyB[obs]
+    ux, uy = rotate(inverse(rot_o), -sx, -sy)
+    ax_, ay_ = cx - td.orx[obs], cy - td.ory[obs]
+    cm1, so = rot_o[0] - 1, rot_o[1]
+    ex, ey = ux + (cm1 * ax_ + so * ay_), uy + (cm1 * ay_ - so * ax_)
+    m = (G.drx * G.nry - G.dry * G.nrx).rounded(80)  # d × ν (rotation invariant)
+    own = ((G.nrx * ex + G.nry * ey) - m * obs_rot).rounded(80)
+    cu = G.curv
+    I = -G.gap_c + (-cu).hull(cu)
+    nwx, nwy = G.nux, G.nuy
+    mx, my = _mid(nwx), _mid(nwy)
+    size = np.sqrt(mx * mx + my * my)
+    size = np.where(size > 0, size, 1.0)
+    out = np.zeros(a.size, dtype=bool)
+    for t in _ANGLES:  # candidate combinations (λ_a, λ_b) = (cos t / |ν_a|, sin t / |ν_b|)
+        if out.all():
+            break
+        la = cls.from_fmpq([Q(float(x)) for x in np.cos(t) / size[a]])
+        lb = cls.from_fmpq([Q(float(x)) for x in np.sin(t) / size[b]])
+        lhs = ((la * nwx[a] + lb * nwx[b]) * dtx[a] + (la * nwy[a] + lb * nwy[b]) * dty[a]
+               + (la * m[a] + lb * m[b]) * obj_rot[a] + la * own[a] + lb * own[b])
+        rhs = la * I[a] + lb * I[b]
+        out |= (lhs - rhs).is_zero() == TRUTH_FALSE
+    return out
+
+
+#: Directions of the candidate combinations of two C-face equations (a half circle: the
+#: opposite combination gives the same test).
+_ANGLES = tuple(np.pi * k / 16 for k in range(16))

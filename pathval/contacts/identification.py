@@ -51,7 +51,13 @@ from .collision import (
 )
 from .enclosures import BasicContact, contact_enclosures, contact_geometry
 from ..errors import CertificationError
-from .forces import force_compatible, force_domain_generators
+from .forces import (
+    co_occurrence_excluded,
+    force_compatible,
+    force_domain_generators,
+    forces_separated,
+    reaction_enclosures,
+)
 from .planar import rotate, rotation, with_tolerance
 from .features import in_edge_code
 from .scene import Samples, params_of, scene_data
@@ -212,6 +218,8 @@ def identify_block(td, ch, *, certified=True, robust=None, stats=None, keep=None
             per[s][2].append((c, k))
     counts = np.bincount(smp, minlength=ch.S) if smp.size else np.zeros(ch.S, dtype=np.int64)
     overlap = _nominal_overlap_table(td, ch, near, per, certified, stats)
+    told = distinguishable_samples(td, ch, [[k for _, k in p[2]] for p in per], items,
+                                   certified=certified)
     out = []
     anything_near = near.any(axis=1) if near.size else np.zeros(ch.S, dtype=bool)
     for s in range(ch.S):
@@ -220,7 +228,69 @@ def identify_block(td, ch, *, certified=True, robust=None, stats=None, keep=None
                                                         FREE_OF_COLLISION, (), {}, (), 0), []))
             continue
         out.append(_identify_one(td, ch, s, near, per[s], overlap, items, int(counts[s]),
-                                 certified, stats, keep))
+                                 certified, stats, keep, told.get(s, True)))
+    return out
+
+
+def distinguishable_samples(td, ch, S_items, items, *, certified=True) -> dict:
+    """d of every sample whose S (``S_items[s]``: indices into the batch ``items``) holds
+    two or more contacts: TRUE when every pair is *distinguishable from the sensed
+    configuration and force*: the two contacts certainly do not occur in one realization
+    (:func:`~pathval.contacts.forces.co_occurrence_excluded`) and their sensed force
+    domains under the sample's command, widened by the sensor bound (e), are certainly
+    disjoint (:func:`~pathval.contacts.forces.forces_separated`). Over the root parameter
+    boxes, in ``td``'s arithmetic; in certified float mode a sample the floats do not
+    prove is decided again in exact arithmetic (same code). {sample: bool}."""
+    todo = [s for s, ks in enumerate(S_items) if len(ks) >= 2]
+    if not todo:
+        return {}
+    out = _distinguishable(td, ch, todo, S_items, items)
+    if certified and not td.cls.exact:
+        redo = [s for s in todo if not out[s]]
+        if redo:
+            tdx = td.exact()
+            chx = ch.subset(ExactIntervals, redo)
+            pos = {s: k for k, s in enumerate(redo)}
+            smp_x = items[0].copy()
+            for s in redo:
+                smp_x[S_items[s]] = pos[s]
+            ex = _distinguishable(tdx, chx, [pos[s] for s in redo],
+                                  {pos[s]: S_items[s] for s in redo},
+                                  (smp_x,) + tuple(items[1:]))
+            for s in redo:
+                out[s] = ex[pos[s]]
+    return out
+
+
+def _distinguishable(td, ch, todo, S_items, items) -> dict:
+    ks = np.array([k for s in todo for k in S_items[s]], dtype=np.int64)
+    smp = items[0][ks]
+    its = tuple(a[ks] for a in items[1:])
+    roots = [td.tree_of[o].bounds(1) for o in its[2]]
+    params = params_of(td.cls, roots)
+    poses = ch.poses(smp)
+    G = contact_enclosures(td, poses, its, params, need="all")
+    w, known = reaction_enclosures(td, G, ch.velocities(smp))
+    pa, pb, owner = [], [], []
+    at = 0
+    for s in todo:
+        n = len(S_items[s])
+        for i in range(n):
+            for j in range(i + 1, n):
+                pa.append(at + i)
+                pb.append(at + j)
+                owner.append(s)
+        at += n
+    pa, pb = np.array(pa, dtype=np.int64), np.array(pb, dtype=np.int64)
+    fs = td.task.uncertainty.force_sensor
+    sep = forces_separated(w, known, pa, pb, fs.force, fs.torque, td.cls)
+    apart = np.zeros(pa.size, dtype=bool)
+    if sep.any():
+        apart = co_occurrence_excluded(td, G, poses, params, its[2], pa, pb)
+    ok = sep & apart
+    out = {s: True for s in todo}
+    for s, v in zip(owner, ok):
+        out[s] = out[s] and bool(v)
     return out
 
 
@@ -260,7 +330,8 @@ def _nominal_overlap_table(td, ch, near, per, certified, stats):
     return table
 
 
-def _identify_one(td, ch, s, near, per_s, overlap, items, examined, certified, stats, keep):
+def _identify_one(td, ch, s, near, per_s, overlap, items, examined, certified, stats, keep,
+                  told=True):
     touching_k, robust_obs, S_k = per_s
     c = ch.c_exact[s]
     notes: list[str] = []
@@ -316,13 +387,20 @@ def _identify_one(td, ch, s, near, per_s, overlap, items, examined, certified, s
         if missing:  # the float S contains the exact S: this is a bug, never an answer
             raise CertificationError(f"float identification missed {missing[0].describe()} at {c}")
         return Identified(ex.ident, [(ct, _item(items, k_of[ct])) for ct in ex.ident.contacts])
-    if len(S) > 1:
+    if len(S) > 1 and not told:
         notes.append(
-            f"{len(S)} basic contacts are compatible; they may occur together, so the "
-            "contact situation cannot be identified from the sensed force"
+            f"{len(S)} basic contacts are compatible; they may occur together, or their "
+            "sensed forces (within the sensor bound) may coincide, so the contact situation "
+            "cannot be identified from the sensed configuration and force"
         )
-    ident = ContactIdentification(c, tuple(S), len(S) <= 1, status, tuple(touching), {},
-                                  tuple(notes), examined)
+    elif len(S) > 1:
+        notes.append(
+            f"{len(S)} basic contacts are compatible, but no two of them can occur together "
+            "and their sensed forces differ by more than the sensor bound: the contact "
+            "situation is identified from the sensed configuration and force"
+        )
+    ident = ContactIdentification(c, tuple(S), len(S) <= 1 or told, status, tuple(touching),
+                                  {}, tuple(notes), examined)
     return Identified(ident, [(ct, _item(items, k)) for ct, k in S_k])
 
 
