@@ -31,7 +31,7 @@ from .mechanics import MODE_NONE, contact_forms, modes_and_labels
 from .planar import inverse, rotate, rotation
 
 __all__ = ["force_domain", "force_domain_generators", "force_compatible", "box_meets_cone",
-           "reaction_enclosures", "forces_separated", "co_occurrence_excluded"]
+           "stick_forces", "slide_forces", "reaction_enclosures", "forces_separated", "co_occurrence_excluded"]
 
 
 def force_domain_generators(task, geom: ContactGeometry):
@@ -118,19 +118,35 @@ _STICK, _SLIDE_POS, _SLIDE_NEG = 1, 2, 3
 
 
 def _sq(x):
-    return x.square()
+    return x.square() if hasattr(x, "square") else x * x
+
+
+def stick_forces(P, Qv, nx, ny, N3, T3, b, inv_L2):
+    """``(f_n, f_t)`` of the stick solve (``N·v = T·v = 0``): ``f_n = b P / det``,
+    ``f_t = −b Q / det``, ``det = |ν|² (|ν|² + (N₃² + T₃²) b / b_θ)`` (= ``a γ − β²``).
+    Any arithmetic, sympy too (``proofs/distinguishable.py`` derives it)."""
+    nn = _sq(nx) + _sq(ny)
+    det = nn * (nn + (_sq(N3) + _sq(T3)) * inv_L2)
+    return b * P / det, -(b * Qv) / det
+
+
+def slide_forces(n_c, a, beta, mu, sigma, b):
+    """``(f_n, f_t)`` of sliding σ = ±1 (``N·v = 0`` with ``w = f_n (N − σμT)``):
+    ``f_n = −b n_c / (a − σμβ)``, ``f_t = −σ μ f_n``. Any arithmetic, sympy too."""
+    den = a - mu * beta * sigma
+    fn = -(b * n_c) / den
+    return fn, -(fn * mu) * sigma
 
 
 def reaction_enclosures(td, G, v):
     """The sensed force domain of each item under its command ``v = (v_x, v_y, ω)``
     (world axes): an enclosure ``(w_x, w_y, τ)`` (τ about the reference point, world axes)
-    of the reaction wrench of the one-contact damping solution
-    (``docs/mechanics``: break ``w = 0``; stick ``f_n = b P / det``, ``f_t = −b Q / det``;
-    slide σ ``f_n = −b n_c / (a − σμβ)``, ``f_t = −σ μ f_n``; ``w = f_n N + f_t T``) over
+    of the reaction wrench of the one-contact damping solution (break ``w = 0``; stick
+    and slide: :func:`stick_forces`, :func:`slide_forces`; ``w = f_n N + f_t T``) over
     every realization of the items' enclosures ``G`` (``need="motion"``), and ``known``:
     bool, the mode is certain over the whole box (else the enclosure means nothing).
-    The same formulas as the error-corrective margin (``proofs/corrective.py``), here in
-    world axes; certified in ``td``'s arithmetic."""
+    The same solution as the error-corrective margin's, here in world axes; certified in
+    ``td``'s arithmetic."""
     cls = td.cls
     f = contact_forms((G.dx, G.dy), (G.nux, G.nuy), v, td.b, td.bt, td.inv_L2)
     mu, b = G.mu, td.b
@@ -139,18 +155,12 @@ def reaction_enclosures(td, G, v):
     fn, ft = cls.zeros(K), cls.zeros(K)
     st = np.flatnonzero(mode == _STICK)
     if st.size:
-        nx, ny, N3, T3 = f.N[0][st], f.N[1][st], f.N[2][st], f.T[2][st]
-        nn = _sq(nx) + _sq(ny)
-        det = nn * (nn + (_sq(N3) + _sq(T3)) * td.inv_L2)  # a γ − β² (proofs/corrective.py)
-        fn[st] = b * f.P[st] / det
-        ft[st] = -(b * f.Q[st]) / det
+        fn[st], ft[st] = stick_forces(f.P[st], f.Q[st], f.N[0][st], f.N[1][st], f.N[2][st],
+                                      f.T[2][st], b, td.inv_L2)
     for code, sigma in ((_SLIDE_POS, 1), (_SLIDE_NEG, -1)):
         sl = np.flatnonzero(mode == code)
         if sl.size:
-            den = f.a[sl] - (mu[sl] * f.beta[sl])._scale(sigma)
-            fni = -(b * f.n_c[sl]) / den
-            fn[sl] = fni
-            ft[sl] = (-(fni * mu[sl]))._scale(sigma)
+            fn[sl], ft[sl] = slide_forces(f.n_c[sl], f.a[sl], f.beta[sl], mu[sl], sigma, b)
     w = tuple((fn * f.N[i] + ft * f.T[i]).rounded(80) for i in range(3))
     known = (mode != MODE_NONE) & w[0].finite & w[1].finite & w[2].finite
     return w, known

@@ -12,12 +12,12 @@ Guarantees (``docs/model.md``, "Contact identification"):
 * **Collision status** (:mod:`pathval.contacts.collision`). ``"free"`` only when no realization
   makes the object overlap an obstacle; ``"colliding"`` only when every realization does;
   ``"possible"`` otherwise.
-* **Distinguishability.** d is TRUE only when S holds at most one basic contact. Any two
-  compatible basic contacts are assumed able to occur together; the forces of the double
-  contact then include the forces of each single one (zero force at the other), so the
-  two situations produce the same sensed configuration and force and cannot be told
-  apart, whatever the force magnitude. This is weaker than the paper (which could
-  separate contacts that never co-occur) and never wrong.
+* **Distinguishability** (:func:`distinguishable_samples`). d is TRUE when S holds at
+  most one basic contact, or when no two contacts of S can occur in one realization and
+  the sensed force domains of every two, widened by the sensor bound (e), are certainly
+  disjoint (:mod:`pathval.contacts.forces`): the sensed configuration and force then
+  identify the contact. Anything not proven gives FALSE (sets of contacts that may act
+  together always do).
 * Far-away obstacles and features are pruned with certified bounding boxes first.
 
 The identification is written once, over a block of samples in any arithmetic of

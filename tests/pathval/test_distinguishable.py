@@ -82,6 +82,11 @@ def _cases():
                     y = Q(dy) + (Q(hw) - Q("5.5"))
                     smp.append(((Q(x), y, Q(0)), (Q(0), Q("-0.05"), Q(0))))
             out.append((task, smp))
+    # a hole narrower than the peg: at y = −2.8 the corners touch both chamfers at once
+    # (the two contacts act together in some realizations, their forces still differ)
+    task = peg_task("4.8", "0", gx="1")
+    out.append((task, [((Q(x), Q(y), Q(0)), (Q(0), Q("-0.05"), Q(0)))
+                       for x in ("0", "0.1") for y in ("-2.75", "-2.8", "-2.85")]))
     return out
 
 
