@@ -5,7 +5,9 @@ For measured configurations ``c`` and the uncertainty of the task (``docs/model.
 items and every realization of the uncertainty sources (a)-(d):
 
 * the gap function ``phi`` (signed, unnormalized: positive when the features are apart),
-* the position of the contact point along the edge, and the applicability conditions,
+* the position of the contact point along the edge, and the applicability conditions
+  (the adjacent edges outside the other feature's edge line; at an end of the edge, a
+  corner resting on a corner: :func:`vertex_vertex_code`),
 * the contact quantities used by the motion analysis: ``d = p - r`` and the contact normal
   ``nu`` (acting on the object, unnormalized), both in world axes,
 * for the error-corrective test, the configuration error ``Delta = c_A - c`` and the gap
@@ -30,7 +32,7 @@ from __future__ import annotations
 import numpy as np
 
 from exactgeo import ExactIntervals, Q, Truth
-from exactgeo.floatintervals import TRUTH_TRUE, as_truth, truth_and
+from exactgeo.floatintervals import TRUTH_TRUE, as_truth, truth_and, truth_or
 
 from .features import (
     EDGE_VERTEX,
@@ -61,6 +63,7 @@ __all__ = [
     "contact_geometry",
     "candidate_contacts",
     "polygon_vertex_convexity",
+    "vertex_vertex_code",
 ]
 
 
@@ -177,13 +180,28 @@ def _vertex_edge(td, G, F, poses, items, I, tolerances, want):
     G.along_max[I] = norm2(ax, ay)
     nox, noy = ay, -ax  # outward normal of the obstacle edge (obstacle frame)
     app = np.full(I.size, TRUTH_TRUE, dtype=np.int8)
+    qs = []
     for kk in ((i + 1) % n, (i - 1) % n):
         ex = with_tolerance(cls, td.ovx[kk], td.eo2_box, eo0) - td.ovx[i]
         ey = with_tolerance(cls, td.ovy[kk], td.eo2_box, eo0) - td.ovy[i]
         qx, qy = rotate(rr, ex, ey)
+        qs.append((qx, qy))
         app = truth_and(app, dot(nox, noy, qx, qy).is_nonnegative())
     conv = td.convexity_at(False, i) if tolerances else td.convexity_untoleranced(False, i)
-    G.app[I] = truth_and(app, conv)
+    app = truth_and(app, conv)
+    # at an end of the edge the vertex rests on the obstacle's vertex there: a
+    # vertex–vertex contact, applicable when the two corners can be separated
+    for end, W in ((_at_end(G.along[I], G.along_max[I], 1), gn),
+                   (_at_end(G.along[I], G.along_max[I], -1), gj)):
+        J = np.flatnonzero(end)
+        if J.size:
+            oJ, WJ = o[J], W[J]
+            rs = [_obstacle_edge(td, cls, WJ, q, oJ, eO0[J]) for q in (td.g_next[WJ], td.g_prev[WJ])]
+            cW = td.convexity_at(True, WJ) if tolerances else td.convexity_untoleranced(True, WJ)
+            vv = truth_and(vertex_vertex_code(qs[0][0][J], qs[0][1][J], qs[1][0][J],
+                                              qs[1][1][J], *rs[0], *rs[1]), conv[J], cW)
+            app[J] = truth_or(app[J], vv)
+    G.app[I] = app
     G.a_x[I], G.a_y[I], G.rel_x[I], G.rel_y[I] = ax, ay, relx, rely
     if "motion" in want:
         G.dx[I], G.dy[I] = rotate(_sub(F["rot_obj"], I), Pbx, Pby)
@@ -222,13 +240,27 @@ def _edge_vertex(td, G, F, poses, items, I, tolerances, want):
     G.along[I], G.along_max[I] = along, along_max
     mx, my = ay, -ax  # outward normal of the object edge (body frame)
     app = np.full(I.size, TRUTH_TRUE, dtype=np.int8)
+    rs = []
     for q in (td.g_next[gj], td.g_prev[gj]):
         ex = with_tolerance(cls, td.gvx[q], td.eO2_box[o], eO0) - td.gvx[gj]
         ey = with_tolerance(cls, td.gvy[q], td.eO2_box[o], eO0) - td.gvy[gj]
         qx, qy = rotate(rri, ex, ey)
+        rs.append((qx, qy))
         app = truth_and(app, dot(mx, my, qx, qy).is_nonnegative())
     conv = td.convexity_at(True, gj) if tolerances else td.convexity_untoleranced(True, gj)
-    G.app[I] = truth_and(app, conv)
+    app = truth_and(app, conv)
+    # at an end of the object's edge the obstacle's vertex rests on the object's vertex
+    # there: a vertex–vertex contact (as in _vertex_edge, in the object's frame)
+    for end, V in ((_at_end(along, along_max, 1), kn), (_at_end(along, along_max, -1), k)):
+        J = np.flatnonzero(end)
+        if J.size:
+            VJ = V[J]
+            qs = [_object_edge(td, cls, VJ, w, eo0) for w in ((VJ + 1) % n, (VJ - 1) % n)]
+            cV = td.convexity_at(False, VJ) if tolerances else td.convexity_untoleranced(False, VJ)
+            vv = truth_and(vertex_vertex_code(*qs[0], *qs[1], rs[0][0][J], rs[0][1][J],
+                                              rs[1][0][J], rs[1][1][J]), conv[J], cV)
+            app[J] = truth_or(app[J], vv)
+    G.app[I] = app
     G.a_x[I], G.a_y[I], G.rel_x[I], G.rel_y[I] = ax, ay, relx, rely
     if len(want) == 1:
         return
@@ -255,6 +287,62 @@ def _edge_vertex(td, G, F, poses, items, I, tolerances, want):
         rr = _sub(F["rot_rel"], I)
         G.drx[I], G.dry[I] = rotate(rr, pbx, pby)
         G.nrx[I], G.nry[I] = rotate(rr, -ay, ax)
+
+
+def _at_end(along, along_max, side) -> np.ndarray:
+    """bool: is the contact point certainly at the end of its edge (``side`` +1: the end
+    vertex, −1: the start; ``along`` is measured from the midpoint)?"""
+    return (along - along_max * (0.5 * side)).is_zero() == TRUTH_TRUE
+
+
+def _obstacle_edge(td, cls, W, q, o, zero):
+    """The vector from obstacle vertex W to its neighbour q (global indices), with the
+    tolerance box of both ends, in the obstacle's frame."""
+    ex = with_tolerance(cls, td.gvx[q], td.eO2_box[o], zero) - td.gvx[W]
+    ey = with_tolerance(cls, td.gvy[q], td.eO2_box[o], zero) - td.gvy[W]
+    return ex, ey
+
+
+def _object_edge(td, cls, V, w, zero):
+    """The vector from object vertex V to its neighbour w, with the tolerance box of both
+    ends, in the body frame."""
+    ex = with_tolerance(cls, td.ovx[w], td.eo2_box, zero) - td.ovx[V]
+    ey = with_tolerance(cls, td.ovy[w], td.eo2_box, zero) - td.ovy[V]
+    return ex, ey
+
+
+def _outside(ray_x, ray_y, in_x, in_y, out_x, out_y):
+    """Kleene: is the ray not strictly inside the convex corner whose edges leave the
+    apex along ``out`` (the edge after the apex, CCW) and arrive along ``−in``
+    (``in``: the vector from the apex to the vertex before it)? Strictly inside means on
+    the inner side of both edge lines: ``n·ray < 0`` for both outward normals."""
+    n_out = (out_y, -out_x)   # outward normal of the edge apex → apex + out
+    n_in = (-in_y, in_x)      # outward normal of the edge apex + in → apex
+    return truth_or(dot(n_out[0], n_out[1], ray_x, ray_y).is_nonnegative(),
+                    dot(n_in[0], n_in[1], ray_x, ray_y).is_nonnegative())
+
+
+def vertex_vertex_code(q_next_x, q_next_y, q_prev_x, q_prev_y,
+                       r_next_x, r_next_y, r_prev_x, r_prev_y) -> np.ndarray:
+    """Can a convex corner of the object (edges from its vertex along ``q_next`` and
+    ``q_prev``) rest on a convex corner of an obstacle (edges along ``r_next``,
+    ``r_prev``) at the same point without their interiors meeting? All four vectors in
+    one frame, pointing away from the common vertex. Kleene int8 (TRUE certainly).
+
+    Two convex corners with a common apex have disjoint interiors iff no edge ray of one
+    lies strictly inside the other and they are not the same corner; the sum of a
+    corner's two edge vectors lies inside it and excludes the latter
+    (``proofs/vertex_vertex.py``)."""
+    code = np.full(np.shape(q_next_x.lo), TRUTH_TRUE, dtype=np.int8)
+    obstacle = (r_prev_x, r_prev_y, r_next_x, r_next_y)
+    body = (q_prev_x, q_prev_y, q_next_x, q_next_y)
+    for ray in ((q_next_x, q_next_y), (q_prev_x, q_prev_y),
+                (q_next_x + q_prev_x, q_next_y + q_prev_y)):
+        code = truth_and(code, _outside(*ray, *obstacle))
+    for ray in ((r_next_x, r_next_y), (r_prev_x, r_prev_y),
+                (r_next_x + r_prev_x, r_next_y + r_prev_y)):
+        code = truth_and(code, _outside(*ray, *body))
+    return code
 
 
 def enclosures_at(td, ch, items, bounds, *, tolerances=True, need="all"):
