@@ -166,20 +166,49 @@ def reaction_enclosures(td, G, v):
     return w, known
 
 
-def forces_separated(w, known, a, b, e_force, e_torque, cls) -> np.ndarray:
+def forces_separated(w, known, a, b, e_force, e_torque, cls, far=False):
     """bool per pair ``(a[k], b[k])`` of items: are their sensed force domains, widened by
     the sensor bound (``|f_x|, |f_y| <= e_force``, ``|τ| <= e_torque``), certainly
     disjoint? True only when some component of the two reaction enclosures is apart by
     more than twice its bound (then no sensed wrench is within e of a reaction of both).
-    A smaller bound can only keep True."""
+    A smaller bound can only keep True.
+
+    With ``far``, also a bool per pair: not separated by a margin no change of
+    arithmetic can bridge (a mode not certain, or every component's boxes overlapping by
+    more than ``1e-7`` of their size): the certified mode then does not ask the exact
+    arithmetic (precision only, never soundness)."""
     ok = known[a] & known[b]
     sep = np.zeros(a.size, dtype=bool)
+    hopeless = ~ok
     for i, e in ((0, e_force), (1, e_force), (2, e_torque)):
         diff = w[i][a] - w[i][b]
         twice = cls.from_fmpq(2 * e)
-        sep |= ((diff - twice).is_positive() == TRUTH_TRUE) | \
-               ((-diff - twice).is_positive() == TRUTH_TRUE)
+        up, down = diff - twice, -diff - twice
+        sep |= (up.is_positive() == TRUTH_TRUE) | (down.is_positive() == TRUTH_TRUE)
+        if far:
+            hopeless |= ok & _robustly_negative(up) & _robustly_negative(down)
+    if far:
+        return ok & sep, hopeless & ~(ok & sep)
     return ok & sep
+
+
+def _bounds(x):
+    lo = np.asarray(x.lo, dtype=float)
+    hi = np.asarray(x.hi, dtype=float)
+    return lo, hi
+
+
+def _robustly_negative(x) -> np.ndarray:
+    """bool: is the lower bound below 0 by more than 1e-7 of the entry's size?"""
+    lo, hi = _bounds(x)
+    size = np.maximum(np.abs(lo), np.abs(hi))
+    return np.isfinite(lo) & (lo < -1e-7 * size)
+
+
+def _robustly_contains_zero(x) -> np.ndarray:
+    lo, hi = _bounds(x)
+    size = np.maximum(np.abs(lo), np.abs(hi))
+    return ~(np.isfinite(lo) & np.isfinite(hi)) | ((lo < -1e-7 * size) & (hi > 1e-7 * size))
 
 
 def _mid(x) -> np.ndarray:
@@ -188,7 +217,7 @@ def _mid(x) -> np.ndarray:
     return np.where(np.isfinite(m), m, 0.0)
 
 
-def co_occurrence_excluded(td, G, poses, params, obs, a, b) -> np.ndarray:
+def co_occurrence_excluded(td, G, poses, params, obs, a, b, far=False):
     """bool per pair ``(a[k], b[k])`` of items (of one sample): can the two contacts
     certainly not occur in one realization?
 
@@ -225,15 +254,21 @@ def co_occurrence_excluded(td, G, poses, params, obs, a, b) -> np.ndarray:
     size = np.sqrt(mx * mx + my * my)
     size = np.where(size > 0, size, 1.0)
     out = np.zeros(a.size, dtype=bool)
+    hopeless = np.ones(a.size, dtype=bool)
     for t in _ANGLES:  # candidate combinations (λ_a, λ_b) = (cos t / |ν_a|, sin t / |ν_b|)
-        if out.all():
+        if out.all() and not far:
             break
         la = cls.from_fmpq([Q(float(x)) for x in np.cos(t) / size[a]])
         lb = cls.from_fmpq([Q(float(x)) for x in np.sin(t) / size[b]])
         lhs = ((la * nwx[a] + lb * nwx[b]) * dtx[a] + (la * nwy[a] + lb * nwy[b]) * dty[a]
                + (la * m[a] + lb * m[b]) * obj_rot[a] + la * own[a] + lb * own[b])
         rhs = la * I[a] + lb * I[b]
-        out |= (lhs - rhs).is_zero() == TRUTH_FALSE
+        gap = lhs - rhs
+        out |= gap.is_zero() == TRUTH_FALSE
+        if far:
+            hopeless &= _robustly_contains_zero(gap)
+    if far:
+        return out, hopeless & ~out
     return out
 
 

@@ -244,9 +244,11 @@ def distinguishable_samples(td, ch, S_items, items, *, certified=True) -> dict:
     todo = [s for s, ks in enumerate(S_items) if len(ks) >= 2]
     if not todo:
         return {}
-    out = _distinguishable(td, ch, todo, S_items, items)
+    out, hopeless = _distinguishable(td, ch, todo, S_items, items)
     if certified and not td.cls.exact:
-        redo = [s for s in todo if not out[s]]
+        # the samples the floats do not prove, unless some pair fails by a margin that
+        # exact arithmetic (the same formulas, narrower only by rounding) cannot bridge
+        redo = [s for s in todo if not out[s] and not hopeless[s]]
         if redo:
             tdx = td.exact()
             chx = ch.subset(ExactIntervals, redo)
@@ -254,15 +256,16 @@ def distinguishable_samples(td, ch, S_items, items, *, certified=True) -> dict:
             smp_x = items[0].copy()
             for s in redo:
                 smp_x[S_items[s]] = pos[s]
-            ex = _distinguishable(tdx, chx, [pos[s] for s in redo],
-                                  {pos[s]: S_items[s] for s in redo},
-                                  (smp_x,) + tuple(items[1:]))
+            ex, _ = _distinguishable(tdx, chx, [pos[s] for s in redo],
+                                     {pos[s]: S_items[s] for s in redo},
+                                     (smp_x,) + tuple(items[1:]))
             for s in redo:
                 out[s] = ex[pos[s]]
     return out
 
 
-def _distinguishable(td, ch, todo, S_items, items) -> dict:
+def _distinguishable(td, ch, todo, S_items, items):
+    """{sample: d} and {sample: some pair fails by a margin} (see distinguishable_samples)."""
     ks = np.array([k for s in todo for k in S_items[s]], dtype=np.int64)
     smp = items[0][ks]
     its = tuple(a[ks] for a in items[1:])
@@ -283,15 +286,20 @@ def _distinguishable(td, ch, todo, S_items, items) -> dict:
         at += n
     pa, pb = np.array(pa, dtype=np.int64), np.array(pb, dtype=np.int64)
     fs = td.task.uncertainty.force_sensor
-    sep = forces_separated(w, known, pa, pb, fs.force, fs.torque, td.cls)
+    sep, far_f = forces_separated(w, known, pa, pb, fs.force, fs.torque, td.cls, far=True)
     apart = np.zeros(pa.size, dtype=bool)
+    far_c = np.zeros(pa.size, dtype=bool)
     if sep.any():
-        apart = co_occurrence_excluded(td, G, poses, params, its[2], pa, pb)
+        k = np.flatnonzero(sep)
+        ap, fc = co_occurrence_excluded(td, G, poses, params, its[2], pa[k], pb[k], far=True)
+        apart[k], far_c[k] = ap, fc
     ok = sep & apart
     out = {s: True for s in todo}
-    for s, v in zip(owner, ok):
+    hopeless = {s: False for s in todo}
+    for s, v, h in zip(owner, ok, far_f | far_c):
         out[s] = out[s] and bool(v)
-    return out
+        hopeless[s] = hopeless[s] or bool(h)
+    return out, hopeless
 
 
 def _nominal_overlap_table(td, ch, near, per, certified, stats):
