@@ -89,31 +89,39 @@ def fused_obstacles(obstacles) -> tuple:
     kept only when the glued polygon is simple and stays simple under its tolerance (the
     loader's check, :func:`exactgeo.polygons.simplicity_violation_under_tolerance`);
     otherwise the obstacles stay apart (their contacts are then analysed separately, as
-    before: sound, only less precise)."""
+    before: sound, only less precise). Candidate pairs come from one map of directed
+    edges, so tasks with many obstacles that share nothing cost one pass."""
     bodies = list(obstacles)
-    merged = True
-    while merged:
-        merged = False
-        for i in range(len(bodies)):
-            for j in range(i + 1, len(bodies)):
-                x, y = bodies[i], bodies[j]
-                if not _same_part(x, y):
-                    continue
-                g = glue(x.vertices, y.vertices)
-                if g is None:
-                    continue
-                g = without_flat_vertices(g)
-                if len(g) < 3 or len(set(g)) != len(g) or simplicity_violation(g) is not None:
-                    continue
-                if x.tolerance and simplicity_violation_under_tolerance(g, x.tolerance) is not None:
-                    continue
-                bodies[i] = dataclasses.replace(x, vertices=g)
-                del bodies[j]
-                merged = True
+    refused: set = set()
+    while True:
+        owner = {}
+        for k, ob in enumerate(bodies):
+            vs = ob.vertices
+            for t in range(len(vs)):
+                owner.setdefault((vs[t], vs[(t + 1) % len(vs)]), k)
+        pair = None
+        for i, ob in enumerate(bodies):
+            vs = ob.vertices
+            for t in range(len(vs)):
+                j = owner.get((vs[(t + 1) % len(vs)], vs[t]))
+                if j is not None and j > i and (i, j) not in refused \
+                        and _same_part(ob, bodies[j]):
+                    pair = (i, j)
+                    break
+            if pair:
                 break
-            if merged:
-                break
-    return tuple(bodies)
+        if pair is None:
+            return tuple(bodies)
+        i, j = pair
+        x, y = bodies[i], bodies[j]
+        g = without_flat_vertices(glue(x.vertices, y.vertices))
+        if len(g) < 3 or len(set(g)) != len(g) or simplicity_violation(g) is not None or \
+                (x.tolerance and simplicity_violation_under_tolerance(g, x.tolerance) is not None):
+            refused.add(pair)
+            continue
+        bodies[i] = dataclasses.replace(x, vertices=g)
+        del bodies[j]
+        refused = set()  # indices moved
 
 
 def canonical_task(task):

@@ -67,14 +67,21 @@ def _floor_plates(task):
                                      ("floor-right", [(-2, -10), (30, -10), (30, 0), (-2, 0)])])
 
 
+def _floor_three_plates(task):
+    # listed out of order: the middle plate last, so the fusion needs two rounds
+    return _variant(task, obstacles=[("floor", [(-30, -10), (-2, -10), (-2, 0), (-30, 0)]),
+                                     ("floor-far", [(5, -10), (30, -10), (30, 0), (5, 0)]),
+                                     ("floor-mid", [(-2, -10), (5, -10), (5, 0), (-2, 0)])])
+
+
 def _tip_flat(task):
     # a flat vertex on the object's edge 0, 0.1 above the tip along the edge (the nominal
     # path presses it onto the floor: drawn as a corner it would be a second contact)
     return _variant(task, obj=[(-2, -5), (fmpq(-193, 100), fmpq(-49, 10)), (5, 5), (-5, 5)])
 
 
-@pytest.mark.parametrize("make", [_floor_split, _floor_plates, _tip_flat],
-                         ids=["split-floor", "two-plates", "flat-vertex-at-tip"])
+@pytest.mark.parametrize("make", [_floor_split, _floor_plates, _floor_three_plates, _tip_flat],
+                         ids=["split-floor", "two-plates", "three-plates", "flat-vertex-at-tip"])
 def test_wedge_drawn_differently_gets_the_wedges_classes(wedge, make):
     """Every sample's class, every piece's class, the path class and feasibility equal
     the wedge's (before the merge: GUARDED turned AMBIGUOUS, exit 0 -> 1)."""
