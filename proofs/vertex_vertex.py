@@ -20,6 +20,7 @@ strictly inside both (the intersection of two open convex cones is an open conve
 bounded by two of the four rays).
 """
 import itertools
+import math
 import pathlib
 import sys
 
@@ -53,7 +54,8 @@ def oracle(q_next, q_prev, r_next, r_prev):
     return False
 
 
-dirs = [(x, y) for x in range(-2, 3) for y in range(-2, 3) if (x, y) != (0, 0)]
+dirs = [(x, y) for x in range(-2, 3) for y in range(-2, 3)
+        if (x, y) != (0, 0) and math.gcd(x, y) == 1]  # 16 distinct directions
 corners = [(a, b) for a in dirs for b in dirs if cross(a, b) > 0]  # convex, angle < π
 E = ExactIntervals
 mismatch = checked = 0
