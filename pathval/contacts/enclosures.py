@@ -32,7 +32,8 @@ from __future__ import annotations
 import numpy as np
 
 from exactgeo import ExactIntervals, Q, Truth
-from exactgeo.floatintervals import TRUTH_TRUE, as_truth, truth_and, truth_or
+from exactgeo.floatintervals import (TRUTH_FALSE, TRUTH_TRUE, TRUTH_UNDETERMINED, as_truth,
+                                     truth_and, truth_or)
 
 from .features import (
     EDGE_VERTEX,
@@ -64,6 +65,7 @@ __all__ = [
     "candidate_contacts",
     "polygon_vertex_convexity",
     "vertex_vertex_code",
+    "edge_end_code",
 ]
 
 
@@ -191,16 +193,16 @@ def _vertex_edge(td, G, F, poses, items, I, tolerances, want):
     app = truth_and(app, conv)
     # at an end of the edge the vertex rests on the obstacle's vertex there: a
     # vertex–vertex contact, applicable when the two corners can be separated
-    for end, W in ((_at_end(G.along[I], G.along_max[I], 1), gn),
-                   (_at_end(G.along[I], G.along_max[I], -1), gj)):
-        J = np.flatnonzero(end)
+    for end, W in ((edge_end_code(cls, G.along[I], G.along_max[I], 1), gn),
+                   (edge_end_code(cls, G.along[I], G.along_max[I], -1), gj)):
+        J = np.flatnonzero(end != TRUTH_FALSE)
         if J.size:
             oJ, WJ = o[J], W[J]
             rs = [_obstacle_edge(td, cls, WJ, q, oJ, eO0[J]) for q in (td.g_next[WJ], td.g_prev[WJ])]
             cW = td.convexity_at(True, WJ) if tolerances else td.convexity_untoleranced(True, WJ)
             vv = truth_and(vertex_vertex_code(qs[0][0][J], qs[0][1][J], qs[1][0][J],
                                               qs[1][1][J], *rs[0], *rs[1]), conv[J], cW)
-            app[J] = truth_or(app[J], vv)
+            app[J] = truth_or(app[J], truth_and(end[J], vv))
     G.app[I] = app
     G.a_x[I], G.a_y[I], G.rel_x[I], G.rel_y[I] = ax, ay, relx, rely
     if "motion" in want:
@@ -251,15 +253,16 @@ def _edge_vertex(td, G, F, poses, items, I, tolerances, want):
     app = truth_and(app, conv)
     # at an end of the object's edge the obstacle's vertex rests on the object's vertex
     # there: a vertex–vertex contact (as in _vertex_edge, in the object's frame)
-    for end, V in ((_at_end(along, along_max, 1), kn), (_at_end(along, along_max, -1), k)):
-        J = np.flatnonzero(end)
+    for end, V in ((edge_end_code(cls, along, along_max, 1), kn),
+                   (edge_end_code(cls, along, along_max, -1), k)):
+        J = np.flatnonzero(end != TRUTH_FALSE)
         if J.size:
             VJ = V[J]
             qs = [_object_edge(td, cls, VJ, w, eo0) for w in ((VJ + 1) % n, (VJ - 1) % n)]
             cV = td.convexity_at(False, VJ) if tolerances else td.convexity_untoleranced(False, VJ)
             vv = truth_and(vertex_vertex_code(*qs[0], *qs[1], rs[0][0][J], rs[0][1][J],
                                               rs[1][0][J], rs[1][1][J]), conv[J], cV)
-            app[J] = truth_or(app[J], vv)
+            app[J] = truth_or(app[J], truth_and(end[J], vv))
     G.app[I] = app
     G.a_x[I], G.a_y[I], G.rel_x[I], G.rel_y[I] = ax, ay, relx, rely
     if len(want) == 1:
@@ -289,10 +292,22 @@ def _edge_vertex(td, G, F, poses, items, I, tolerances, want):
         G.nrx[I], G.nry[I] = rotate(rr, -ay, ax)
 
 
-def _at_end(along, along_max, side) -> np.ndarray:
-    """bool: is the contact point certainly at the end of its edge (``side`` +1: the end
-    vertex, −1: the start; ``along`` is measured from the midpoint)?"""
-    return (along - along_max * (0.5 * side)).is_zero() == TRUTH_TRUE
+def edge_end_code(cls, along, along_max, side) -> np.ndarray:
+    """Is the contact point at an end of its edge (``side`` +1: the end vertex, −1: the
+    start; ``along`` is measured from the midpoint)? Kleene int8: TRUE when certain;
+    in a float arithmetic also UNDETERMINED where the enclosure holds the end and is so
+    thin (below 1e-9 of the edge's squared length) that it may be a point in exact
+    arithmetic (the certified mode then decides that configuration exactly); FALSE
+    otherwise. Exact arithmetic answers only TRUE or FALSE: it is the last word."""
+    x = along - along_max * (0.5 * side)
+    out = np.where(x.is_zero() == TRUTH_TRUE, TRUTH_TRUE, TRUTH_FALSE).astype(np.int8)
+    if not cls.exact:
+        lo, hi = np.asarray(x.lo, dtype=float), np.asarray(x.hi, dtype=float)
+        size = np.abs(np.asarray(along_max.hi, dtype=float))
+        thin = np.isfinite(lo) & np.isfinite(hi) & (lo <= 0) & (hi >= 0) & \
+            (hi - lo <= 1e-9 * size)
+        out = np.where((out != TRUTH_TRUE) & thin, TRUTH_UNDETERMINED, out).astype(np.int8)
+    return out
 
 
 def _obstacle_edge(td, cls, W, q, o, zero):

@@ -49,7 +49,7 @@ from .collision import (
     overlap_explained,
     overlap_explained_on_piece,
 )
-from .enclosures import BasicContact, contact_enclosures, contact_geometry
+from .enclosures import BasicContact, contact_enclosures, contact_geometry, edge_end_code
 from ..errors import CertificationError
 from .forces import (
     co_occurrence_excluded,
@@ -207,6 +207,13 @@ def identify_block(td, ch, *, certified=True, robust=None, stats=None, keep=None
         touch = G.touch()
         inS = touch & (G.app != TRUTH_FALSE)
         rob = touch & rob_box & (touch_robust(td, G) if touch_robust is not None else True)
+    corner = set()
+    if smp.size and certified and not td.cls.exact:
+        # a touch at what may be exactly an end of the edge: a corner on a corner, whose
+        # applicability (vertex_vertex_code) the exact arithmetic decides
+        at_end = (edge_end_code(td.cls, G.along, G.along_max, 1) != TRUTH_FALSE) | \
+            (edge_end_code(td.cls, G.along, G.along_max, -1) != TRUTH_FALSE)
+        corner = {int(x) for x in smp[touch & at_end]}
     per = [([], set(), []) for _ in range(ch.S)]  # touching (contact, k), robust obstacles, S
     for k in np.flatnonzero(touch):
         s = int(smp[k])
@@ -228,7 +235,7 @@ def identify_block(td, ch, *, certified=True, robust=None, stats=None, keep=None
                                                         FREE_OF_COLLISION, (), {}, (), 0), []))
             continue
         out.append(_identify_one(td, ch, s, near, per[s], overlap, items, int(counts[s]),
-                                 certified, stats, keep, told.get(s, True)))
+                                 certified, stats, keep, told.get(s, True), s in corner))
     return out
 
 
@@ -339,7 +346,7 @@ def _nominal_overlap_table(td, ch, near, per, certified, stats):
 
 
 def _identify_one(td, ch, s, near, per_s, overlap, items, examined, certified, stats, keep,
-                  told=True):
+                  told=True, corner=False):
     touching_k, robust_obs, S_k = per_s
     c = ch.c_exact[s]
     notes: list[str] = []
@@ -383,6 +390,8 @@ def _identify_one(td, ch, s, near, per_s, overlap, items, examined, certified, s
     status = collision_status(near_s, touching, S, notes,
                               lambda o: as_truth(overlap.get((s, o), 0)), explained_of, defer,
                               piece_overlap_of, piece_explained_of)
+    if corner:
+        status = None  # a corner on a corner: decided in exact arithmetic (same code)
     if status is None:
         # the status hangs on a pair that only the float enclosures may consider touching:
         # the exact arithmetic decides this configuration (same code)

@@ -1,6 +1,7 @@
 """Vertex–vertex contacts (issue 11): a corner of the object resting on a corner of an
 obstacle is a valid contact exactly when the two corners can be separated
-(:func:`pathval.contacts.enclosures.vertex_vertex_code`; ``proofs/vertex_vertex.py``).
+(:func:`pathval.contacts.enclosures.vertex_vertex_code`; ``proofs/vertex_vertex.py``), in
+exact and in certified (floats first) mode.
 
 Before, such a touch was "may touch, not applicable", so the collision status was
 "possible" even without uncertainty. What would make these fail: a corner on a corner
@@ -18,6 +19,7 @@ from shapely.geometry import Polygon
 
 from exactgeo import Q
 from pathval import identify_contacts
+from pathval.evaluation.evaluate import identify_samples
 from pathval.task.loader import parse_task
 
 
@@ -81,7 +83,12 @@ def test_generated_corners_on_corners_match_exact_overlap():
         c = (obs[j][0] - obj[i][0], obs[j][1] - obj[i][1])
         placed = Polygon([(x + c[0], y + c[1]) for x, y in obj])
         meet = placed.relate_pattern(Polygon(obs), "T********")
-        r = identify_contacts(_task(obj, obs), (Q(c[0]), Q(c[1]), Q(0)))
+        task = _task(obj, obs)
+        r = identify_contacts(task, (Q(c[0]), Q(c[1]), Q(0)))
+        # the certified mode (floats first) gives the exact answer: a corner on a corner
+        # is handed to the exact arithmetic
+        (f,) = identify_samples(task, [((Q(c[0]), Q(c[1]), Q(0)), (0, -1, 0))])
+        assert (f.collision, f.contacts) == (r.collision, r.contacts)
         if meet:
             assert r.collision != "free", (obj, obs, i, j)
             blocked += 1
