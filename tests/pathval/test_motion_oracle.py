@@ -907,3 +907,64 @@ def test_witness_needs_the_object_clear_of_other_obstacles(intruder, proven):
                       (F(-269, 125), F(-197, 250), F(39, 1000)))
     assert m.label == -1 and m.witness is not None
     assert (m.occurs is not None) == proven
+
+
+# ======================================================================================
+# one certain label in some sub-boxes, the others undecided: the answer is −1
+
+
+def _spec_of(task_d, kind):
+    """The sampler's description (see synthetic_contact) of a stored synthetic task."""
+    q = lambda s: _q(F(s))  # noqa: E731
+    obs = task_d["obstacle"][0]
+    pl, unc = obs["placement"], task_d["uncertainty"]
+    xyz = lambda d: tuple(q(d[k]) for k in ("x", "y", "theta"))  # noqa: E731
+    cfg = task_d["path"]["configurations"][0]
+    assert F(cfg[2]) == 0  # the sampler's realizations assume θ_c = 0
+    return dict(
+        obj=[tuple(map(q, p)) for p in task_d["object"]["vertices"]],
+        obs=[tuple(map(q, p)) for p in obs["vertices"]],
+        c=(q(cfg[0]), q(cfg[1])), kind=kind,
+        b=F(task_d["control"]["damping"]["b"]), bt=F(task_d["control"]["damping"]["b_theta"]),
+        mu=tuple(map(q, task_d["control"]["friction"])),
+        eo=q(task_d["object"]["tolerance"]), eO=q(obs["tolerance"]),
+        pl=xyz(pl), origin=tuple(map(q, pl["origin"])),
+        gc=xyz(unc["gripper"]), gd=xyz(unc["object_in_gripper"]),
+    )
+
+
+def _one_label_cases():
+    import json
+    from pathlib import Path
+
+    path = Path(__file__).parent / "data" / "one_label_and_undecided.json"
+    return json.loads(path.read_text())
+
+
+@pytest.mark.parametrize("case", _one_label_cases(), ids=lambda c: c["command"][0][:12])
+def test_one_certain_label_among_undecided_boxes_is_not_certified(case):
+    """Stored synthetic tasks (tests/pathval/data/one_label_and_undecided.json) on which
+    motion_region's bisection proves one label in some parameter sub-boxes, leaves the
+    others undecided within its budget, and finds no second label at the corners. 150
+    exact realizations of the uncertainty in which the contact occurs are sampled; the
+    oracle (and, independently, region_by_decomposition) gives them two different labels,
+    or an ill-posed contact with several valid modes (−1), so no label is true for every
+    realization and the certified answer must be −1. Fails if motion_region reports the
+    single label it proved on part of the box while other parts are undecided (the
+    mutation `mo-label-with-undecided` of tools/mutations.toml), or on any certain label."""
+    task_d = case["task"]
+    spec = _spec_of(task_d, case["kind"])
+    v = tuple(F(x) for x in case["command"])
+    rng = random.Random(7)
+    reals = [r for r in (sample_realization(spec, rng) for _ in range(150)) if r]
+    labels = Counter()
+    for mu, d, nu in reals:
+        d, nu, mu = tuple(map(_frac, d)), tuple(map(_frac, nu)), _frac(mu)
+        o = oracle(d, nu, mu, spec["b"], spec["bt"], v)
+        assert region_by_decomposition(d, nu, mu, spec["b"], spec["bt"], v) == o.label
+        labels[o.label] += 1
+    assert len(reals) >= 100
+    assert len(labels) >= 2 or -1 in labels, labels  # the motion really varies (or is ill-posed)
+    c = tuple(F(x) for x in task_d["path"]["configurations"][0])
+    m = motion_region(parse_task(task_d), c, BasicContact(case["kind"], 0, "o", 0), v)
+    assert m.label == -1, (m, dict(labels))
