@@ -968,3 +968,69 @@ def test_one_certain_label_among_undecided_boxes_is_not_certified(case):
     c = tuple(F(x) for x in task_d["path"]["configurations"][0])
     m = motion_region(parse_task(task_d), c, BasicContact(case["kind"], 0, "o", 0), v)
     assert m.label == -1, (m, dict(labels))
+
+
+# ======================================================================================
+# applicability undecided: the contact may occur, so it is neither dropped nor "broken"
+
+
+def _flat_corner_task():
+    """A triangle object under the edge 0 of a triangle obstacle ("o", outward normal
+    −y): object vertex 0 at the origin, its edge 0 lying along the obstacle edge (so
+    the applicability of the vertex–edge contact depends on the manufacturing errors:
+    the discs of 1/100 tilt that edge either way), its other edge pointing away. No
+    rotation error; gripper translations 1/50 (the gap can be closed)."""
+    obj = [(F(0), F(0)), (F(-2), F(0)), (F(1), F(-2))]  # CCW, below y = 0
+    obs = [(F(-3), F(0)), (F(3), F(0)), (F(0), F(1))]  # CCW, above y = 0
+    c = (F(1, 4), F(-1, 3))
+    eo, gc = F(1, 100), (F(1, 50), F(1, 50), F(0))
+    task_d = {
+        "object": {"vertices": [[_s(x - c[0]), _s(y - c[1])] for x, y in obj],
+                   "tolerance": _s(eo)},
+        "obstacle": [{"name": "o", "vertices": [[_s(x), _s(y)] for x, y in obs],
+                      "tolerance": "0",
+                      "placement": {"x": "0", "y": "0", "theta": "0", "origin": ["0", "0"]}}],
+        "control": {"damping": {"b": "1", "b_theta": "3"}, "friction": ["1/2", "1/2"]},
+        "path": {"configurations": [[_s(c[0]), _s(c[1]), "0"]], "step": "1"},
+        "uncertainty": {"gripper": dict(zip(("x", "y", "theta"), map(_s, gc))),
+                        "object_in_gripper": {"x": "0", "y": "0", "theta": "0"}},
+    }
+    return task_d, c
+
+
+@pytest.mark.parametrize("v", [(F(0), F(1), F(0)), (F(1, 2), F(1), F(0)), (F(-1), F(1), F(1, 5))])
+def test_contact_with_undecided_applicability_is_kept_and_analysed(v):
+    """The vertex–edge contact of _flat_corner_task: its applicability is undetermined
+    (the adjacent edge lies along the obstacle edge up to the tolerance), and exact
+    sampled realizations show it occurring (gap 0, within the edge, both adjacent edges
+    outside). So it must stay in S, and motion_region must analyse it: its label must
+    hold at every sampled realization (or be −1), never 0 "cannot occur" when the
+    sampled realizations push into the obstacle. Fails if an undetermined applicability
+    is taken as FALSE, in identification (the contact dropped from S) or in the
+    compatibility of the motion bisection (`ident-applicable-needs-proof` of
+    tools/mutations.toml: every sub-box skipped, the contact reported as not occurring)."""
+    from pathval import identify_contacts
+
+    task_d, c = _flat_corner_task()
+    task = parse_task(task_d)
+    contact = BasicContact("vertex-edge", 0, "o", 0)
+    q = lambda x: _q(x)  # noqa: E731
+    spec = dict(obj=[(q(x - c[0]), q(y - c[1])) for x, y in
+                     [(F(0), F(0)), (F(-2), F(0)), (F(1), F(-2))]],
+                obs=[(q(-3), q(0)), (q(3), q(0)), (q(0), q(1))], c=(q(c[0]), q(c[1])),
+                kind="vertex-edge", b=F(1), bt=F(3), mu=(q(F(1, 2)), q(F(1, 2))),
+                eo=q(F(1, 100)), eO=q(0), pl=(q(0), q(0), q(0)), origin=(q(0), q(0)),
+                gc=(q(F(1, 50)), q(F(1, 50)), q(0)), gd=(q(0), q(0), q(0)))
+    rng = random.Random(3)
+    reals = [r for r in (sample_realization(spec, rng) for _ in range(60)) if r]
+    assert len(reals) >= 30  # the contact occurs at many exact realizations
+    outs = [oracle(tuple(map(_frac, d)), tuple(map(_frac, nu)), _frac(mu), spec["b"],
+                   spec["bt"], v) for mu, d, nu in reals]
+    assert all(o.label != 0 for o in outs)  # every sampled realization keeps the contact
+
+    cfg = (c[0], c[1], 0)
+    ident = identify_contacts(task, cfg)
+    assert contact in ident.contacts, ident
+    m = motion_region(task, cfg, contact, v)
+    assert m.label == -1 or all(o.label == m.label for o in outs), (m, [o.label for o in outs])
+    assert m.label != 0, m
