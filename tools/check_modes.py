@@ -2,7 +2,7 @@
 
 Run ``python tools/check_modes.py [--near N]``. Tasks: every bundled task file
 (examples/, pathval/data/, tests/pathval/data/) on its discretized path, and the generated
-tasks of tests/pathval/test_fastpath.py (peg between walls, block on a floor, with and
+tasks of tests/pathval/test_certified_mode_vs_exact.py (peg between walls, block on a floor, with and
 without uncertainty, chamfered hole, L-shape) on their paths plus N configurations near
 the contacts each. For every sample it compares the class of
 ``evaluate_samples(mode="certified")`` with ``mode="exact"`` (the same code in exact
@@ -26,7 +26,7 @@ from pathval.task.loader import load_task  # noqa: E402
 
 
 def _test_module():
-    path = ROOT / "tests" / "pathval" / "test_fastpath.py"
+    path = ROOT / "tests" / "pathval" / "test_certified_mode_vs_exact.py"
     spec = importlib.util.spec_from_file_location("_modes_tasks", path)
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)

@@ -538,20 +538,45 @@ def test_flat_vertex_is_allowed():
     assert len(t.object.vertices) == 5
 
 
-def test_simplicity_test_is_fast_on_a_large_polygon():
-    """A 400-vertex comb (non-convex, many edge pairs with overlapping boxes) loads quickly;
-    fails if the check is much worse than O(n^2) fmpq work."""
+def test_simplicity_test_is_near_linear_on_a_large_polygon(monkeypatch):
+    """A 404-vertex comb (non-convex, many edge pairs with overlapping boxes) loads with a
+    near-linear amount of exact work: the edge pairs the box filter passes on
+    (``_BoxPartners.after``) and the exact tests run on them (``_o``, ``segments_meet``)
+    are counted, not timed. Fails if the check examines a quadratic number of pairs
+    (n(n-1)/2 = 81,406 here; the bound is 4n) or runs exact tests on pairs the filter
+    did not pass. Timing belongs to bench/, not to a test."""
+    import exactgeo.polygons as polygons
+
     teeth = 100
     # CCW: bottom edge left to right, up the right side, then the teeth right to left
     pts = [(0, -5), (4 * teeth, -5), (4 * teeth, 0)]
     for k in reversed(range(teeth)):
         pts += [(4 * k + 3, 0), (4 * k + 3, 10), (4 * k + 1, 10), (4 * k + 1, 0)]
     pts.append((0, 0))
-    assert len(pts) == 404 and len(set(pts)) == 404
+    n = len(pts)
+    assert n == 404 and len(set(pts)) == 404
     assert oracle_area2(pts) > 0
-    t0 = time.perf_counter()
-    parse_task(task_with_object(pts))
-    assert time.perf_counter() - t0 < 5.0
+    count = {"pairs": 0, "exact": 0}
+    after, orient, meet = polygons._BoxPartners.after, polygons._o, polygons.segments_meet
+
+    def counted_after(self, a):
+        out = after(self, a)
+        count["pairs"] += len(out)
+        return out
+
+    def counted(f):
+        def g(*args):
+            count["exact"] += 1
+            return f(*args)
+        return g
+
+    monkeypatch.setattr(polygons._BoxPartners, "after", counted_after)
+    monkeypatch.setattr(polygons, "_o", counted(orient))
+    monkeypatch.setattr(polygons, "segments_meet", counted(meet))
+    t = parse_task(task_with_object(pts))
+    assert len(t.object.vertices) == n
+    assert n <= count["pairs"] <= 4 * n, count  # every edge meets its neighbour's box
+    assert count["exact"] <= count["pairs"], count
 
 
 # --------------------------------------------------------------------------------------

@@ -29,7 +29,7 @@ from exactgeo import CertifiedFloats, Q, Truth
 from pathval.contacts.enclosures import candidate_contacts, contact_enclosures, contact_geometry
 from pathval.errors import PathvalError
 from pathval.evaluation.evaluate import AMBIGUOUS, discretize_path, evaluate_configuration
-from pathval.evaluation.evaluate import EvaluationStats as FastpathStats
+from pathval.evaluation.evaluate import EvaluationStats
 from pathval.evaluation.evaluate import evaluate_samples, identify_samples
 from pathval.contacts.identification import identify_contacts
 from pathval.contacts.scene import Samples, params_of, scene_data
@@ -191,7 +191,7 @@ def test_regions_corrective_and_classes_agree_with_exact(name, n):
     near-ties fall back to the exact path)."""
     task = TASKS[name]()
     smp = samples_near_contacts(name, n, seed=5)
-    stats = FastpathStats()
+    stats = EvaluationStats()
     fast = evaluate_samples(task, smp, stats=stats)
     in_contact = 0
     for i, ((c, v), f) in enumerate(zip(smp, fast)):
@@ -360,7 +360,7 @@ def test_far_away_obstacle_edges_change_nothing():
     d["obstacle"].append({"name": "comb", "vertices": comb})
     far = parse_task(d)
     smp = discretize_path(base)[::3]
-    s1, s2 = FastpathStats(), FastpathStats()
+    s1, s2 = EvaluationStats(), EvaluationStats()
     r1 = evaluate_samples(base, smp, stats=s1)
     r2 = evaluate_samples(far, smp, stats=s2)
     assert s1.pairs == s2.pairs
@@ -415,7 +415,7 @@ def test_collision_status_that_hangs_on_a_tie_goes_to_the_exact_path():
     })
     c = (Q(0), Q(0), Q(0))
     smp = [(c, (Q(0), Q(-1), Q(0))), (c, (Q(-1), Q(0), Q(0)))]
-    stats = FastpathStats()
+    stats = EvaluationStats()
     fast = evaluate_samples(task, smp, stats=stats)
     assert stats.exact_identify == len(smp)
     for (cc, v), f in zip(smp, fast):
