@@ -1,4 +1,4 @@
-"""orient2d's float stages on near-collinear triples whose products underflow.
+"""orient2d's and side_of_line's float stages on inputs whose products underflow.
 
 The error bound of the float stage, ``|D| > E * (|L| + |R|)``, covers relative rounding
 only. When the products ``L = a b`` and ``R = c d`` are subnormal, each carries an
@@ -21,6 +21,11 @@ error of ``a`` outweighs the two offsets (the construction keeps only those trip
 Each triple's trap is checked here with exact rationals (``fractions.Fraction``), so a
 triple that is not a trap cannot make the tests pass vacuously. The oracle is the exact
 orientation, written here.
+
+For side_of_line (``a x + b y + c``, no differences) with every term subnormal, the sums
+are exact and each product is off by at most 2^-1075, so a non-zero D (a multiple of
+2^-1074) can be wrong only when both products are exact ties rounded the same way; those
+are the traps of ``side_ties``.
 """
 
 from __future__ import annotations
@@ -36,10 +41,14 @@ from exactgeo.errors import FilterRangeError
 from exactgeo.predicates import (
     FLOAT_STAGE_TINY,
     ORIENT2D_ERRBOUND_A,
+    SIDE_OF_LINE_ERRBOUND_A,
     StageCounts,
     orient2d,
     orient2d_float_stage,
     orient2d_many,
+    side_of_line,
+    side_of_line_float_stage,
+    side_of_line_many,
 )
 from exactgeo.signs import UNDETERMINED
 
@@ -154,3 +163,61 @@ def test_orient2d_many_is_exact_on_underflowed_traps():
     for t, w in zip(TRAPS[:4], want):
         one = np.array([t])
         assert orient2d_many(one[:, 0:2], one[:, 2:4], one[:, 4:6]).tolist() == [w]
+
+
+# ----------------------------------------------------------------------------- side_of_line
+
+
+def exact_side(a, b, c, x, y) -> int:
+    """Sign of a x + b y + c on the exact binary values (the oracle)."""
+    v = Fraction(a) * Fraction(x) + Fraction(b) * Fraction(y) + Fraction(c)
+    return (v > 0) - (v < 0)
+
+
+def side_ties(k_values=((1, 3), (5, 7), (2, 4), (6, 8), (9, 11), (10, 12))):
+    """Lines and points where both products are exact ties of the subnormal grid,
+    ``a x = (k + 1/2) 2^-1074`` (``a = (2k + 1) 2^-538``, ``x = 2^-537``), rounded the same
+    way by ties-to-even (both up for odd k, j, both down for even ones), and
+    ``c = -(k + j + 1) 2^-1074``: the exact value is 0, the float sum is ±2^-1074."""
+    out = []
+    for k, j in k_values:
+        a, b = (2 * k + 1) * 2.0**-538, (2 * j + 1) * 2.0**-538
+        x = y = 2.0**-537
+        c = -(k + j + 1) * 2.0**-1074
+        out.append(((a, b, c), (x, y)))
+    return out
+
+
+SIDE_TIES = side_ties()
+
+
+def test_the_side_of_line_ties_are_traps():
+    """Each case: exact value 0, float expression ±2^-1074 and a relative bound that
+    rounds to 0, so the stage without FLOAT_STAGE_TINY would certify a non-zero sign
+    (fails if a case is not such a trap)."""
+    for (a, b, c), (x, y) in SIDE_TIES:
+        assert exact_side(a, b, c, x, y) == 0
+        P1, P2 = a * x, b * y
+        D = (P1 + P2) + c
+        assert abs(D) == 2.0**-1074
+        assert SIDE_OF_LINE_ERRBOUND_A * ((abs(P1) + abs(P2)) + abs(c)) == 0.0
+
+
+def test_side_of_line_is_exact_on_subnormal_ties():
+    """side_of_line (scalar float stage ``_sol_float``), side_of_line_float_stage and
+    side_of_line_many (``_sol_float_rows``) give ZERO, never a float-stage sign. Fails if
+    the underflow term ``T + FLOAT_STAGE_TINY`` is dropped from the scalar or the batch
+    stage (both then certify ±1 for an exact 0)."""
+    for line, pt in SIDE_TIES:
+        c = StageCounts()
+        assert int(side_of_line(line, pt, stats=c)) == 0 and c.float == 0
+        try:
+            s = side_of_line_float_stage(line, pt)
+        except FilterRangeError:
+            s = UNDETERMINED
+        assert s is UNDETERMINED
+    lines = np.array([ln for ln, _ in SIDE_TIES] + [(1.0, 0.0, 0.0)])
+    pts = np.array([pt for _, pt in SIDE_TIES] + [(2.0, 0.0)])
+    c = StageCounts()
+    assert side_of_line_many(lines, pts, stats=c).tolist() == [0] * len(SIDE_TIES) + [1]
+    assert c.float == 1
