@@ -1,4 +1,6 @@
-"""UNTESTED (written, never run yet). Run mutmut (3.x) on one module with a chosen subset of fast tests, in a scratch copy.
+"""Run mutmut (3.x) on one module with a chosen subset of fast tests, in a scratch copy.
+
+Run once so far (mutmut 3.10, exactgeo/polygons.py, 948 mutants in 26 min: docs/testing.md).
 
     python tools/mutmut_run.py exactgeo/intervals.py tests/exactgeo/test_numbers_intervals.py
     python tools/mutmut_run.py pathval/motion/corrective.py tests/pathval/test_corrective.py \
