@@ -12,12 +12,12 @@ Guarantees (``docs/model.md``, "Contact identification"):
 * **Collision status** (:mod:`pathval.contacts.collision`). ``"free"`` only when no realization
   makes the object overlap an obstacle; ``"colliding"`` only when every realization does;
   ``"possible"`` otherwise.
-* **Distinguishability.** d is TRUE only when S holds at most one basic contact. Any two
-  compatible basic contacts are assumed able to occur together; the forces of the double
-  contact then include the forces of each single one (zero force at the other), so the
-  two situations produce the same sensed configuration and force and cannot be told
-  apart, whatever the force magnitude. This is weaker than the paper (which could
-  separate contacts that never co-occur) and never wrong.
+* **Distinguishability** (:func:`distinguishable_samples`). d is TRUE when S holds at
+  most one basic contact, or when no two contacts of S can occur in one realization and
+  the sensed force domains of every two, widened by the sensor bound (e), are certainly
+  disjoint (:mod:`pathval.contacts.forces`): the sensed configuration and force then
+  identify the contact. Anything not proven gives FALSE (sets of contacts that may act
+  together always do).
 * Far-away obstacles and features are pruned with certified bounding boxes first.
 
 The identification is written once, over a block of samples in any arithmetic of
@@ -49,9 +49,15 @@ from .collision import (
     overlap_explained,
     overlap_explained_on_piece,
 )
-from .enclosures import BasicContact, contact_enclosures, contact_geometry
+from .enclosures import BasicContact, contact_enclosures, contact_geometry, edge_end_code
 from ..errors import CertificationError
-from .forces import force_compatible, force_domain_generators
+from .forces import (
+    co_occurrence_excluded,
+    force_compatible,
+    force_domain_generators,
+    forces_separated,
+    reaction_enclosures,
+)
 from .planar import rotate, rotation, with_tolerance
 from .features import in_edge_code
 from .scene import Samples, params_of, scene_data
@@ -201,6 +207,13 @@ def identify_block(td, ch, *, certified=True, robust=None, stats=None, keep=None
         touch = G.touch()
         inS = touch & (G.app != TRUTH_FALSE)
         rob = touch & rob_box & (touch_robust(td, G) if touch_robust is not None else True)
+    corner = set()
+    if smp.size and certified and not td.cls.exact:
+        # a touch at what may be exactly an end of the edge: a corner on a corner, whose
+        # applicability (vertex_vertex_code) the exact arithmetic decides
+        at_end = (edge_end_code(td.cls, G.along, G.along_max, 1) != TRUTH_FALSE) | \
+            (edge_end_code(td.cls, G.along, G.along_max, -1) != TRUTH_FALSE)
+        corner = {int(x) for x in smp[touch & at_end]}
     per = [([], set(), []) for _ in range(ch.S)]  # touching (contact, k), robust obstacles, S
     for k in np.flatnonzero(touch):
         s = int(smp[k])
@@ -212,6 +225,8 @@ def identify_block(td, ch, *, certified=True, robust=None, stats=None, keep=None
             per[s][2].append((c, k))
     counts = np.bincount(smp, minlength=ch.S) if smp.size else np.zeros(ch.S, dtype=np.int64)
     overlap = _nominal_overlap_table(td, ch, near, per, certified, stats)
+    told = distinguishable_samples(td, ch, [[k for _, k in p[2]] for p in per], items,
+                                   certified=certified)
     out = []
     anything_near = near.any(axis=1) if near.size else np.zeros(ch.S, dtype=bool)
     for s in range(ch.S):
@@ -220,8 +235,78 @@ def identify_block(td, ch, *, certified=True, robust=None, stats=None, keep=None
                                                         FREE_OF_COLLISION, (), {}, (), 0), []))
             continue
         out.append(_identify_one(td, ch, s, near, per[s], overlap, items, int(counts[s]),
-                                 certified, stats, keep))
+                                 certified, stats, keep, told.get(s, True), s in corner))
     return out
+
+
+def distinguishable_samples(td, ch, S_items, items, *, certified=True) -> dict:
+    """d of every sample whose S (``S_items[s]``: indices into the batch ``items``) holds
+    two or more contacts: TRUE when every pair is *distinguishable from the sensed
+    configuration and force*: the two contacts certainly do not occur in one realization
+    (:func:`~pathval.contacts.forces.co_occurrence_excluded`) and their sensed force
+    domains under the sample's command, widened by the sensor bound (e), are certainly
+    disjoint (:func:`~pathval.contacts.forces.forces_separated`). Over the root parameter
+    boxes, in ``td``'s arithmetic; in certified float mode a sample the floats do not
+    prove is decided again in exact arithmetic (same code). {sample: bool}."""
+    todo = [s for s, ks in enumerate(S_items) if len(ks) >= 2]
+    if not todo:
+        return {}
+    out, hopeless = _distinguishable(td, ch, todo, S_items, items)
+    if certified and not td.cls.exact:
+        # the samples the floats do not prove, unless some pair fails by a margin that
+        # exact arithmetic (the same formulas, narrower only by rounding) cannot bridge
+        redo = [s for s in todo if not out[s] and not hopeless[s]]
+        if redo:
+            tdx = td.exact()
+            chx = ch.subset(ExactIntervals, redo)
+            pos = {s: k for k, s in enumerate(redo)}
+            smp_x = items[0].copy()
+            for s in redo:
+                smp_x[S_items[s]] = pos[s]
+            ex, _ = _distinguishable(tdx, chx, [pos[s] for s in redo],
+                                     {pos[s]: S_items[s] for s in redo},
+                                     (smp_x,) + tuple(items[1:]))
+            for s in redo:
+                out[s] = ex[pos[s]]
+    return out
+
+
+def _distinguishable(td, ch, todo, S_items, items):
+    """{sample: d} and {sample: some pair fails by a margin} (see distinguishable_samples)."""
+    ks = np.array([k for s in todo for k in S_items[s]], dtype=np.int64)
+    smp = items[0][ks]
+    its = tuple(a[ks] for a in items[1:])
+    roots = [td.tree_of[o].bounds(1) for o in its[2]]
+    params = params_of(td.cls, roots)
+    poses = ch.poses(smp)
+    G = contact_enclosures(td, poses, its, params, need="all")
+    w, known = reaction_enclosures(td, G, ch.velocities(smp))
+    pa, pb, owner = [], [], []
+    at = 0
+    for s in todo:
+        n = len(S_items[s])
+        for i in range(n):
+            for j in range(i + 1, n):
+                pa.append(at + i)
+                pb.append(at + j)
+                owner.append(s)
+        at += n
+    pa, pb = np.array(pa, dtype=np.int64), np.array(pb, dtype=np.int64)
+    fs = td.task.uncertainty.force_sensor
+    sep, far_f = forces_separated(w, known, pa, pb, fs.force, fs.torque, td.cls, far=True)
+    apart = np.zeros(pa.size, dtype=bool)
+    far_c = np.zeros(pa.size, dtype=bool)
+    if sep.any():
+        k = np.flatnonzero(sep)
+        ap, fc = co_occurrence_excluded(td, G, poses, params, its[2], pa[k], pb[k], far=True)
+        apart[k], far_c[k] = ap, fc
+    ok = sep & apart
+    out = {s: True for s in todo}
+    hopeless = {s: False for s in todo}
+    for s, v, h in zip(owner, ok, far_f | far_c):
+        out[s] = out[s] and bool(v)
+        hopeless[s] = hopeless[s] or bool(h)
+    return out, hopeless
 
 
 def _nominal_overlap_table(td, ch, near, per, certified, stats):
@@ -260,7 +345,8 @@ def _nominal_overlap_table(td, ch, near, per, certified, stats):
     return table
 
 
-def _identify_one(td, ch, s, near, per_s, overlap, items, examined, certified, stats, keep):
+def _identify_one(td, ch, s, near, per_s, overlap, items, examined, certified, stats, keep,
+                  told=True, corner=False):
     touching_k, robust_obs, S_k = per_s
     c = ch.c_exact[s]
     notes: list[str] = []
@@ -304,6 +390,8 @@ def _identify_one(td, ch, s, near, per_s, overlap, items, examined, certified, s
     status = collision_status(near_s, touching, S, notes,
                               lambda o: as_truth(overlap.get((s, o), 0)), explained_of, defer,
                               piece_overlap_of, piece_explained_of)
+    if corner:
+        status = None  # a corner on a corner: decided in exact arithmetic (same code)
     if status is None:
         # the status hangs on a pair that only the float enclosures may consider touching:
         # the exact arithmetic decides this configuration (same code)
@@ -316,13 +404,20 @@ def _identify_one(td, ch, s, near, per_s, overlap, items, examined, certified, s
         if missing:  # the float S contains the exact S: this is a bug, never an answer
             raise CertificationError(f"float identification missed {missing[0].describe()} at {c}")
         return Identified(ex.ident, [(ct, _item(items, k_of[ct])) for ct in ex.ident.contacts])
-    if len(S) > 1:
+    if len(S) > 1 and not told:
         notes.append(
-            f"{len(S)} basic contacts are compatible; they may occur together, so the "
-            "contact situation cannot be identified from the sensed force"
+            f"{len(S)} basic contacts are compatible; they may occur together, or their "
+            "sensed forces (within the sensor bound) may coincide, so the contact situation "
+            "cannot be identified from the sensed configuration and force"
         )
-    ident = ContactIdentification(c, tuple(S), len(S) <= 1, status, tuple(touching), {},
-                                  tuple(notes), examined)
+    elif len(S) > 1:
+        notes.append(
+            f"{len(S)} basic contacts are compatible, but no two of them can occur together "
+            "and their sensed forces differ by more than the sensor bound: the contact "
+            "situation is identified from the sensed configuration and force"
+        )
+    ident = ContactIdentification(c, tuple(S), len(S) <= 1 or told, status, tuple(touching),
+                                  {}, tuple(notes), examined)
     return Identified(ident, [(ct, _item(items, k)) for ct, k in S_k])
 
 

@@ -907,3 +907,130 @@ def test_witness_needs_the_object_clear_of_other_obstacles(intruder, proven):
                       (F(-269, 125), F(-197, 250), F(39, 1000)))
     assert m.label == -1 and m.witness is not None
     assert (m.occurs is not None) == proven
+
+
+# ======================================================================================
+# one certain label in some sub-boxes, the others undecided: the answer is −1
+
+
+def _spec_of(task_d, kind):
+    """The sampler's description (see synthetic_contact) of a stored synthetic task."""
+    q = lambda s: _q(F(s))  # noqa: E731
+    obs = task_d["obstacle"][0]
+    pl, unc = obs["placement"], task_d["uncertainty"]
+    xyz = lambda d: tuple(q(d[k]) for k in ("x", "y", "theta"))  # noqa: E731
+    cfg = task_d["path"]["configurations"][0]
+    assert F(cfg[2]) == 0  # the sampler's realizations assume θ_c = 0
+    return dict(
+        obj=[tuple(map(q, p)) for p in task_d["object"]["vertices"]],
+        obs=[tuple(map(q, p)) for p in obs["vertices"]],
+        c=(q(cfg[0]), q(cfg[1])), kind=kind,
+        b=F(task_d["control"]["damping"]["b"]), bt=F(task_d["control"]["damping"]["b_theta"]),
+        mu=tuple(map(q, task_d["control"]["friction"])),
+        eo=q(task_d["object"]["tolerance"]), eO=q(obs["tolerance"]),
+        pl=xyz(pl), origin=tuple(map(q, pl["origin"])),
+        gc=xyz(unc["gripper"]), gd=xyz(unc["object_in_gripper"]),
+    )
+
+
+def _one_label_cases():
+    import json
+    from pathlib import Path
+
+    path = Path(__file__).parent / "data" / "one_label_and_undecided.json"
+    return json.loads(path.read_text())
+
+
+@pytest.mark.parametrize("case", _one_label_cases(), ids=lambda c: c["command"][0][:12])
+def test_one_certain_label_among_undecided_boxes_is_not_certified(case):
+    """Stored synthetic tasks (tests/pathval/data/one_label_and_undecided.json) on which
+    motion_region's bisection proves one label in some parameter sub-boxes, leaves the
+    others undecided within its budget, and finds no second label at the corners. 150
+    exact realizations of the uncertainty in which the contact occurs are sampled; the
+    oracle (and, independently, region_by_decomposition) gives them two different labels,
+    or an ill-posed contact with several valid modes (−1), so no label is true for every
+    realization and the certified answer must be −1. Fails if motion_region reports the
+    single label it proved on part of the box while other parts are undecided (the
+    mutation `mo-label-with-undecided` of tools/mutations.toml), or on any certain label."""
+    task_d = case["task"]
+    spec = _spec_of(task_d, case["kind"])
+    v = tuple(F(x) for x in case["command"])
+    rng = random.Random(7)
+    reals = [r for r in (sample_realization(spec, rng) for _ in range(150)) if r]
+    labels = Counter()
+    for mu, d, nu in reals:
+        d, nu, mu = tuple(map(_frac, d)), tuple(map(_frac, nu)), _frac(mu)
+        o = oracle(d, nu, mu, spec["b"], spec["bt"], v)
+        assert region_by_decomposition(d, nu, mu, spec["b"], spec["bt"], v) == o.label
+        labels[o.label] += 1
+    assert len(reals) >= 100
+    assert len(labels) >= 2 or -1 in labels, labels  # the motion really varies (or is ill-posed)
+    c = tuple(F(x) for x in task_d["path"]["configurations"][0])
+    m = motion_region(parse_task(task_d), c, BasicContact(case["kind"], 0, "o", 0), v)
+    assert m.label == -1, (m, dict(labels))
+
+
+# ======================================================================================
+# applicability undecided: the contact may occur, so it is neither dropped nor "broken"
+
+
+def _flat_corner_task():
+    """A triangle object under the edge 0 of a triangle obstacle ("o", outward normal
+    −y): object vertex 0 at the origin, its edge 0 lying along the obstacle edge (so
+    the applicability of the vertex–edge contact depends on the manufacturing errors:
+    the discs of 1/100 tilt that edge either way), its other edge pointing away. No
+    rotation error; gripper translations 1/50 (the gap can be closed)."""
+    obj = [(F(0), F(0)), (F(-2), F(0)), (F(1), F(-2))]  # CCW, below y = 0
+    obs = [(F(-3), F(0)), (F(3), F(0)), (F(0), F(1))]  # CCW, above y = 0
+    c = (F(1, 4), F(-1, 3))
+    eo, gc = F(1, 100), (F(1, 50), F(1, 50), F(0))
+    task_d = {
+        "object": {"vertices": [[_s(x - c[0]), _s(y - c[1])] for x, y in obj],
+                   "tolerance": _s(eo)},
+        "obstacle": [{"name": "o", "vertices": [[_s(x), _s(y)] for x, y in obs],
+                      "tolerance": "0",
+                      "placement": {"x": "0", "y": "0", "theta": "0", "origin": ["0", "0"]}}],
+        "control": {"damping": {"b": "1", "b_theta": "3"}, "friction": ["1/2", "1/2"]},
+        "path": {"configurations": [[_s(c[0]), _s(c[1]), "0"]], "step": "1"},
+        "uncertainty": {"gripper": dict(zip(("x", "y", "theta"), map(_s, gc))),
+                        "object_in_gripper": {"x": "0", "y": "0", "theta": "0"}},
+    }
+    return task_d, c
+
+
+@pytest.mark.parametrize("v", [(F(0), F(1), F(0)), (F(1, 2), F(1), F(0)), (F(-1), F(1), F(1, 5))])
+def test_contact_with_undecided_applicability_is_kept_and_analysed(v):
+    """The vertex–edge contact of _flat_corner_task: its applicability is undetermined
+    (the adjacent edge lies along the obstacle edge up to the tolerance), and exact
+    sampled realizations show it occurring (gap 0, within the edge, both adjacent edges
+    outside). So it must stay in S, and motion_region must analyse it: its label must
+    hold at every sampled realization (or be −1), never 0 "cannot occur" when the
+    sampled realizations push into the obstacle. Fails if an undetermined applicability
+    is taken as FALSE, in identification (the contact dropped from S) or in the
+    compatibility of the motion bisection (`ident-applicable-needs-proof` of
+    tools/mutations.toml: every sub-box skipped, the contact reported as not occurring)."""
+    from pathval import identify_contacts
+
+    task_d, c = _flat_corner_task()
+    task = parse_task(task_d)
+    contact = BasicContact("vertex-edge", 0, "o", 0)
+    q = lambda x: _q(x)  # noqa: E731
+    spec = dict(obj=[(q(x - c[0]), q(y - c[1])) for x, y in
+                     [(F(0), F(0)), (F(-2), F(0)), (F(1), F(-2))]],
+                obs=[(q(-3), q(0)), (q(3), q(0)), (q(0), q(1))], c=(q(c[0]), q(c[1])),
+                kind="vertex-edge", b=F(1), bt=F(3), mu=(q(F(1, 2)), q(F(1, 2))),
+                eo=q(F(1, 100)), eO=q(0), pl=(q(0), q(0), q(0)), origin=(q(0), q(0)),
+                gc=(q(F(1, 50)), q(F(1, 50)), q(0)), gd=(q(0), q(0), q(0)))
+    rng = random.Random(3)
+    reals = [r for r in (sample_realization(spec, rng) for _ in range(60)) if r]
+    assert len(reals) >= 30  # the contact occurs at many exact realizations
+    outs = [oracle(tuple(map(_frac, d)), tuple(map(_frac, nu)), _frac(mu), spec["b"],
+                   spec["bt"], v) for mu, d, nu in reals]
+    assert all(o.label != 0 for o in outs)  # every sampled realization keeps the contact
+
+    cfg = (c[0], c[1], 0)
+    ident = identify_contacts(task, cfg)
+    assert contact in ident.contacts, ident
+    m = motion_region(task, cfg, contact, v)
+    assert m.label == -1 or all(o.label == m.label for o in outs), (m, [o.label for o in outs])
+    assert m.label != 0, m
