@@ -1,14 +1,15 @@
 """Evaluation: Configuration-Evaluation and Path-Evaluation in the three modes.
 
 Holds the classification of a configuration (§3.1, §3.3), path sampling, the §3.1
-table, the certified / exact / float runs (``evaluate``) and the escalation policy of
-the certified mode (``escalation``).
+table, the certified / exact / float runs (``evaluate``), the escalation policy of
+the certified mode (``escalation``) and the sets of contacts acting together
+(``joint_sets``).
 
 May use: :mod:`pathval.motion`, :mod:`pathval.contacts`, :mod:`pathval.task`,
 :mod:`pathval.errors`, :mod:`pathval.limits`, :mod:`exactgeo`.
 """
 
-from . import escalation, evaluate
+from . import escalation, joint_sets, evaluate
 from .escalation import (
     THIN_RELATIVE,
     Magnitudes,

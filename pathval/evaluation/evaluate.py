@@ -10,9 +10,12 @@ the order of S:
    broken the command never moves in contact, the §3.1 intent).
 3. Motion-feasible: either M has one contact with region 1..6, or M has several contacts
    all with the same region 1..4 (the pseudo-code admits sticking regions 5, 6 only when a
-   single contact is involved), and Error-Corrective is TRUE (certified) at each of them.
-   Then COMPLIANT.
-4. Otherwise GUARDED when d is TRUE, AMBIGUOUS when not.
+   single contact is involved), and Error-Corrective is TRUE (certified) at each of them,
+   **and** every set of two or more contacts that may act together has a certain joint
+   motion that allows it (:mod:`pathval.evaluation.joint_sets`: not jammed, carried by at
+   most one contact). Then COMPLIANT (FREE when M is empty and every such set breaks).
+4. Otherwise GUARDED when d is TRUE and every set of contacts that may act together is
+   certainly jammed (v = 0), AMBIGUOUS when not.
 A configuration whose collision status is "colliding" is COLLIDING whatever else holds;
 one whose status is "possible" cannot be certified and is AMBIGUOUS.
 
@@ -50,6 +53,7 @@ from ..contacts.enclosures import BasicContact
 from ..motion.corrective import DEFAULT_CORRECTIVE_BUDGET, CorrectiveResult, corrective_batch
 from ..errors import PathvalError
 from .escalation import robust_test, thin_corrective, thin_motion
+from .joint_sets import joint_groups, joint_verdict
 from ..contacts.features import body_pose_error_bound
 from ..contacts.identification import ContactIdentification, identify_block
 from ..limits import MAX_SAMPLES, check_sample_count, segment_sample_count
@@ -130,6 +134,7 @@ class ConfigurationResult:
     contacts: tuple[ContactResult, ...]
     reasons: tuple[str, ...] = ()
     index: int | None = None
+    joint: tuple = ()  # JointResult of every set of >= 2 contacts analysed
 
     @property
     def klass(self) -> str:
@@ -158,30 +163,36 @@ def _feasible_reason(results: list[ContactResult]) -> tuple[bool, str | None]:
     return True, None
 
 
-def classify_configuration(c, v, ident, results, *, index: int | None = None) -> ConfigurationResult:
-    """The class of a configuration from its identification and the per-contact motion
-    regions and error-corrective answers (the reading in the module docstring). Shared by
-    every evaluation backend so that they classify identically."""
+def classify_configuration(c, v, ident, results, *, index: int | None = None,
+                           joint=()) -> ConfigurationResult:
+    """The class of a configuration from its identification, the per-contact motion
+    regions and error-corrective answers, and the joint motions ``joint``
+    (:class:`pathval.motion.joint.JointResult`) of the sets of contacts that may act
+    together (the reading in the module docstring; the default, no sets, is the caller's
+    claim that no two contacts of S can occur at once). Shared by every evaluation
+    backend so that they classify identically."""
     reasons = list(ident.notes)
-    results = tuple(results)
+    results, joint = tuple(results), tuple(joint)
+
+    def out(cls, contacts=results):
+        return ConfigurationResult(c, v, cls, ident.distinguishable, ident.collision,
+                                   contacts, tuple(reasons), index, joint)
+
     if ident.collision == ST_COLLIDING:
-        return ConfigurationResult(c, v, COLLIDING, ident.distinguishable, ident.collision,
-                                   (), tuple(reasons), index)
+        return out(COLLIDING, ())
     if ident.collision == POSSIBLY_COLLIDING:
-        return ConfigurationResult(c, v, AMBIGUOUS, ident.distinguishable, ident.collision,
-                                   results, tuple(reasons), index)
+        return out(AMBIGUOUS)
     if not ident.contacts:
         return ConfigurationResult(c, v, FREE, True, ident.collision, (), tuple(reasons), index)
     feasible, why = _feasible_reason(list(results))
+    jv = joint_verdict(results, joint)
     if feasible:
         active = [r for r in results if r.region.label != 0]
-        cls = COMPLIANT if active else FREE
-        return ConfigurationResult(c, v, cls, ident.distinguishable, ident.collision,
-                                   results, tuple(reasons), index)
+        if jv["compliant"] if active else jv["free"]:
+            return out(COMPLIANT if active else FREE)
+        why = jv["why"]
     reasons.append(why)
-    cls = GUARDED if ident.distinguishable else AMBIGUOUS
-    return ConfigurationResult(c, v, cls, ident.distinguishable, ident.collision,
-                               results, tuple(reasons), index)
+    return out(GUARDED if ident.distinguishable and jv["blocked"] else AMBIGUOUS)
 
 
 def _segment_samples(a, b, step, L2) -> int:
@@ -271,7 +282,7 @@ def evaluate_configuration(task, c, v, *, index: int | None = None) -> Configura
     """
     (r,) = evaluate_samples(task, [(c, v)], mode="exact")
     return ConfigurationResult(r.configuration, r.velocity, r.cls, r.distinguishable,
-                               r.collision, r.contacts, r.reasons, index)
+                               r.collision, r.contacts, r.reasons, index, r.joint)
 
 
 def evaluate_samples(task, samples, *, mode: str = "certified",
@@ -385,13 +396,17 @@ def _evaluate_block(td, ch, certified, stats, motion_budget, corrective_budget, 
             td, ch, cand, thin_corrective,
             lambda t, c, its: corrective_batch(t, c, its, corrective_budget, T))
     per = [[] for _ in range(ch.S)]
+    by_sample = [[] for _ in range(ch.S)]
     for it in items:
         corr = it.corr.result if it.corr is not None else None
         per[it.smp].append(ContactResult(td.contact_of(it), it.result, corr))
+        if idents[it.smp].ident.collision != POSSIBLY_COLLIDING:
+            by_sample[it.smp].append(it)
+    joint = joint_groups(td, ch, by_sample, refine_exact=filtered and escalate)
     out = []
     for s, idf in enumerate(idents):
         out.append(classify_configuration(ch.c_exact[s], ch.v_exact[s], idf.ident, per[s],
-                                          index=ch.start + s))
+                                          index=ch.start + s, joint=joint[s]))
         if progress is not None:
             progress(ch.start + s + 1, total)
     return out
@@ -515,7 +530,7 @@ def _unresolved(r: ConfigurationResult, resolution: float) -> ConfigurationResul
            "motion of a point of the object over the piece)")
     return ConfigurationResult(r.configuration, r.velocity, AMBIGUOUS if r.cls != GUARDED
                                else r.cls, r.distinguishable, r.collision, r.contacts,
-                               tuple(r.reasons) + (why,), r.index)
+                               tuple(r.reasons) + (why,), r.index, r.joint)
 
 
 def evaluate_pieces(task, *, mode: str = "certified", samples=None, sample_results=None,

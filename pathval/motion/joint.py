@@ -1,0 +1,439 @@
+"""The joint motion of several simultaneous contacts, certified under uncertainty.
+
+The exact joint solution of one realization is :func:`pathval.contacts.joint.joint_motion`
+(its module docstring states the modes and the assignment systems). Here the same
+conditions are written once over interval arrays (:mod:`exactgeo.arithmetics`), on the
+enclosures of each contact's ``d`` and ``ν``, the friction interval and the command
+(:func:`joint_rule`). For each mode assignment α it answers, for every realization in the
+box, "consistent" (TRUE), "inconsistent" (FALSE) or undetermined:
+
+* every contact breaks (no unknowns): ``N_i·v_c >= 0`` for each i;
+* v = 0 forced: when some 3×3 minor of the constrained rows R is certainly non-zero (two
+  sticking contacts at different points, a stick with a slide, ...), ``v = 0``; then a
+  slide is inconsistent (``σ T·v > 0`` fails) and the sticks are consistent iff the target
+  ``u = −M⁻¹ v_c`` lies in the sum of their friction cones: proven inside by a triple of
+  cone generators with non-negative Cramer coefficients, proven outside by a separating
+  plane through two generators (Farkas);
+* otherwise, when the system ``G x = −h`` (at most 3 unknowns) has a determinant of
+  certain sign, Cramer's rule: every condition of the module above multiplied by that
+  sign and by ``det`` (``x_j det = det_j``, ``v det = det v_c + M W (det_j)``);
+* anything else: undetermined.
+
+The joint motion is **certain** only when exactly one assignment is TRUE and every other
+is FALSE over the whole box (then each realization has exactly that solution, unique
+twist, and no reaction of a non-breaking contact vanishes). ``jammed`` is TRUE when the
+certain assignment forces v = 0 and the command is non-zero, FALSE when the certain
+twist's enclosure excludes 0, undetermined otherwise.
+
+:func:`joint_batch` evaluates sets of contacts of a block of samples over sub-boxes of the
+shared parameters (the object's rotation error and the friction coefficient; the
+obstacles' rotation errors stay whole): a sub-box where some contact of the set is proven
+not to occur is discarded; a set discarded in every sub-box **cannot act together**
+(proven). The answer holds when every other sub-box gives the same certain motion.
+:func:`certified_joint_motion` is the scalar form (one configuration, exact intervals).
+
+May use: :mod:`exactgeo`, :mod:`pathval.contacts`.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+
+import numpy as np
+
+from exactgeo import ExactIntervals, Interval, Q
+from exactgeo.floatintervals import (TRUTH_FALSE, TRUTH_TRUE, TRUTH_UNDETERMINED, truth_and,
+                                     truth_or)
+
+from ..contacts.enclosures import enclosures_at, parameter_box
+from ..contacts.features import ParameterBox
+from ..contacts.mechanics import BREAK, MODES, SLIDE_POS, STICK
+from ..contacts.scene import Item, Samples, box_bounds, scene_data
+
+__all__ = ["JointResult", "joint_rule", "assignment_code", "cone_membership", "joint_batch",
+           "certified_joint_motion", "DEFAULT_JOINT_BUDGET", "MAX_JOINT_SET"]
+
+#: Sub-boxes of the shared parameters a set of contacts may use.
+DEFAULT_JOINT_BUDGET = 16
+#: The largest set of contacts analysed jointly (4^k assignments).
+MAX_JOINT_SET = 3
+
+
+def _dot(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def _det2(a, b, c, d):
+    return a * d - b * c
+
+
+def _det3(r0, r1, r2):
+    return (r0[0] * _det2(r1[1], r1[2], r2[1], r2[2]) - r0[1] * _det2(r1[0], r1[2], r2[0], r2[2])
+            + r0[2] * _det2(r1[0], r1[1], r2[0], r2[1]))
+
+
+def _det(G):
+    m = len(G)
+    if m == 1:
+        return G[0][0]
+    if m == 2:
+        return _det2(G[0][0], G[0][1], G[1][0], G[1][1])
+    return _det3(G[0], G[1], G[2])
+
+
+def _nonzero(x):
+    return truth_or(x.is_positive(), (-x).is_positive())
+
+
+def _wrenches(dx, dy, nx, ny):
+    return (nx, ny, dx * ny - dy * nx), (ny, -nx, -(dx * nx) - dy * ny)
+
+
+def cone_membership(gens, u):
+    """Kleene codes: ``u`` in the cone of the generators ``gens`` (3-tuples of interval
+    arrays) for every realization (TRUE), for none (FALSE), or undetermined. TRUE is
+    proven by a triple with certain non-negative Cramer coefficients, FALSE by a plane
+    through two generators that certainly separates u from all the others."""
+    K = u[0].shape[0]
+    inside = np.full(K, TRUTH_FALSE, dtype=np.int8)
+    outside = np.full(K, TRUTH_FALSE, dtype=np.int8)
+    for a, b, c in itertools.combinations(range(len(gens)), 3):
+        ea, eb, ec = gens[a], gens[b], gens[c]
+        D = _det3(ea, eb, ec)
+        lam = (_det3(u, eb, ec), _det3(ea, u, ec), _det3(ea, eb, u))
+        for s in (1, -1):
+            ok = (D._scale(s)).is_positive()
+            for x in lam:
+                ok = truth_and(ok, x._scale(s).is_nonnegative())
+            inside = truth_or(inside, ok)
+    # facets: a pair whose plane has every other generator strictly on one side; u is
+    # inside when every pair is certainly a facet or certainly not one and u is on the
+    # inner side of every facet (robust where u lies on a diagonal plane of the cone)
+    facets_ok = np.full(K, TRUTH_TRUE, dtype=np.int8)
+    for a, b in itertools.combinations(range(len(gens)), 2):
+        side_u = _det3(gens[a], gens[b], u)
+        others = [_det3(gens[a], gens[b], gens[c]) for c in range(len(gens)) if c not in (a, b)]
+        pos = np.full(K, TRUTH_TRUE, dtype=np.int8)
+        neg = np.full(K, TRUTH_TRUE, dtype=np.int8)
+        mixed = np.full(K, TRUTH_FALSE, dtype=np.int8)
+        anyp = np.full(K, TRUTH_FALSE, dtype=np.int8)
+        anyn = np.full(K, TRUTH_FALSE, dtype=np.int8)
+        for x in others:
+            pos = truth_and(pos, x.is_positive())
+            neg = truth_and(neg, (-x).is_positive())
+            anyp = truth_or(anyp, x.is_positive())
+            anyn = truth_or(anyn, (-x).is_positive())
+        mixed = truth_and(anyp, anyn)
+        ok = np.where(mixed == TRUTH_TRUE, TRUTH_TRUE,
+                      np.where(pos == TRUTH_TRUE, side_u.is_nonnegative(),
+                               np.where(neg == TRUTH_TRUE, (-side_u).is_nonnegative(),
+                                        TRUTH_UNDETERMINED))).astype(np.int8)
+        facets_ok = truth_and(facets_ok, np.where(ok == TRUTH_TRUE, TRUTH_TRUE,
+                                                  TRUTH_UNDETERMINED).astype(np.int8))
+        for s in (1, -1):
+            sep = side_u._scale(-s).is_positive()  # y·u < 0
+            for x in others:
+                sep = truth_and(sep, x._scale(s).is_nonnegative())
+            outside = truth_or(outside, sep)
+    inside = truth_or(inside, facets_ok)
+    return np.where(inside == TRUTH_TRUE, TRUTH_TRUE,
+                    np.where(outside == TRUTH_TRUE, TRUTH_FALSE, TRUTH_UNDETERMINED)).astype(np.int8)
+
+
+def assignment_code(C, v, il2, mu, alpha, zero):
+    """The Kleene code of one mode assignment ``alpha`` (mode names) over interval arrays
+    (module docstring), with ``(forced_zero, det, vdet)``: where v = 0 is forced, and
+    otherwise the determinant and ``det·v`` of the Cramer solution (None when not used).
+    ``C``: per contact ``(N, T)``; ``v``: the command; ``il2 = b/b_θ``; ``zero``: an array
+    of zeros of the arithmetic (shape K)."""
+    K = v[0].shape[0]
+    W, R, owners = [], [], []
+    for i, ((N, T), m) in enumerate(zip(C, alpha)):
+        if m == BREAK:
+            continue
+        if m == STICK:
+            W += [N, T]
+            R += [N, T]
+            owners += [(i, "n"), (i, "t")]
+        else:
+            s = 1 if m == SLIDE_POS else -1
+            W.append(tuple(n - (mu * t)._scale(s) for n, t in zip(N, T)))
+            R.append(N)
+            owners.append((i, "n"))
+    m = len(W)
+    if m == 0:
+        code = np.full(K, TRUTH_TRUE, dtype=np.int8)
+        for N, _ in C:
+            code = truth_and(code, _dot(N, v).is_nonnegative())
+        return code, np.zeros(K, dtype=bool), None, None
+    forced = np.full(K, TRUTH_FALSE, dtype=np.int8)
+    if m >= 3:
+        for rows in itertools.combinations(R, 3):
+            forced = truth_or(forced, _nonzero(_det3(*rows)))
+    forced = forced == TRUTH_TRUE
+    code = np.full(K, TRUTH_UNDETERMINED, dtype=np.int8)
+    if forced.any():
+        if any(md not in (BREAK, STICK) for md in alpha):
+            c1 = np.full(K, TRUTH_FALSE, dtype=np.int8)
+        else:
+            gens = [tuple(n + (mu * t)._scale(s) for n, t in zip(N, T))
+                    for (N, T), md in zip(C, alpha) if md == STICK for s in (1, -1)]
+            u = (-v[0], -v[1], -(v[2] / il2))
+            c1 = cone_membership(gens, u)
+        code = np.where(forced, c1, code)
+    det = vdet = None
+    if m <= 3:
+        MW = [(w[0], w[1], w[2] * il2) for w in W]
+        G = [[_dot(r, mw) for mw in MW] for r in R]
+        h = [_dot(r, v) for r in R]
+        det = _det(G).rounded(80)
+        Dj = []
+        for j in range(m):
+            Gj = [[(-h[r]) if c == j else G[r][c] for c in range(m)] for r in range(m)]
+            Dj.append(_det(Gj).rounded(80))
+        vdet = tuple((det * v[c] + _sum(MW[j][c] * Dj[j] for j in range(m))).rounded(80)
+                     for c in range(3))
+        per_sign = []
+        for s in (1, -1):
+            ok = np.full(K, TRUTH_TRUE, dtype=np.int8)
+            for i, ((N, T), md) in enumerate(zip(C, alpha)):
+                if md == BREAK:
+                    ok = truth_and(ok, _dot(N, vdet)._scale(s).is_nonnegative())
+                    continue
+                dn = Dj[owners.index((i, "n"))]._scale(s)
+                ok = truth_and(ok, dn.is_nonnegative())
+                if md == STICK:
+                    dt = Dj[owners.index((i, "t"))]._scale(s)
+                    ok = truth_and(ok, (mu * dn - dt).is_nonnegative(), (mu * dn + dt).is_nonnegative())
+                else:
+                    sg = s if md == SLIDE_POS else -s
+                    ok = truth_and(ok, _dot(T, vdet)._scale(sg).is_positive())
+            per_sign.append(ok)
+        pos, neg = det.is_positive() == TRUTH_TRUE, (-det).is_positive() == TRUTH_TRUE
+        c2 = np.where(pos, per_sign[0], np.where(neg, per_sign[1], TRUTH_UNDETERMINED))
+        c2 = np.where(_slides_contradict(C, alpha), TRUTH_FALSE, c2)
+        code = np.where(forced, code, c2).astype(np.int8)
+    return code, forced, det, vdet
+
+
+def _slides_contradict(C, alpha):
+    """Two sliding contacts and nothing else: N_1·v = N_2·v = 0 and σ_i T_i·v > 0 are
+    contradictory when the linear relation c_1 T_1 + c_2 T_2 + c_3 N_1 + c_4 N_2 = 0 of the
+    four vectors of R³ (c_1 = det[T_2, N_1, N_2], c_2 = −det[T_1, N_1, N_2]) has σ_1 c_1
+    and σ_2 c_2 certainly non-negative and one certainly positive (then
+    σ_1 c_1 (σ_1 T_1·v) + σ_2 c_2 (σ_2 T_2·v) = 0 cannot hold with both rates > 0;
+    proofs/joint_modes.py). Bool per item (True: proven inconsistent)."""
+    sl = [i for i, m in enumerate(alpha) if m != BREAK]
+    if len(alpha) != 2 or len(sl) != 2 or any(m == STICK for m in alpha):
+        return False
+    (N1, T1), (N2, T2) = C
+    s1 = 1 if alpha[0] == SLIDE_POS else -1
+    s2 = 1 if alpha[1] == SLIDE_POS else -1
+    c1 = _det3(T2, N1, N2)._scale(s1)
+    c2 = (-_det3(T1, N1, N2))._scale(s2)
+    out = np.zeros(c1.shape[0], dtype=bool)
+    for g in (1, -1):
+        a, b = c1._scale(g), c2._scale(g)
+        nn = truth_and(a.is_nonnegative(), b.is_nonnegative())
+        p = truth_or(a.is_positive(), b.is_positive())
+        out |= truth_and(nn, p) == TRUTH_TRUE
+    return out
+
+
+def _sum(terms):
+    terms = list(terms)
+    out = terms[0]
+    for t in terms[1:]:
+        out = out + t
+    return out
+
+
+def joint_rule(contacts, v, b, b_theta, mu, il2=None):
+    """The certified joint motion of one set of k contacts over interval arrays (shape K):
+    ``contacts`` one ``(dx, dy, nx, ny)`` per contact. Returns ``(which, modes, jammed,
+    velocity, codes)``: the index of the certain assignment (−1 none), the mode names
+    (None where not certain) per item, jammed Kleene codes, the twist enclosure of the
+    certain assignment ((3,) arrays; meaningless where not certain) and the (4^k, K)
+    assignment codes."""
+    il2 = b / b_theta if il2 is None else il2
+    C = [_wrenches(*c) for c in contacts]
+    k = len(C)
+    K = v[0].shape[0]
+    zero = v[0] * 0
+    alphas = list(itertools.product(MODES, repeat=k))
+    codes, forced, vel = [], [], []
+    for alpha in alphas:
+        code, fz, det, vdet = assignment_code(C, v, il2, mu, alpha, zero)
+        codes.append(code)
+        forced.append(fz)
+        if det is None:  # every contact breaks (v = v_c), or only the v = 0 branch applies
+            vel.append(tuple(v) if all(m == BREAK for m in alpha) else (zero, zero, zero))
+        else:
+            vel.append(tuple(x / det for x in vdet))
+    V = np.stack(codes)
+    certain = ((V == TRUTH_TRUE).sum(axis=0) == 1) & ((V == TRUTH_FALSE).sum(axis=0) == len(alphas) - 1)
+    which = np.where(certain, np.argmax(V == TRUTH_TRUE, axis=0), -1)
+    modes = [alphas[w] if w >= 0 else None for w in which.tolist()]
+    jammed = np.full(K, TRUTH_UNDETERMINED, dtype=np.int8)
+    cls = type(v[0])
+    vel_out = (zero, zero, zero)
+    commanded = truth_or(*(_nonzero(x) for x in v))
+    for w in sorted(set(which.tolist()) - {-1}):
+        sel = which == w
+        vw = tuple(cls.where(forced[w], zero, vel[w][c]) for c in range(3))
+        vel_out = tuple(cls.where(sel, vw[c], vel_out[c]) for c in range(3))
+        moving = truth_or(*(_nonzero(x) for x in vw))
+        jam_w = np.where(forced[w], commanded,
+                         np.where(moving == TRUTH_TRUE, TRUTH_FALSE, TRUTH_UNDETERMINED))
+        jammed = np.where(sel, jam_w, jammed).astype(np.int8)
+    return which, modes, jammed, vel_out, V
+
+
+# --------------------------------------------------------------------------- over parameter boxes
+@dataclass(frozen=True)
+class JointResult:
+    """The certified joint motion of a set of contacts at one configuration.
+
+    ``occurs``: False when the contacts are proven never to act together (then nothing
+    else matters); ``modes``: one mode name per contact when certain (else None);
+    ``velocity``: the exact twist when it is the same for every realization (0 when
+    jammed), else None; ``velocity_bounds``: ((lo, hi) × 3) enclosing the twist when the
+    modes are certain; ``jammed``: True/False/None; ``reason`` why it is not certain;
+    ``boxes``: sub-boxes evaluated."""
+
+    contacts: tuple
+    occurs: bool
+    modes: tuple | None
+    velocity: tuple | None
+    velocity_bounds: tuple | None
+    jammed: bool | None
+    reason: str | None = None
+    boxes: int = 0
+
+    @property
+    def certain(self) -> bool:
+        return self.occurs and self.modes is not None
+
+
+def _split(box):
+    ob, mu = box
+    if ob.width * 100 >= mu.width and ob.width > 0:
+        m = ob.mid
+        return [(Interval(ob.lo, m), mu), (Interval(m, ob.hi), mu)]
+    if mu.width > 0:
+        m = mu.mid
+        return [(ob, Interval(mu.lo, m)), (ob, Interval(m, mu.hi))]
+    return None
+
+
+def joint_batch(td, ch, groups, budget=DEFAULT_JOINT_BUDGET):
+    """The certified joint motion of each group ``(sample index, [Item, ...])`` of the
+    samples ``ch``, in ``td``'s arithmetic: a list of :class:`JointResult` (module
+    docstring). Groups larger than :data:`MAX_JOINT_SET` are not analysed (undetermined,
+    assumed to occur)."""
+    task = td.task
+    out = []
+    for smp, items in groups:
+        contacts = tuple(td.contact_of(it) for it in items)
+        if len(items) > MAX_JOINT_SET:
+            out.append(JointResult(contacts, True, None, None, None, None,
+                                   f"{len(items)} contacts at once: more than {MAX_JOINT_SET} "
+                                   "are not analysed jointly", 0))
+            continue
+        roots = [parameter_box(task, task.obstacle(c.obstacle)) for c in contacts]
+        level = [(roots[0].obj_rot, roots[0].mu)]
+        answers, undecided, evaluated = set(), [], 0
+        while level:
+            flat, bounds = [], []
+            for ob, mu in level:
+                for it, root in zip(items, roots):
+                    flat.append(Item(smp, it.kind, it.f_obj, it.obs, it.g))
+                    bounds.append(box_bounds(td.cls, ParameterBox(ob, root.obs_rot, mu)))
+            G, smps = enclosures_at(td, ch, flat, bounds, need="motion")
+            comp = G.compatible()
+            k = len(items)
+            L = len(level)
+            sel = lambda x: [x[np.arange(L) * k + i] for i in range(k)]  # noqa: E731
+            dx, dy, nx, ny = (sel(getattr(G, nm)) for nm in ("dx", "dy", "nux", "nuy"))
+            vv = tuple(x[np.arange(L) * k] for x in ch.velocities(smps))
+            mus = G.mu[np.arange(L) * k]
+            which, modes, jammed, vel, _ = joint_rule(
+                [(dx[i], dy[i], nx[i], ny[i]) for i in range(k)], vv, td.b, td.bt, mus, td.inv_L2)
+            evaluated += L
+            pending = []
+            for j in range(L):
+                if any(comp[j * k + i] == TRUTH_FALSE for i in range(k)):
+                    continue  # some contact of the set cannot occur in this sub-box
+                if modes[j] is None:
+                    pending.append(level[j])
+                    continue
+                answers.add((modes[j], int(jammed[j])))
+                answers_vel = [vel[c].interval_at(j) for c in range(3)]
+                _hull_into(undecided, answers_vel)
+            if len(answers) > 1:
+                break
+            nxt = []
+            for bx in pending:
+                halves = _split(bx)
+                if halves is None or evaluated + len(nxt) + 2 * (len(pending)) > budget:
+                    nxt = None
+                    break
+                nxt.extend(halves)
+            if nxt is None:
+                answers.add(None)
+                break
+            level = nxt
+        out.append(_result(contacts, answers, undecided, evaluated, ch.v_exact[smp]))
+    return out
+
+
+def _hull_into(acc, ivs):
+    if not acc:
+        acc.extend(ivs)
+    else:
+        for c in range(3):
+            acc[c] = acc[c].hull(ivs[c]) if acc[c] is not None and ivs[c] is not None else None
+
+
+def _result(contacts, answers, vel_hull, evaluated, v_c):
+    if not answers:
+        return JointResult(contacts, False, None, None, None, None,
+                           "the contacts cannot act together (proven)", evaluated)
+    if None in answers:
+        return JointResult(contacts, True, None, None, None, None,
+                           "the joint motion could not be determined within "
+                           f"{evaluated} sub-boxes (several modes may hold, or the bound "
+                           "could not be tightened)", evaluated)
+    if len(answers) > 1:
+        return JointResult(contacts, True, None, None, None, None,
+                           "different parts of the uncertainty give different joint motions",
+                           evaluated)
+    ((modes, jam),) = answers
+    jammed = {TRUTH_TRUE: True, TRUTH_FALSE: False}.get(jam)
+    if all(m == BREAK for m in modes):
+        velocity = tuple(v_c)
+    elif jammed:
+        velocity = (Q(0), Q(0), Q(0))
+    else:
+        velocity = None
+    bounds = tuple((iv.lo, iv.hi) for iv in vel_hull) if vel_hull and None not in vel_hull else None
+    return JointResult(contacts, True, tuple(modes), velocity, bounds, jammed, None, evaluated)
+
+
+def certified_joint_motion(task, c, contacts, v, *, budget: int = DEFAULT_JOINT_BUDGET
+                           ) -> JointResult:
+    """The certified joint motion of the basic contacts ``contacts`` (acting together) at
+    measured configuration ``c`` for command ``v`` (:func:`joint_batch` for one group,
+    exact rational intervals)."""
+    v = tuple(Q(x) for x in v)
+    td = scene_data(task, ExactIntervals)
+    ch = Samples(ExactIntervals, [(c, v)])
+    items = []
+    for ct in contacts:
+        kind, f_obj, o, g = td.item_of(ct)
+        td.check_edges(np.array([kind]), np.array([f_obj]), np.array([g]))
+        items.append(Item(0, kind, f_obj, o, g))
+    (r,) = joint_batch(td, ch, [(0, items)], budget)
+    return r
+
