@@ -417,11 +417,27 @@ def _explain_text(task, r, plot_note) -> str:
                 lines.append(f"      error-corrective: {word}")
                 if ec is not True and cr.corrective.reason:
                     lines.append(f"      why: {cr.corrective.reason}")
+    for j in (x for x in r.joint if x.occurs):
+        names = ", ".join(f"[{_index_of(r, c)}]" for c in j.contacts)
+        lines.append(f"joint motion of the contacts acting together {names}:")
+        if j.modes is None:
+            lines.append(f"      undetermined: {j.reason}")
+        else:
+            lines.append(f"      modes: {', '.join(j.modes)}")
+            jam = {True: "yes (v = 0 although the command is not zero)", False: "no (it moves)",
+                   None: "undetermined"}[j.jammed]
+            lines.append(f"      jammed: {jam}")
+            if j.velocity is not None:
+                lines.append(f"      twist (vx, vy, omega) = {format_tuple(j.velocity)}")
     for why in r.reasons:
         lines.append(f"note: {why}")
     if plot_note:
         lines.append(plot_note)
     return "\n".join(lines)
+
+
+def _index_of(r, contact) -> str:
+    return next((str(i) for i, cr in enumerate(r.contacts) if cr.contact == contact), "?")
 
 
 def _cmd_explain(args, out, err, ctx) -> int:

@@ -402,7 +402,7 @@ def _evaluate_block(td, ch, certified, stats, motion_budget, corrective_budget, 
         per[it.smp].append(ContactResult(td.contact_of(it), it.result, corr))
         if idents[it.smp].ident.collision != POSSIBLY_COLLIDING:
             by_sample[it.smp].append(it)
-    joint = joint_groups(td, ch, by_sample, refine_exact=filtered and escalate)
+    joint = joint_groups(td, ch, by_sample, refine_exact=filtered and escalate, T=T)
     out = []
     for s, idf in enumerate(idents):
         out.append(classify_configuration(ch.c_exact[s], ch.v_exact[s], idf.ident, per[s],

@@ -1,8 +1,9 @@
 """Sets of contacts that may act together, and what their joint motions allow.
 
 Which contacts act together (sound, over-approximating): every subset of S with at least
-two contacts is analysed unless the joint analysis proves that its contacts never occur at
-once (in every sub-box of the shared parameters some contact of the set is proven not to
+two contacts is analysed (a larger one only when each of its smaller subsets occurs with a
+certain joint motion: otherwise that subset already decides the class, or the larger one
+cannot occur) unless the joint analysis proves that its contacts never occur at once (in every sub-box of the shared parameters some contact of the set is proven not to
 occur; :func:`pathval.motion.joint.joint_batch`). Sets larger than
 :data:`pathval.motion.joint.MAX_JOINT_SET`, and configurations with more than
 :data:`MAX_CONTACTS_FOR_SETS` compatible contacts, are not analysed: their joint motion is
@@ -14,12 +15,12 @@ same code); :func:`joint_verdict` is the part of Configuration-Evaluation
 (:func:`pathval.evaluation.evaluate.classify_configuration`) that reads the joint motions:
 
 * a set that occurs allows FREE only when its certain modes are all break;
-* it allows COMPLIANT only when its joint motion is certain, not jammed (the object
-  certainly moves) and carried by at most one contact, every other contact breaking: then
-  the joint reaction is that contact's own reaction and that contact's error-corrective
-  answer (whose configuration domain contains these realizations) applies. A certain
-  joint motion carried by several contacts is not certified: the error-corrective test of
-  a joint reaction is not implemented;
+* it allows COMPLIANT only when its joint motion is certain and not jammed (the object
+  certainly moves), and either it is carried by one contact, every other contact
+  breaking (then the joint reaction is that contact's own reaction and that contact's
+  error-corrective answer, whose configuration domain contains these realizations,
+  applies), or the error-corrective test of the joint reaction is TRUE
+  (:func:`pathval.motion.joint.joint_corrective`);
 * it allows GUARDED only when it is certainly jammed (v = 0: the motion is blocked).
 
 May use: :mod:`pathval.motion`, :mod:`pathval.contacts`, :mod:`exactgeo`.
@@ -29,7 +30,7 @@ from __future__ import annotations
 
 import itertools
 
-from exactgeo import ExactIntervals
+from exactgeo import ExactIntervals, Truth
 
 from ..contacts.mechanics import BREAK
 from ..contacts.scene import Item
@@ -41,13 +42,14 @@ __all__ = ["MAX_CONTACTS_FOR_SETS", "joint_groups", "joint_verdict", "occurring"
 MAX_CONTACTS_FOR_SETS = 4
 
 
-def joint_groups(td, ch, items_of_sample, *, refine_exact: bool,
+def joint_groups(td, ch, items_of_sample, *, refine_exact: bool, T=1,
                  budget: int = DEFAULT_JOINT_BUDGET) -> list[tuple]:
     """For each sample s of the block, the tuple of :class:`JointResult` of every subset
     (>= 2 contacts) of its items ``items_of_sample[s]``. ``refine_exact``: re-run the
-    undetermined sets in exact rational intervals."""
-    groups, owner = [], []
+    undetermined sets in exact rational intervals. ``T``: the time of the joint
+    error-corrective test (1 at a sample, 0 on a piece)."""
     out: list[list] = [[] for _ in items_of_sample]
+    sizes: dict = {}
     for s, items in enumerate(items_of_sample):
         if len(items) < 2:
             continue
@@ -58,12 +60,29 @@ def joint_groups(td, ch, items_of_sample, *, refine_exact: bool,
                                       f"{MAX_CONTACTS_FOR_SETS} are not analysed", 0))
             continue
         for n in range(2, len(items) + 1):
-            for sub in itertools.combinations(items, n):
-                groups.append((s, list(sub)))
-                owner.append(s)
-    if not groups:
-        return [tuple(x) for x in out]
-    res = joint_batch(td, ch, groups, budget)
+            sizes.setdefault(n, []).extend((s, list(sub)) for sub in itertools.combinations(items, n))
+    done: dict = {}  # (sample, frozenset of item ids) -> JointResult
+    for n in sorted(sizes):
+        groups = []
+        for s, sub in sizes[n]:
+            # a set can act together only if each of its smaller sets can; analyse it only
+            # when every one of them occurs with a certain joint motion (otherwise the class
+            # is already decided by that smaller set, or the set cannot occur at all)
+            smaller = [done.get((s, frozenset(map(id, x)))) for x in itertools.combinations(sub, n - 1)]
+            if n > 2 and not all(r is not None and r.occurs and r.certain for r in smaller):
+                continue
+            groups.append((s, sub))
+        if not groups:
+            continue
+        res = _run(td, ch, groups, refine_exact, T, budget)
+        for (s, sub), r in zip(groups, res):
+            done[(s, frozenset(map(id, sub)))] = r
+            out[s].append(r)
+    return [tuple(x) for x in out]
+
+
+def _run(td, ch, groups, refine_exact, T, budget):
+    res = joint_batch(td, ch, groups, budget, T)
     if refine_exact and not td.cls.exact:
         redo = [k for k, r in enumerate(res) if r.occurs and r.modes is None and r.boxes > 0]
         if redo:
@@ -72,11 +91,9 @@ def joint_groups(td, ch, items_of_sample, *, refine_exact: bool,
             chx = ch.subset(ExactIntervals, smps)
             fresh = [(pos[groups[k][0]], [Item(pos[groups[k][0]], it.kind, it.f_obj, it.obs, it.g)
                                           for it in groups[k][1]]) for k in redo]
-            for k, r in zip(redo, joint_batch(td.exact(), chx, fresh, budget)):
+            for k, r in zip(redo, joint_batch(td.exact(), chx, fresh, budget, T)):
                 res[k] = r
-    for s, r in zip(owner, res):
-        out[s].append(r)
-    return [tuple(x) for x in out]
+    return res
 
 
 def occurring(joint) -> list[JointResult]:
@@ -109,11 +126,10 @@ def joint_verdict(results, joint) -> dict:
         elif j.jammed is None and carrying:
             compliant = False
             why = why or f"the joint motion of {names} may be zero (jamming not excluded)"
-        elif len(carrying) > 1:
+        elif len(carrying) > 1 and j.corrective is not Truth.TRUE:
             compliant = False
-            why = why or (f"the joint motion of {names} is carried by several contacts (modes "
-                          f"{list(j.modes)}): the error-corrective test of a joint reaction "
-                          "is not implemented")
+            why = why or (f"the joint motion of {names} (modes {list(j.modes)}) is not "
+                          f"error-corrective: {j.corrective_reason or 'not evaluated'}")
         elif carrying and region.get(carrying[0], 0) <= 0:
             compliant = False
             why = why or (f"the joint motion of {names} is carried by {carrying[0].describe()}, "

@@ -42,17 +42,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from exactgeo import ExactIntervals, Interval, Q
+from exactgeo import ExactIntervals, Interval, Q, Truth
 from exactgeo.floatintervals import (TRUTH_FALSE, TRUTH_TRUE, TRUTH_UNDETERMINED, truth_and,
                                      truth_or)
 
 from ..contacts.enclosures import enclosures_at, parameter_box
 from ..contacts.features import ParameterBox
 from ..contacts.mechanics import BREAK, MODES, SLIDE_POS, STICK
+from ..contacts.planar import inverse, rotate
 from ..contacts.scene import Item, Samples, box_bounds, scene_data
+from .corrective import margin_formula
 
 __all__ = ["JointResult", "joint_rule", "assignment_code", "cone_membership", "joint_batch",
-           "certified_joint_motion", "DEFAULT_JOINT_BUDGET", "MAX_JOINT_SET"]
+           "joint_corrective", "certified_joint_motion", "DEFAULT_JOINT_BUDGET", "MAX_JOINT_SET"]
 
 #: Sub-boxes of the shared parameters a set of contacts may use.
 DEFAULT_JOINT_BUDGET = 16
@@ -263,8 +265,15 @@ def joint_rule(contacts, v, b, b_theta, mu, il2=None):
     zero = v[0] * 0
     alphas = list(itertools.product(MODES, repeat=k))
     codes, forced, vel = [], [], []
+    open_ = np.zeros(K, dtype=np.int64)  # assignments not proven inconsistent, per item
     for alpha in alphas:
+        if (open_ >= 2).all():  # no item can be certain any more: the rest is not needed
+            codes.append(np.full(K, TRUTH_UNDETERMINED, dtype=np.int8))
+            forced.append(np.zeros(K, dtype=bool))
+            vel.append((zero, zero, zero))
+            continue
         code, fz, det, vdet = assignment_code(C, v, il2, mu, alpha, zero)
+        open_ += code != TRUTH_FALSE
         codes.append(code)
         forced.append(fz)
         if det is None:  # every contact breaks (v = v_c), or only the v = 0 branch applies
@@ -310,6 +319,8 @@ class JointResult:
     jammed: bool | None
     reason: str | None = None
     boxes: int = 0
+    corrective: object = None  # Truth of the joint error-corrective test, None: not run
+    corrective_reason: str | None = None
 
     @property
     def certain(self) -> bool:
@@ -327,11 +338,13 @@ def _split(box):
     return None
 
 
-def joint_batch(td, ch, groups, budget=DEFAULT_JOINT_BUDGET):
+def joint_batch(td, ch, groups, budget=DEFAULT_JOINT_BUDGET, T=None):
     """The certified joint motion of each group ``(sample index, [Item, ...])`` of the
     samples ``ch``, in ``td``'s arithmetic: a list of :class:`JointResult` (module
     docstring). Groups larger than :data:`MAX_JOINT_SET` are not analysed (undetermined,
-    assumed to occur)."""
+    assumed to occur). ``T`` (1: one step, 0: continuous; None: not run): the joint
+    error-corrective test (:func:`joint_corrective`) of a certain motion that moves and is
+    carried by several contacts."""
     task = td.task
     out = []
     for smp, items in groups:
@@ -384,7 +397,14 @@ def joint_batch(td, ch, groups, budget=DEFAULT_JOINT_BUDGET):
                 answers.add(None)
                 break
             level = nxt
-        out.append(_result(contacts, answers, undecided, evaluated, ch.v_exact[smp]))
+        r = _result(contacts, answers, undecided, evaluated, ch.v_exact[smp])
+        if T is not None and r.certain and r.jammed is False and \
+                sum(m != BREAK for m in r.modes) > 1:
+            value, why = joint_corrective(td, ch, smp, items, r.modes, T, budget)
+            r = JointResult(*[getattr(r, f) for f in ("contacts", "occurs", "modes", "velocity",
+                                                       "velocity_bounds", "jammed", "reason",
+                                                       "boxes")], value, why)
+        out.append(r)
     return out
 
 
@@ -421,11 +441,143 @@ def _result(contacts, answers, vel_hull, evaluated, v_c):
     return JointResult(contacts, True, tuple(modes), velocity, bounds, jammed, None, evaluated)
 
 
-def certified_joint_motion(task, c, contacts, v, *, budget: int = DEFAULT_JOINT_BUDGET
-                           ) -> JointResult:
+def joint_corrective(td, ch, smp, items, modes, T, budget=DEFAULT_JOINT_BUDGET):
+    """The error-corrective test of the paper (§3.3) on a joint reaction:
+    ``E = 2 Δ·w_R + T w_Rᵀ B⁻¹ w_R`` (:func:`pathval.motion.corrective.margin_formula`)
+    with ``w_R = Σ w_i`` the reactions of the certain modes ``modes`` (Cramer's solution
+    of their assignment system, in the obstacle's frame) and ``Δ·w_i = f_n (N_i·Δ) +
+    f_t (T_i·Δ)`` from each contact's enclosures of ``N_i·Δ`` and ``T_i·Δ``, as the
+    one-contact test does. Run only when every contact is on the same obstacle or no
+    obstacle has a placement error (one configuration error Δ for all). ``(Truth, reason)``:
+    TRUE when E <= 0 is proven in every sub-box where the set may occur."""
+    task = td.task
+    obs = {it.obs for it in items}
+    if len(obs) > 1 and any(ob.placement.x or ob.placement.y or ob.placement.theta
+                            for ob in task.obstacles):
+        return Truth.UNDETERMINED, ("the error-corrective test of a joint reaction on several "
+                                    "obstacles with placement errors is not implemented")
+    contacts = [td.contact_of(it) for it in items]
+    roots = [parameter_box(task, task.obstacle(c.obstacle)) for c in contacts]
+    level = [(roots[0].obj_rot, roots[0].mu)]
+    k = len(items)
+    saw_t = saw_f = False
+    evaluated = 0
+    while level:
+        flat, bounds = [], []
+        for ob, mu in level:
+            for it, root in zip(items, roots):
+                flat.append(Item(smp, it.kind, it.f_obj, it.obs, it.g))
+                bounds.append(box_bounds(td.cls, ParameterBox(ob, root.obs_rot, mu)))
+        G, smps = enclosures_at(td, ch, flat, bounds, need="corrective")
+        comp = G.compatible()
+        L = len(level)
+        margin = _joint_margin(td, G, ch.velocities(smps), modes, k, L, T)
+        evaluated += L
+        pos = margin.is_positive()
+        pending = []
+        for j in range(L):
+            if any(comp[j * k + i] == TRUTH_FALSE for i in range(k)):
+                continue
+            if pos[j] == TRUTH_FALSE:
+                saw_t = True
+            elif pos[j] == TRUTH_TRUE:
+                saw_f = True
+            else:
+                pending.append(level[j])
+        if saw_t and saw_f:
+            break
+        nxt = []
+        for bx in pending:
+            halves = _split(bx)
+            if halves is None or evaluated + 2 * len(pending) > budget:
+                return Truth.UNDETERMINED, ("could not prove the distance does not grow for "
+                                            "every contact configuration of the joint contact")
+            nxt.extend(halves)
+        level = nxt
+    if saw_t and not saw_f:
+        return Truth.TRUE, None
+    if saw_f and not saw_t:
+        return Truth.FALSE, ("the joint contact motion moves the object away from the nominal "
+                             "path for every contact configuration")
+    if not (saw_t or saw_f):
+        return Truth.TRUE, "the contacts cannot act together here"
+    return Truth.UNDETERMINED, "the answer depends on the contact configuration c_A"
+
+
+def _joint_margin(td, G, v, modes, k, L, T):
+    """E of the joint reaction for L sub-boxes (items ordered box-major, k per box)."""
+    idx = [np.arange(L) * k + i for i in range(k)]
+    vx, vy, w = (x[idx[0]] for x in v)
+    C, dl = [], []
+    for i in range(k):
+        I = idx[i]
+        rot = (G.rot_obs[0][I], G.rot_obs[1][I])
+        vrx, vry = rotate(inverse(rot), vx, vy)
+        C.append(_wrenches(G.drx[I], G.dry[I], G.nrx[I], G.nry[I]))
+        cu = G.curv[I]
+        N, Tt = C[-1]
+        dl.append((-G.gap_c[I] + (-cu).hull(cu),
+                   Tt[0] * G.dtx[I] + Tt[1] * G.dty[I] + Tt[2] * G.dth[I]))
+    mu = G.mu[idx[0]]
+    zero = vx * 0
+    _, _, det, _ = assignment_code(C, (vrx, vry, w), td.inv_L2, mu, modes, zero)
+    # the unknowns' Cramer numerators, recomputed (assignment_code keeps only det·v)
+    fn_ft = _forces(C, (vrx, vry, w), td.inv_L2, mu, modes)
+    b, bt = td.b, td.bt
+    pairing = zero
+    wr = [zero, zero, zero]
+    for i, (N, Tt) in enumerate(C):
+        if modes[i] == BREAK:
+            continue
+        fn, ft = fn_ft[i]
+        fn, ft = (b * fn / det).rounded(80), (b * ft / det).rounded(80)
+        pairing = pairing + fn * dl[i][0] + ft * dl[i][1]
+        wr = [wr[c] + fn * N[c] + ft * Tt[c] for c in range(3)]
+    quad = (wr[0].square() + wr[1].square()) / b + wr[2].square() / bt
+    return margin_formula(pairing, quad, T).rounded(80)
+
+
+def _forces(C, v, il2, mu, alpha):
+    """Per contact (det·F_n, det·F_t) of the Cramer solution (F = w/b; a slide's
+    F_t = −σμF_n)."""
+    W, R, owners = [], [], []
+    for i, ((N, T), m) in enumerate(zip(C, alpha)):
+        if m == BREAK:
+            continue
+        if m == STICK:
+            W += [N, T]
+            R += [N, T]
+            owners += [(i, "n"), (i, "t")]
+        else:
+            s = 1 if m == SLIDE_POS else -1
+            W.append(tuple(n - (mu * t)._scale(s) for n, t in zip(N, T)))
+            R.append(N)
+            owners.append((i, "n"))
+    m = len(W)
+    MW = [(w[0], w[1], w[2] * il2) for w in W]
+    G = [[_dot(r, mw) for mw in MW] for r in R]
+    h = [_dot(r, v) for r in R]
+    out = {}
+    for j in range(m):
+        Gj = [[(-h[r]) if c == j else G[r][c] for c in range(m)] for r in range(m)]
+        D = _det(Gj).rounded(80)
+        i, kind = owners[j]
+        fn, ft = out.get(i, (None, None))
+        out[i] = (D, ft) if kind == "n" else (fn, D)
+    for i, m_ in enumerate(alpha):
+        if m_ in (BREAK, STICK):
+            continue
+        s = 1 if m_ == SLIDE_POS else -1
+        D = out[i][0]
+        out[i] = (D, -(mu * D)._scale(s))
+    return out
+
+
+def certified_joint_motion(task, c, contacts, v, *, budget: int = DEFAULT_JOINT_BUDGET,
+                           T=1) -> JointResult:
     """The certified joint motion of the basic contacts ``contacts`` (acting together) at
     measured configuration ``c`` for command ``v`` (:func:`joint_batch` for one group,
-    exact rational intervals)."""
+    exact rational intervals; ``T``: the error-corrective test's time, None: not run)."""
     v = tuple(Q(x) for x in v)
     td = scene_data(task, ExactIntervals)
     ch = Samples(ExactIntervals, [(c, v)])
@@ -434,6 +586,6 @@ def certified_joint_motion(task, c, contacts, v, *, budget: int = DEFAULT_JOINT_
         kind, f_obj, o, g = td.item_of(ct)
         td.check_edges(np.array([kind]), np.array([f_obj]), np.array([g]))
         items.append(Item(0, kind, f_obj, o, g))
-    (r,) = joint_batch(td, ch, [(0, items)], budget)
+    (r,) = joint_batch(td, ch, [(0, items)], budget, T)
     return r
 

@@ -23,6 +23,7 @@ import time
 from dataclasses import dataclass
 from typing import Callable
 
+from exactgeo import Q
 from exactgeo.numbers import format_number as _format_exact
 from exactgeo.numbers import to_float_or_none
 from flint import fmpq
@@ -47,6 +48,7 @@ __all__ = [
     "PathReport",
     "evaluate_path",
     "configuration_as_dict",
+    "joint_motion_as_dict",
     "segment_as_dict",
     "format_number",
     "format_tuple",
@@ -155,8 +157,46 @@ def configuration_as_dict(r: ConfigurationResult, prove: bool = True) -> dict:
         "collision": r.collision,
         "distinguishable": bool(r.distinguishable),
         "contacts": [cr.as_dict(prove) for cr in r.contacts],
+        "joint_motion": joint_motion_as_dict(r, prove),
+        "joint_motions": [_joint_dict(r, j, prove) for j in r.joint if j.occurs],
         "reasons": list(r.reasons),
     }
+
+
+#: The mode names of the JSON ("slide" for either direction; ``mode_details`` has the sign).
+_JSON_MODE = {"break": "break", "stick": "stick", "slide+": "slide", "slide-": "slide"}
+
+
+def _joint_dict(r: ConfigurationResult, j, prove: bool) -> dict:
+    by_contact = {cr.contact: cr for cr in r.contacts}
+    n = len(j.contacts)
+    return {
+        "contacts": [by_contact[c].as_dict(prove) if c in by_contact else c.as_dict()
+                     for c in j.contacts],
+        "modes": [_JSON_MODE[m] for m in j.modes] if j.modes else [None] * n,
+        "mode_details": list(j.modes) if j.modes else [None] * n,
+        "velocity": [_exact(x) for x in j.velocity] if j.velocity is not None else None,
+        "velocity_bounds": ([[_exact(Q(lo)), _exact(Q(hi))] for lo, hi in j.velocity_bounds]
+                            if j.velocity_bounds is not None else None),
+        "jammed": j.jammed,
+        "reason": j.reason,
+    }
+
+
+def joint_motion_as_dict(r: ConfigurationResult, prove: bool = True) -> dict | None:
+    """The ``"joint_motion"`` of the JSON: None when fewer than two contacts can act
+    together, else the largest set of contacts that may act together (the first of the
+    largest): ``contacts`` (entries as in ``"contacts"``), ``modes`` ("break", "stick",
+    "slide" or None when undetermined), ``mode_details`` (with the sliding direction,
+    "slide+" / "slide-"), ``velocity`` (the twist [vx, vy, omega] as exact strings when it
+    is the same for every realization, else None), ``velocity_bounds`` (an enclosure of
+    the twist when the modes are certain), ``jammed`` (true / false / null) and ``reason``
+    (why the joint motion is undetermined). Every set is listed in ``"joint_motions"``."""
+    sets = [j for j in r.joint if j.occurs]
+    if not sets:
+        return None
+    best = max(sets, key=lambda j: len(j.contacts))
+    return _joint_dict(r, best, prove)
 
 
 @dataclass(frozen=True)

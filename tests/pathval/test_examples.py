@@ -14,6 +14,8 @@ from pathlib import Path
 
 import pytest
 
+from exactgeo import Truth
+
 from pathval import load_task
 from pathval.report.path_report import evaluate_path
 
@@ -24,6 +26,8 @@ GOLDEN = {
     "peg_in_hole_ambiguous.toml": "ambiguous",
     "guarded_wedge_on_floor.toml": "guarded",
     "free_cluttered.toml": "free",
+    "peg_in_hole_jam.toml": "ambiguous",
+    "peg_in_hole_slide.toml": "compliant",
 }
 
 _REPORTS: dict = {}
@@ -129,6 +133,26 @@ def test_free_example_details():
     task, rep = _report("free_cluttered.toml")
     assert all(not r.contacts and r.collision == "free" for r in rep.configurations)
     assert len(task.obstacles) >= 4  # a cluttered scene
+
+
+def test_two_point_contact_examples():
+    """Two-point contact of a peg in a hole (issue 11): the last sample has the two contacts
+    acting together; with friction 0.1 their certain joint motion slides (both contacts
+    sliding, the peg moves) and is error-corrective; with friction 0.5 it is certainly
+    jammed (both stick, v = 0), so that sample is not compliant although the per-contact
+    answers are the same in both files. The two files differ only in the friction."""
+    ts, slide = _report("peg_in_hole_slide.toml")
+    tj, jam = _report("peg_in_hole_jam.toml")
+    assert tj.replace(name=ts.name, control=ts.control) == ts
+    assert ts.control.mu_hi < tj.control.mu_lo
+    rs, rj = slide.configurations[-1], jam.configurations[-1]
+    assert [c.region.label for c in rs.contacts] == [c.region.label for c in rj.contacts]
+    (js,), (jj,) = [j for j in rs.joint if j.occurs], [j for j in rj.joint if j.occurs]
+    assert js.modes is not None and all(m.startswith("slide") for m in js.modes)
+    assert js.jammed is False and js.corrective is Truth.TRUE
+    assert rs.cls == "compliant"
+    assert jj.modes == ("stick", "stick") and jj.jammed is True and jj.velocity == (0, 0, 0)
+    assert rj.cls == "ambiguous" and any("jam" in why for why in rj.reasons)
 
 
 def test_bundled_example():
