@@ -36,10 +36,10 @@ Claims checked here:
     b(k − μ) <= F/2 + M/(2r),          −b(k + μ) <= −F/2 − M/(2r).
     For k < μ (l < 2μr, Whitney's wedging condition) a large enough b satisfies all of
     them, whatever g: the peg can be held by internal forces alone.
- 6. The certified two-contact rule (pathval/motion/joint.py): the Cramer forms used for a
-    non-singular assignment system (x_j = det_j / det) solve it, and the sliding-rate and
-    break forms multiplied by det are det·(row · v); checked on the code's own functions
-    with sympy symbols.
+ 6. The certified rule (pathval/motion/joint.py), on the code's own functions with sympy
+    symbols: the Cramer forms of a non-singular assignment system (x_j = det_j / det) solve
+    it (2 and 3 unknowns), det·v = det·v_c + M W (det_j), and the linear relation of two
+    slides' T_1, T_2, N_1, N_2 used to prove two slides inconsistent (Gordan).
 """
 
 import os
@@ -184,5 +184,31 @@ coefs = [sp.Poly(sp.expand(e2), bb).coeff_monomial(bb) for _, e2 in conds]
 claim("Whitney wedging: with mu = k + epsilon every condition's coefficient of b is negative "
       "(so a large b satisfies all four)",
       all(sp.ask(sp.Q.negative(sp.simplify(c.subs(mu, k + eps)))) for c in coefs))
+
+# 6 ------------------------------------------------------------------------------------
+from pathval.motion import joint as cj  # noqa: E402  (the certified forms under proof)
+
+c1 = cj._det3(tuple(T2), tuple(N1), tuple(N2))
+c2 = -cj._det3(tuple(T1), tuple(N1), tuple(N2))
+c3 = cj._det3(tuple(T1), tuple(T2), tuple(N2))
+c4 = -cj._det3(tuple(T1), tuple(T2), tuple(N1))
+claim("two slides: c1 T1 + c2 T2 + c3 N1 + c4 N2 = 0 with c1 = det[T2, N1, N2], "
+      "c2 = -det[T1, N1, N2] (the code's _det3): on N1.v = N2.v = 0, c1 T1.v + c2 T2.v = 0",
+      vzero(c1 * T1 + c2 * T2 + c3 * N1 + c4 * N2))
+for m in (2, 3):
+    Gs = sp.Matrix(m, m, sp.symbols(f"g0:{m * m}", real=True))
+    hs = sp.Matrix(sp.symbols(f"h0:{m}", real=True))
+    rows = [[Gs[r, c] for c in range(m)] for r in range(m)]
+    det = cj._det(rows)
+    D = [cj._det([[(-hs[r]) if c == j else rows[r][c] for c in range(m)] for r in range(m)])
+         for j in range(m)]
+    claim(f"Cramer ({m} unknowns, the code's _det): det = det G and G (det_j) = -det h",
+          zero(det - Gs.det()) and vzero(Gs * sp.Matrix(D) + det * hs))
+W2 = [tuple(N1 - mu * T1), tuple(N2 + mu * T2)]
+MW2 = sp.Matrix([[w[0], w[1], w[2] * il2] for w in W2]).T
+Dsym = sp.Matrix(sp.symbols("D0:2", real=True))
+dsym = sp.symbols("det", real=True)
+claim("det v = det v_c + M W (det_j): with x = det_j / det, v = v_c + M W x",
+      vzero(dsym * vc + MW2 * Dsym - dsym * (vc + MW2 * (Dsym / dsym))))
 
 finish()

@@ -245,6 +245,36 @@ def test_explain_json(capsys):
     assert c["error_corrective"] in (True, False, None)
 
 
+def test_explain_json_joint_motion(capsys):
+    """explain --format json gains "joint_motion": null with fewer than two contacts
+    acting together; for the two-point peg, the contacts (entries as in "contacts"), the
+    modes, the exact twist and jammed: the jamming peg sticks at both contacts with
+    v = 0, the sliding one slides at both with an undetermined exact twist (it varies
+    over the realizations) and jammed false. Text output shows it too."""
+    code, out, err = run(capsys, "explain", GUARDED, "--at", "0,51/10,0", "--velocity",
+                         "0,-0.1,0", "--format", "json")
+    assert json.loads(out)["joint_motion"] is None
+    at = ["--at", "0.1,-19.9,0.0094", "--velocity", "0,-0.05,0.0004"]
+    code, out, err = run(capsys, "explain", EXAMPLES / "peg_in_hole_jam.toml", *at,
+                         "--format", "json")
+    d = json.loads(out)
+    jm = d["joint_motion"]
+    assert code == 1 and d["class"] == "ambiguous"
+    assert jm["contacts"] == d["contacts"]
+    assert jm["modes"] == ["stick", "stick"] and jm["jammed"] is True
+    assert jm["velocity"] == ["0", "0", "0"]
+    code, out, err = run(capsys, "explain", EXAMPLES / "peg_in_hole_slide.toml", *at,
+                         "--format", "json")
+    d = json.loads(out)
+    jm = d["joint_motion"]
+    assert code == 0 and d["class"] == "compliant"
+    assert jm["modes"] == ["slide", "slide"] and jm["jammed"] is False
+    assert jm["velocity"] is None and len(jm["velocity_bounds"]) == 3
+    code, out, err = run(capsys, "explain", EXAMPLES / "peg_in_hole_jam.toml", *at)
+    assert "joint motion of the contacts acting together [0], [1]:" in out
+    assert "modes: stick, stick" in out and "jammed: yes" in out
+
+
 def test_explain_text_negative_numbers(capsys):
     """Values starting with '-' work after --at (with a space or '=')."""
     for argv in (["--at", "0,4.9,0", "--velocity", "0,-1/10,0"],
