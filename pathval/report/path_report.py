@@ -121,8 +121,8 @@ def segment_as_dict(p) -> dict:
     strings, as ``configuration_exact``), ``t`` (its parameter interval on the segment,
     exact strings), ``velocity_exact`` (its command), ``class``, ``collision``,
     ``distinguishable``, ``contacts`` (as in ``configurations``: every basic contact that
-    may occur somewhere on the piece; witness proofs are not attempted), ``reasons`` and
-    ``resolution`` (how far any point of the object moves over the piece)."""
+    may occur somewhere on the piece; witness proofs are not attempted), ``joint_motion``
+    (as in ``configurations``), ``reasons`` and ``resolution`` (how far any point of the object moves over the piece)."""
     r = p.result
     return {
         "segment": p.piece.segment,
@@ -134,6 +134,7 @@ def segment_as_dict(p) -> dict:
         "collision": r.collision,
         "distinguishable": bool(r.distinguishable),
         "contacts": [cr.as_dict(False) for cr in r.contacts],
+        "joint_motion": joint_motion_as_dict(r, False),
         "reasons": list(r.reasons),
         "resolution": p.resolution,
     }
