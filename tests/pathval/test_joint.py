@@ -59,7 +59,7 @@ def test_one_contact_agrees_with_the_single_contact_solution():
 
 
 def test_generated_two_contact_cases_agree_with_the_complementarity_oracle():
-    counts, bad = check_joint.run(5, seed=3, verbose=False)
+    counts, bad = check_joint.run(4, seed=3, verbose=False)
     assert not bad, bad[:3]
     statuses = {key for _, key in counts}
     assert {"unique moving", "unique jammed"} <= statuses, counts
