@@ -463,11 +463,16 @@ def _cmd_explain(args, out, err, ctx) -> int:
             contact = None
         title = f"{task.name}: {r.cls} at ({', '.join(format_number(x) for x in c)})"
         joint = [j for j in r.joint if j.occurs]
-        if joint:  # the joint motion of the largest set acting together, in the title
+        panel = None
+        if joint:  # the joint motion of the largest set acting together: title and panel
             j = max(joint, key=lambda x: len(x.contacts))
-            title += ("\njoint motion: " + (", ".join(j.modes) + {True: " (jammed)",
-                      False: " (moves)", None: ""}[j.jammed] if j.modes else "undetermined"))
-        _write_plot(plot_explain, args.plot, task, c, contact, v, args.plot, title=title)
+            note = "joint motion: " + (", ".join(j.modes) + {True: " (jammed)",
+                                       False: " (moves)", None: ""}[j.jammed]
+                                       if j.modes else "undetermined")
+            title += "\n" + note
+            panel = (j.contacts, note)
+        _write_plot(plot_explain, args.plot, task, c, contact, v, args.plot, title=title,
+                    joint=panel)
         plot_note = (f"plot of contact [{args.contact}] written to {args.plot}" if contact
                      else f"plot written to {args.plot} (no compatible contact)")
     if args.format == "json":

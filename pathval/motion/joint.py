@@ -356,7 +356,7 @@ def joint_batch(td, ch, groups, budget=DEFAULT_JOINT_BUDGET, T=None):
             continue
         roots = [parameter_box(task, task.obstacle(c.obstacle)) for c in contacts]
         level = [(roots[0].obj_rot, roots[0].mu)]
-        answers, undecided, evaluated = set(), [], 0
+        answers, jams, undecided, evaluated = set(), set(), [], 0
         while level:
             flat, bounds = [], []
             for ob, mu in level:
@@ -381,7 +381,8 @@ def joint_batch(td, ch, groups, budget=DEFAULT_JOINT_BUDGET, T=None):
                 if modes[j] is None:
                     pending.append(level[j])
                     continue
-                answers.add((modes[j], int(jammed[j])))
+                answers.add(modes[j])
+                jams.add(int(jammed[j]))
                 answers_vel = [vel[c].interval_at(j) for c in range(3)]
                 _hull_into(undecided, answers_vel)
             if len(answers) > 1:
@@ -397,7 +398,7 @@ def joint_batch(td, ch, groups, budget=DEFAULT_JOINT_BUDGET, T=None):
                 answers.add(None)
                 break
             level = nxt
-        r = _result(contacts, answers, undecided, evaluated, ch.v_exact[smp])
+        r = _result(contacts, answers, jams, undecided, evaluated, ch.v_exact[smp])
         if T is not None and r.certain and r.jammed is False and \
                 sum(m != BREAK for m in r.modes) > 1:
             value, why = joint_corrective(td, ch, smp, items, r.modes, T, budget)
@@ -416,7 +417,7 @@ def _hull_into(acc, ivs):
             acc[c] = acc[c].hull(ivs[c]) if acc[c] is not None and ivs[c] is not None else None
 
 
-def _result(contacts, answers, vel_hull, evaluated, v_c):
+def _result(contacts, answers, jams, vel_hull, evaluated, v_c):
     if not answers:
         return JointResult(contacts, False, None, None, None, None,
                            "the contacts cannot act together (proven)", evaluated)
@@ -429,8 +430,9 @@ def _result(contacts, answers, vel_hull, evaluated, v_c):
         return JointResult(contacts, True, None, None, None, None,
                            "different parts of the uncertainty give different joint motions",
                            evaluated)
-    ((modes, jam),) = answers
-    jammed = {TRUTH_TRUE: True, TRUTH_FALSE: False}.get(jam)
+    (modes,) = answers
+    # jammed only when every sub-box says so (likewise not jammed)
+    jammed = {TRUTH_TRUE: True, TRUTH_FALSE: False}.get(jams.pop()) if len(jams) == 1 else None
     if all(m == BREAK for m in modes):
         velocity = tuple(v_c)
     elif jammed:

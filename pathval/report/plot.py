@@ -21,6 +21,7 @@ import math
 
 from exactgeo.errors import ExactGeoError
 
+from ..contacts.enclosures import contact_geometry
 from ..errors import InputError, PathvalError
 
 __all__ = [
@@ -32,6 +33,7 @@ __all__ = [
     "plot_path",
     "plot_contact_world",
     "plot_explain",
+    "plot_joint_dual",
 ]
 
 MATPLOTLIB_MESSAGE = ("plotting needs matplotlib, which is not installed: pip install "
@@ -452,21 +454,95 @@ def _dual_panel(ax, task, c, contact, v):
     return "dual plane"
 
 
-def plot_explain(task, c, contact, v, filename, *, title=None) -> str:
+def _dual_point(w):
+    """The signed dual point H(w) = (−f_y, f_x, τ) as (X, Y, sign) floats (τ != 0)."""
+    tau = float(w[2])
+    return (-float(w[1]) / tau, float(w[0]) / tau, 1 if tau > 0 else -1)
+
+
+def plot_joint_dual(ax, task, c, contacts, v, *, note=None):
+    """The friction cones of several contacts acting together in the dual plane (the
+    style of the paper's Fig. 2): for each contact the dual points of its cone edges
+    ``N ± μT`` (the segment between them when they have the same sign) and its contact
+    point p (the pole of its π'_f), and the dual points of the applied force ``g_A = B v``
+    and of ``−g_A``: the contacts can hold the object still (both sticking) when ``−g_A``
+    lies in the non-negative hull of the cones' edges. Nominal enclosure midpoints and the
+    friction interval's midpoint; a cone whose edges have opposite signs passes through
+    infinity (two rays) and only its edge points are drawn. Drawing only (floats)."""
+    ctl = task.control
+    mu = ctl.mu.mid
+    pts, poles = [], []
+    colors = ["tab:red", "tab:purple", "tab:brown", "tab:olive"]
+    for k, ct in enumerate(contacts):
+        geom = contact_geometry(task, c, ct)
+        dx, dy = geom.d[0].mid, geom.d[1].mid
+        nx, ny = geom.nu[0].mid, geom.nu[1].mid
+        N = (nx, ny, dx * ny - dy * nx)
+        T = (ny, -nx, -dx * nx - dy * ny)
+        col = colors[k % len(colors)]
+        ends = []
+        for s, mk in ((1, "^"), (-1, "v")):
+            w = tuple(a + s * mu * t for a, t in zip(N, T))
+            if w[2] == 0:
+                continue
+            X, Y, sg = _dual_point(w)
+            ends.append((X, Y, sg))
+            ax.plot([X], [Y], mk, color=col, ms=7)
+            ax.annotate(f"[{k}] N{'+' if s > 0 else '-'}muT ({'+' if sg > 0 else '-'})", (X, Y),
+                        fontsize=7, color=col, xytext=(4, 4), textcoords="offset points")
+            pts.append((X, Y))
+        if len(ends) == 2 and ends[0][2] == ends[1][2]:
+            ax.plot([ends[0][0], ends[1][0]], [ends[0][1], ends[1][1]], "-", color=col, lw=3,
+                    alpha=0.7, label=f"[{k}] {ct.describe()}: friction cone")
+        poles.append((float(dx), float(dy), col, k))
+    g = (ctl.b * v[0], ctl.b * v[1], ctl.b_theta * v[2])
+    for w, lab, mk in ((g, "g_A'", "*"), (tuple(-x for x in g), "-g_A'", "X")):
+        if float(w[2]) != 0:
+            X, Y, sg = _dual_point(w)
+            ax.plot([X], [Y], mk, color="gold" if mk == "*" else "black", ms=12, mec="black")
+            ax.annotate(f"{lab} ({'+' if sg > 0 else '-'})", (X, Y), fontsize=8,
+                        xytext=(5, 5), textcoords="offset points")
+            pts.append((X, Y))
+    xs, ys = [p[0] for p in pts] or [0.0], [p[1] for p in pts] or [0.0]
+    px = max(1e-9, (max(xs) - min(xs)) * 0.15)
+    py = max(1e-9, (max(ys) - min(ys)) * 0.15)
+    win = (min(xs) - px, max(xs) + px, min(ys) - py, max(ys) + py)
+    for X, Y, col, k in poles:  # the contact points, when they fall in the window
+        if win[0] <= X <= win[1] and win[2] <= Y <= win[3]:
+            ax.plot([X], [Y], "o", color=col, ms=5)
+            ax.annotate(f"p[{k}]", (X, Y), fontsize=7, color=col, xytext=(4, -10),
+                        textcoords="offset points")
+    ax.set_xlim(win[0], win[1])
+    ax.set_ylim(win[2], win[3])
+    ax.grid(True, linewidth=0.3, alpha=0.5)
+    ax.set_title("dual plane: the friction cones of the contacts acting together"
+                 + (f"\n{note}" if note else ""), fontsize=9)
+    ax.legend(loc="best", fontsize=7, framealpha=0.85)
+    return ax
+
+
+def plot_explain(task, c, contact, v, filename, *, title=None, joint=None) -> str:
     """Two panels written to ``filename``: :func:`plot_contact_world` and the dual plane
     (or a placeholder when :mod:`pathval.motion.dualplane` is unavailable or has no answer);
-    only the world view when ``contact`` is None. Returns ``filename``."""
+    only the world view when ``contact`` is None. ``joint``: ``(contacts, note)`` of
+    contacts acting together adds a third panel (:func:`plot_joint_dual`). Returns
+    ``filename``."""
     plt = require_matplotlib()
     check_drawable(task, ("--at", c), ("--velocity", v))
+    a3 = None
     if contact is None:
         fig, a1 = plt.subplots(figsize=(7, 6), dpi=110)
         a2 = None
+    elif joint:
+        fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(19, 6), dpi=110)
     else:
         fig, (a1, a2) = plt.subplots(1, 2, figsize=(13, 6), dpi=110)
     try:
         plot_contact_world(a1, task, c, contact, v)
         if a2 is not None:
             _dual_panel(a2, task, c, contact, v)
+        if a3 is not None:
+            plot_joint_dual(a3, task, c, joint[0], v, note=joint[1])
         if title:
             fig.suptitle(title, fontsize=11)
         fig.tight_layout()

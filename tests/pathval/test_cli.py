@@ -275,6 +275,15 @@ def test_explain_json_joint_motion(capsys):
     assert "modes: stick, stick" in out and "jammed: yes" in out
 
 
+def test_explain_plot_with_the_joint_panel(tmp_path, capsys):
+    """With two contacts acting together, --plot adds the dual-plane panel of both
+    friction cones (plot_joint_dual) and writes a PNG."""
+    png = tmp_path / "jam.png"
+    code, out, err = run(capsys, "explain", EXAMPLES / "peg_in_hole_jam.toml", "--at",
+                         "0.1,-19.9,0.0094", "--velocity", "0,-0.05,0.0004", "--plot", png)
+    assert code == 1 and png.read_bytes()[:8] == PNG_MAGIC and "Traceback" not in err
+
+
 def test_explain_text_negative_numbers(capsys):
     """Values starting with '-' work after --at (with a space or '=')."""
     for argv in (["--at", "0,4.9,0", "--velocity", "0,-1/10,0"],
