@@ -400,7 +400,10 @@ def _evaluate_block(td, ch, certified, stats, motion_budget, corrective_budget, 
     for it in items:
         corr = it.corr.result if it.corr is not None else None
         per[it.smp].append(ContactResult(td.contact_of(it), it.result, corr))
-        if idents[it.smp].ident.collision != POSSIBLY_COLLIDING:
+        idn = idents[it.smp].ident
+        # d TRUE with two or more contacts proves that no two of them occur together
+        # (pathval.contacts.identification.distinguishable_samples): no set to analyse
+        if idn.collision != POSSIBLY_COLLIDING and not idn.distinguishable:
             by_sample[it.smp].append(it)
     joint = joint_groups(td, ch, by_sample, refine_exact=filtered and escalate, T=T)
     out = []

@@ -1,6 +1,8 @@
 """Sets of contacts that may act together, and what their joint motions allow.
 
-Which contacts act together (sound, over-approximating): every subset of S with at least
+Which contacts act together (sound, over-approximating): none when d is TRUE (with two or
+more contacts that proves every pair apart: :func:`pathval.contacts.identification.distinguishable_samples`);
+otherwise every subset of S with at least
 two contacts is analysed (a larger one only when each of its smaller subsets occurs with a
 certain joint motion: otherwise that subset already decides the class, or the larger one
 cannot occur) unless the joint analysis proves that its contacts never occur at once (in every sub-box of the shared parameters some contact of the set is proven not to
