@@ -427,11 +427,27 @@ def _explain_text(task, r, plot_note) -> str:
                 lines.append(f"      error-corrective: {word}")
                 if ec is not True and cr.corrective.reason:
                     lines.append(f"      why: {cr.corrective.reason}")
+    for j in (x for x in r.joint if x.occurs):
+        names = ", ".join(f"[{_index_of(r, c)}]" for c in j.contacts)
+        lines.append(f"joint motion of the contacts acting together {names}:")
+        if j.modes is None:
+            lines.append(f"      undetermined: {j.reason}")
+        else:
+            lines.append(f"      modes: {', '.join(j.modes)}")
+            jam = {True: "yes (v = 0 although the command is not zero)", False: "no (it moves)",
+                   None: "undetermined"}[j.jammed]
+            lines.append(f"      jammed: {jam}")
+            if j.velocity is not None:
+                lines.append(f"      twist (vx, vy, omega) = {format_tuple(j.velocity)}")
     for why in r.reasons:
         lines.append(f"note: {why}")
     if plot_note:
         lines.append(plot_note)
     return "\n".join(lines)
+
+
+def _index_of(r, contact) -> str:
+    return next((str(i) for i, cr in enumerate(r.contacts) if cr.contact == contact), "?")
 
 
 def _cmd_explain(args, out, err, ctx) -> int:
@@ -456,7 +472,17 @@ def _cmd_explain(args, out, err, ctx) -> int:
         else:
             contact = None
         title = f"{task.name}: {r.cls} at ({', '.join(format_number(x) for x in c)})"
-        _write_plot(plot_explain, args.plot, task, c, contact, v, args.plot, title=title)
+        joint = [j for j in r.joint if j.occurs]
+        panel = None
+        if joint:  # the joint motion of the largest set acting together: title and panel
+            j = max(joint, key=lambda x: len(x.contacts))
+            note = "joint motion: " + (", ".join(j.modes) + {True: " (jammed)",
+                                       False: " (moves)", None: ""}[j.jammed]
+                                       if j.modes else "undetermined")
+            title += "\n" + note
+            panel = (j.contacts, note)
+        _write_plot(plot_explain, args.plot, task, c, contact, v, args.plot, title=title,
+                    joint=panel)
         plot_note = (f"plot of contact [{args.contact}] written to {args.plot}" if contact
                      else f"plot written to {args.plot} (no compatible contact)")
     if args.format == "json":
