@@ -47,7 +47,7 @@ from ..contacts.mechanics import MODES, SLIDE_NEG, SLIDE_POS, STICK, ContactForm
     contact_forms, modes_and_labels
 from ..contacts.planar import inverse, rotate, rotation
 
-__all__ = ["Differences", "reference_shift", "constrained_margins"]
+__all__ = ["Differences", "reference_shift", "constrained_margins", "rigid_vertex_edge_set"]
 
 _STICK, _SP, _SM = MODES.index(STICK), MODES.index(SLIDE_POS), MODES.index(SLIDE_NEG)
 
@@ -235,3 +235,20 @@ def constrained_margins(td, G, v_rel, mode_A, act, kinds, rigid, T, formula):
             scale[J[idx]] = 2.0 * (ddx[idx].mag() * Dw[0].mag() + ddy[idx].mag() * Dw[1].mag()
                                    + dth[idx].mag() * Dw[2].mag()) + quad.mag()
     return margin, has, scale
+
+
+def rigid_vertex_edge_set(kinds, boxes) -> bool:
+    """The constrained test of a contact *set* that slides together (``docs/model.md``):
+    True when every contact of the set is an object vertex on an obstacle edge (kind 0)
+    and every parameter box (:class:`pathval.contacts.features.ParameterBox`) has no
+    rotation error of the object nor of the obstacle's placement. Then, for a
+    realization where the set acts together at c_A, the translations at the orientation
+    of c where every contact of the set holds form an affine set that contains c_A's;
+    the nominal constrained configuration c_P is its point nearest to c, and at c_P every
+    contact point relative to r (the same body vertex at the same orientation) and every
+    normal (the same realized edge) is the one at c_A. The joint damping law has the same
+    data at both, so a joint motion that is certain (one solution) is the same at both:
+    D = 0, E' = 0, the deviation does not grow. Exact (a structural rule on the boxes)."""
+    return all(int(k) == 0 for k in kinds) and all(
+        b.obj_rot.lo == 0 and b.obj_rot.hi == 0 and b.obs_rot.lo == 0 and b.obs_rot.hi == 0
+        for b in boxes)

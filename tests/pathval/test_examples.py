@@ -14,6 +14,8 @@ from pathlib import Path
 
 import pytest
 
+from exactgeo import Truth
+
 from pathval import load_task
 from pathval.report.path_report import evaluate_path
 
@@ -27,6 +29,8 @@ GOLDEN = {
     "peg_along_wall.toml": "compliant",
     "peg_along_wall_tilted.toml": "compliant",
     "peg_chamfer_insertion.toml": "ambiguous",
+    "peg_in_hole_jam.toml": "ambiguous",
+    "peg_in_hole_slide.toml": "compliant",
 }
 
 _REPORTS: dict = {}
@@ -157,18 +161,19 @@ def test_wall_examples_slide_compliantly_and_the_paper_cannot_say_so(name):
 def test_chamfer_insertion_slide_is_compliant():
     """The chamfer-following insertion: the slide down the chamfer (samples 31-92) is
     compliant with the peg's corner on the chamfer (region 1); the paper's test leaves it
-    guarded (the issue's 91 free, 6 compliant, 56 guarded, 12 ambiguous); the only
-    ambiguous samples are where the corner passes the chamfer's lower end."""
+    guarded (90 free, 6 compliant, 56 guarded, 13 ambiguous; the issue's 91/6/56/12 before
+    the joint sets of issue 11); the only ambiguous samples are where the corner passes the
+    chamfer's lower end."""
     task, rep = _report("peg_chamfer_insertion.toml")
-    assert rep.counts == {"free": 91, "compliant": 62, "guarded": 0, "ambiguous": 12,
+    assert rep.counts == {"free": 90, "compliant": 62, "guarded": 0, "ambiguous": 13,
                           "colliding": 0}
     for r in _sliding(rep, 31, 93):
         assert r.cls == "compliant"
         assert {(cr.contact.object_feature, cr.contact.obstacle_feature, cr.region.label)
                 for cr in r.contacts if cr.region.label != 0} == {(0, 2, 1)}
-    assert all(93 <= i < 105 for i in rep.ambiguous)
+    assert all(93 <= i <= 105 for i in rep.ambiguous)
     paper = evaluate_path(task.replace(corrective="paper"), continuous=False)
-    assert paper.counts == {"free": 91, "compliant": 6, "guarded": 56, "ambiguous": 12,
+    assert paper.counts == {"free": 90, "compliant": 6, "guarded": 56, "ambiguous": 13,
                             "colliding": 0}
 
 
@@ -177,6 +182,26 @@ def test_free_example_details():
     task, rep = _report("free_cluttered.toml")
     assert all(not r.contacts and r.collision == "free" for r in rep.configurations)
     assert len(task.obstacles) >= 4  # a cluttered scene
+
+
+def test_two_point_contact_examples():
+    """Two-point contact of a peg in a hole (issue 11): the last sample has the two contacts
+    acting together; with friction 0.1 their certain joint motion slides (both contacts
+    sliding, the peg moves) and is error-corrective; with friction 0.5 it is certainly
+    jammed (both stick, v = 0), so that sample is not compliant although the per-contact
+    answers are the same in both files. The two files differ only in the friction."""
+    ts, slide = _report("peg_in_hole_slide.toml")
+    tj, jam = _report("peg_in_hole_jam.toml")
+    assert tj.replace(name=ts.name, control=ts.control) == ts
+    assert ts.control.mu_hi < tj.control.mu_lo
+    rs, rj = slide.configurations[-1], jam.configurations[-1]
+    assert [c.region.label for c in rs.contacts] == [c.region.label for c in rj.contacts]
+    (js,), (jj,) = [j for j in rs.joint if j.occurs], [j for j in rj.joint if j.occurs]
+    assert js.modes is not None and all(m.startswith("slide") for m in js.modes)
+    assert js.jammed is False and js.corrective is Truth.TRUE
+    assert rs.cls == "compliant"
+    assert jj.modes == ("stick", "stick") and jj.jammed is True and jj.velocity == (0, 0, 0)
+    assert rj.cls == "ambiguous" and any("jam" in why for why in rj.reasons)
 
 
 def test_bundled_example():
