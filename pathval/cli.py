@@ -43,7 +43,7 @@ from . import limits
 from .errors import InputError
 from .failures import (EXIT_BAD_INPUT, EXIT_INTERNAL, classify_failure, format_traceback,
                        internal_failure_line, locate_failure)
-from .task.loader import load_task
+from .task.loader import CORRECTIVE_CHOICES, load_task
 
 __all__ = ["main", "BUNDLED_EXAMPLE", "parse_triple", "UsageError", "EXIT_INTERNAL"]
 
@@ -160,7 +160,8 @@ def _build_parser() -> argparse.ArgumentParser:
                    default=limits.MAX_SAMPLES, metavar="N",
                    help="refuse a path that needs more than N samples at its step, counted "
                         f"exactly before sampling (default {limits.MAX_SAMPLES})")
-    _add_corrective_option(v)
+    v.add_argument("--corrective", choices=CORRECTIVE_CHOICES, help="the error-corrective "
+                   "test (default: the task's [method] corrective, 'constrained'; docs/model.md)")
     _add_parallel_options(v, "; used only with several tasks")
 
     m = sub.add_parser(
@@ -215,7 +216,8 @@ def _build_parser() -> argparse.ArgumentParser:
     e.add_argument("--format", choices=("text", "json"), default="text")
     e.add_argument("--plot", metavar="FILE.png",
                    help="draw the chosen contact (world view and dual plane) to this file")
-    _add_corrective_option(e)
+    e.add_argument("--corrective", choices=CORRECTIVE_CHOICES, help="the error-corrective "
+                   "test (default: the task's [method] corrective, 'constrained'; docs/model.md)")
     e.add_argument("--contact", type=_int_option("--contact", 0), default=0, metavar="N",
                    help="index of the contact to draw with --plot (default 0)")
     from .simulation.command import add_simulate_parser
@@ -225,14 +227,6 @@ def _build_parser() -> argparse.ArgumentParser:
 
     add_plan_parser(sub, _int_option)
     return p
-
-
-def _add_corrective_option(p) -> None:
-    p.add_argument("--corrective", choices=("constrained", "paper"), default=None,
-                   help="the error-corrective test: 'constrained' (the deviation from the "
-                        "nominal motion as constrained by the contact; the default) or "
-                        "'paper' (the paper's one-step test); default: the task's "
-                        "[method] corrective")
 
 
 def _add_parallel_options(p, note: str = "") -> None:
@@ -358,8 +352,7 @@ def _cmd_verify(args, out, err, ctx) -> int:
         task = load_task(path)
         if bundled:
             task = task.replace(source=f"bundled example {BUNDLED_EXAMPLE}")
-        if args.corrective is not None:
-            task = task.replace(corrective=args.corrective)
+        task = task.replace(corrective=args.corrective or task.corrective)
         ctx["task"] = task.source
         limits.check_sample_count(task, args.max_samples)  # before any sampling
         show = (args.progress or _isatty(err)) and not args.quiet
@@ -470,8 +463,7 @@ def _cmd_explain(args, out, err, ctx) -> int:
     v = parse_triple(args.velocity, "--velocity", "VX,VY,OMEGA")
     _check_plot_target(args.plot, args.task)
     task = load_task(args.task)
-    if args.corrective is not None:
-        task = task.replace(corrective=args.corrective)
+    task = task.replace(corrective=args.corrective or task.corrective)
     ctx.update(task=task.source, configuration=c, velocity=v)
     r = evaluate_configuration(task, c, v)
     plot_note = None

@@ -452,17 +452,14 @@ def joint_corrective(td, ch, smp, items, modes, T, budget=DEFAULT_JOINT_BUDGET):
     f_t (T_i·Δ)`` from each contact's enclosures of ``N_i·Δ`` and ``T_i·Δ``, as the
     one-contact test does. Run only when every contact is on the same obstacle or no
     obstacle has a placement error (one configuration error Δ for all). ``(Truth, reason)``:
-    TRUE when E <= 0 is proven in every sub-box where the set may occur. With the test of
-    constrained motion (the task's ``corrective``, the default), a set of object vertices
-    on obstacle edges with no rotation error is TRUE
-    (:func:`pathval.motion.constrained.rigid_vertex_edge_set`)."""
+    TRUE when E <= 0 is proven in every sub-box where the set may occur; with the test of
+    constrained motion, also by :func:`pathval.motion.constrained.rigid_vertex_edge_set`."""
     task = td.task
     contacts = [td.contact_of(it) for it in items]
     roots = [parameter_box(task, task.obstacle(c.obstacle)) for c in contacts]
     if getattr(task, "corrective", "paper") == "constrained" and \
             rigid_vertex_edge_set([it.kind for it in items], roots):
-        # the test of constrained motion (pathval.motion.constrained): D = 0 exactly
-        return Truth.TRUE, None
+        return Truth.TRUE, None  # the constrained test: D = 0 exactly
     obs = {it.obs for it in items}
     if len(obs) > 1 and any(ob.placement.x or ob.placement.y or ob.placement.theta
                             for ob in task.obstacles):

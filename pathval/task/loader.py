@@ -55,6 +55,7 @@ __all__ = [
     "parse_task",
     "task_from_toml_string",
     "task_to_dict",
+    "CORRECTIVE_CHOICES",
 ]
 
 

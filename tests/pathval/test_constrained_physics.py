@@ -13,7 +13,7 @@ of the growth between the pair rolled out at the time step and at half of it).
 What makes it fail: a certified path whose realizations drift apart from the constrained
 nominal motion. The second test breaks the test on purpose (every contact treated as free
 of rotation error, ``--break rigid`` of the tool): it then certifies a task with a
-0.044 rad orientation error, and the rollouts catch it.
+0.024 rad orientation error, and the rollouts catch it.
 """
 
 import importlib.util
@@ -72,7 +72,7 @@ def test_certified_slides_do_not_drift_from_the_constrained_motion(i):
 
 
 def test_the_check_catches_a_test_that_ignores_rotation_errors(monkeypatch):
-    task = _task(2)
+    task = _task(27)
     assert task.uncertainty.gripper.theta > 0
     assert evaluate_path(task).path_class != "compliant"
     import pathval.motion.corrective as corrective
