@@ -189,7 +189,7 @@ def _sampling(rng):
     elif form == "theta":
         t = re.sub(r"configurations = \[\[", 'configurations = [["0", "0", "1e9"], [', t, 1)
     elif form == "max-samples":
-        argv += ["--max-samples", "10"]
+        argv += ["--max-samples", "1"]  # every example path has at least 2 samples
     else:
         argv += ["--max-samples", rng.choice(["0", "-5", "abc", "1e3", "\u0661\u0660", "9" * 30])]
     return Case("sampling", "bad", {"t.toml": t.encode()}, argv, f"{base.name}: {form}")
