@@ -396,7 +396,9 @@ def _explain_text(task, r, plot_note) -> str:
              f"configuration (x, y, theta) = {format_tuple(r.configuration)}",
              f"command (vx, vy, omega) = {format_tuple(r.velocity)}",
              f"class: {r.cls}; collision status: {r.collision}; "
-             f"distinguishable: {'yes' if r.distinguishable else 'no'}"]
+             f"distinguishable: {'yes' if r.distinguishable else 'no'}"
+             + ("" if r.identified is None else
+                f"; contact state identified by the sensed force: {'yes' if r.identified else 'no'}")]
     if not r.contacts:
         lines.append("compatible basic contacts: none")
     else:

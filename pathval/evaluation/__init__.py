@@ -2,14 +2,15 @@
 
 Holds the classification of a configuration (§3.1, §3.3), path sampling, the §3.1
 table, the certified / exact / float runs (``evaluate``), the escalation policy of
-the certified mode (``escalation``) and the sets of contacts acting together
-(``joint_sets``).
+the certified mode (``escalation``), the sets of contacts acting together
+(``joint_sets``) and whether the sensed force identifies the contact state
+(``contact_states``).
 
 May use: :mod:`pathval.motion`, :mod:`pathval.contacts`, :mod:`pathval.task`,
 :mod:`pathval.errors`, :mod:`pathval.limits`, :mod:`exactgeo`.
 """
 
-from . import escalation, joint_sets, evaluate
+from . import escalation, joint_sets, contact_states, evaluate
 from .escalation import (
     THIN_RELATIVE,
     Magnitudes,

@@ -14,22 +14,22 @@ the order of S:
    **and** every set of two or more contacts that may act together has a certain joint
    motion that allows it (:mod:`pathval.evaluation.joint_sets`: not jammed, carried by at
    most one contact). Then COMPLIANT (FREE when M is empty and every such set breaks).
-4. Otherwise GUARDED when d is TRUE and every set of contacts that may act together is
-   certainly jammed (v = 0), AMBIGUOUS when not.
+4. Otherwise GUARDED when every set of contacts that may act together is certainly
+   jammed (v = 0) and the contact situation is identified: d is TRUE, or the contact
+   state is identified by the sensed force (:mod:`pathval.evaluation.contact_states`:
+   every two states that may occur, each contact alone and each set that may act
+   together, have sensed force domains widened by e certainly apart); AMBIGUOUS when not.
 A configuration whose collision status is "colliding" is COLLIDING whatever else holds;
 one whose status is "possible" cannot be certified and is AMBIGUOUS.
 
 :func:`classify_configuration` holds that rule. :func:`evaluate_samples` runs the whole
 method on a block of samples at once, in one arithmetic (:mod:`exactgeo.arithmetics`):
-
-* ``"certified"`` (default): :class:`~exactgeo.CertifiedFloats`; the items the floats
-  leave undecided and thin (:mod:`pathval.evaluation.escalation`) are re-run, through the same code,
-  in :class:`~exactgeo.ExactIntervals`. Every float enclosure contains the exact one, so
-  a certain float decision is the exact one; the class is the exact class or, where only
-  exact arithmetic decides a tie and the thin test misses it, AMBIGUOUS.
-* ``"exact"``: the same code in :class:`~exactgeo.ExactIntervals` only.
-* ``"float"``: the same code in :class:`~exactgeo.NearestFloats`. **Uncertified**, for
-  benchmarks only.
+``"certified"`` (default): :class:`~exactgeo.CertifiedFloats`, the items the floats leave
+undecided and thin (:mod:`pathval.evaluation.escalation`) re-run through the same code in
+:class:`~exactgeo.ExactIntervals` (a certain float decision is the exact one; where only
+exact arithmetic decides a tie and the thin test misses it, AMBIGUOUS); ``"exact"``: the
+same code in :class:`~exactgeo.ExactIntervals` only; ``"float"``: in
+:class:`~exactgeo.NearestFloats`, **uncertified**, for benchmarks only.
 
 :func:`evaluate_configuration` is the scalar form (one sample, exact).
 
@@ -53,6 +53,7 @@ from ..contacts.enclosures import BasicContact
 from ..motion.corrective import DEFAULT_CORRECTIVE_BUDGET, CorrectiveResult, corrective_batch
 from ..errors import PathvalError
 from .escalation import robust_test, thin_corrective, thin_motion
+from .contact_states import identified_samples
 from .joint_sets import joint_groups, joint_verdict
 from ..contacts.features import body_pose_error_bound
 from ..contacts.identification import ContactIdentification, identify_block
@@ -61,30 +62,11 @@ from ..motion.regions import DEFAULT_SPLIT_BUDGET, MotionRegion, motion_batch
 from ..contacts.scene import Item, Samples, scene_data
 
 __all__ = [
-    "FREE",
-    "COMPLIANT",
-    "GUARDED",
-    "AMBIGUOUS",
-    "COLLIDING",
-    "CONFIGURATION_CLASSES",
-    "ConfigurationClass",
-    "MODES",
-    "EvaluationStats",
-    "evaluate_samples",
-    "identify_samples",
-    "ContactResult",
-    "ConfigurationResult",
-    "evaluate_configuration",
-    "classify_configuration",
-    "discretize_path",
-    "path_class_of",
-    "Piece",
-    "PieceResult",
-    "DEFAULT_PIECE_DEPTH",
-    "object_reach",
-    "motion_bound",
-    "path_pieces",
-    "evaluate_pieces",
+    "FREE", "COMPLIANT", "GUARDED", "AMBIGUOUS", "COLLIDING", "CONFIGURATION_CLASSES",
+    "ConfigurationClass", "MODES", "EvaluationStats", "evaluate_samples", "identify_samples",
+    "ContactResult", "ConfigurationResult", "evaluate_configuration",
+    "classify_configuration", "discretize_path", "path_class_of", "Piece", "PieceResult",
+    "DEFAULT_PIECE_DEPTH", "object_reach", "motion_bound", "path_pieces", "evaluate_pieces"
 ]
 
 class ConfigurationClass(enum.StrEnum):
@@ -135,6 +117,9 @@ class ConfigurationResult:
     reasons: tuple[str, ...] = ()
     index: int | None = None
     joint: tuple = ()  # JointResult of every set of >= 2 contacts analysed
+    #: the contact state identified by the sensed force (pathval.evaluation.contact_states):
+    #: True/False when asked (S with several contacts, d FALSE), else None
+    identified: bool | None = None
 
     @property
     def klass(self) -> str:
@@ -164,19 +149,23 @@ def _feasible_reason(results: list[ContactResult]) -> tuple[bool, str | None]:
 
 
 def classify_configuration(c, v, ident, results, *, index: int | None = None,
-                           joint=()) -> ConfigurationResult:
+                           joint=(), identified=None) -> ConfigurationResult:
     """The class of a configuration from its identification, the per-contact motion
     regions and error-corrective answers, and the joint motions ``joint``
     (:class:`pathval.motion.joint.JointResult`) of the sets of contacts that may act
     together (the reading in the module docstring; the default, no sets, is the caller's
-    claim that no two contacts of S can occur at once). Shared by every evaluation
-    backend so that they classify identically."""
+    claim that no two contacts of S can occur at once). ``identified``: None, or
+    ``(bool, why)`` of :func:`pathval.evaluation.contact_states.states_identified` (is the
+    contact state identified by the sensed force?). Shared by every evaluation backend so
+    that they classify identically."""
     reasons = list(ident.notes)
     results, joint = tuple(results), tuple(joint)
 
+    known = None if identified is None else bool(identified[0])
+
     def out(cls, contacts=results):
         return ConfigurationResult(c, v, cls, ident.distinguishable, ident.collision,
-                                   contacts, tuple(reasons), index, joint)
+                                   contacts, tuple(reasons), index, joint, known)
 
     if ident.collision == ST_COLLIDING:
         return out(COLLIDING, ())
@@ -192,7 +181,10 @@ def classify_configuration(c, v, ident, results, *, index: int | None = None,
             return out(COMPLIANT if active else FREE)
         why = jv["why"]
     reasons.append(why)
-    return out(GUARDED if ident.distinguishable and jv["blocked"] else AMBIGUOUS)
+    named = ident.distinguishable or known is True
+    if jv["blocked"] and not named and identified is not None and identified[1]:
+        reasons.append(f"contact state not identified: {identified[1]}")
+    return out(GUARDED if named and jv["blocked"] else AMBIGUOUS)
 
 
 def _segment_samples(a, b, step, L2) -> int:
@@ -282,7 +274,8 @@ def evaluate_configuration(task, c, v, *, index: int | None = None) -> Configura
     """
     (r,) = evaluate_samples(task, [(c, v)], mode="exact")
     return ConfigurationResult(r.configuration, r.velocity, r.cls, r.distinguishable,
-                               r.collision, r.contacts, r.reasons, index, r.joint)
+                               r.collision, r.contacts, r.reasons, index, r.joint,
+                               r.identified)
 
 
 def evaluate_samples(task, samples, *, mode: str = "certified",
@@ -406,10 +399,12 @@ def _evaluate_block(td, ch, certified, stats, motion_budget, corrective_budget, 
         if idn.collision != POSSIBLY_COLLIDING and not idn.distinguishable:
             by_sample[it.smp].append(it)
     joint = joint_groups(td, ch, by_sample, refine_exact=filtered and escalate, T=T)
+    named = identified_samples(td, ch, by_sample, per, joint)
     out = []
     for s, idf in enumerate(idents):
         out.append(classify_configuration(ch.c_exact[s], ch.v_exact[s], idf.ident, per[s],
-                                          index=ch.start + s, joint=joint[s]))
+                                          index=ch.start + s, joint=joint[s],
+                                          identified=named[s]))
         if progress is not None:
             progress(ch.start + s + 1, total)
     return out
@@ -533,7 +528,7 @@ def _unresolved(r: ConfigurationResult, resolution: float) -> ConfigurationResul
            "motion of a point of the object over the piece)")
     return ConfigurationResult(r.configuration, r.velocity, AMBIGUOUS if r.cls != GUARDED
                                else r.cls, r.distinguishable, r.collision, r.contacts,
-                               tuple(r.reasons) + (why,), r.index, r.joint)
+                               tuple(r.reasons) + (why,), r.index, r.joint, r.identified)
 
 
 def evaluate_pieces(task, *, mode: str = "certified", samples=None, sample_results=None,

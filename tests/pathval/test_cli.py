@@ -259,7 +259,7 @@ def test_explain_json_joint_motion(capsys):
                          "--format", "json")
     d = json.loads(out)
     jm = d["joint_motion"]
-    assert code == 1 and d["class"] == "ambiguous"
+    assert code == 0 and d["class"] == "guarded"  # the sensed force identifies the jam
     assert jm["contacts"] == d["contacts"]
     assert jm["modes"] == ["stick", "stick"] and jm["jammed"] is True
     assert jm["velocity"] == ["0", "0", "0"]
@@ -273,6 +273,7 @@ def test_explain_json_joint_motion(capsys):
     code, out, err = run(capsys, "explain", EXAMPLES / "peg_in_hole_jam.toml", *at)
     assert "joint motion of the contacts acting together [0], [1]:" in out
     assert "modes: stick, stick" in out and "jammed: yes" in out
+    assert "contact state identified by the sensed force: yes" in out
 
 
 def test_explain_plot_with_the_joint_panel(tmp_path, capsys):
@@ -281,7 +282,7 @@ def test_explain_plot_with_the_joint_panel(tmp_path, capsys):
     png = tmp_path / "jam.png"
     code, out, err = run(capsys, "explain", EXAMPLES / "peg_in_hole_jam.toml", "--at",
                          "0.1,-19.9,0.0094", "--velocity", "0,-0.05,0.0004", "--plot", png)
-    assert code == 1 and png.read_bytes()[:8] == PNG_MAGIC and "Traceback" not in err
+    assert code == 0 and png.read_bytes()[:8] == PNG_MAGIC and "Traceback" not in err
 
 
 def test_explain_text_negative_numbers(capsys):

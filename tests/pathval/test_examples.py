@@ -26,7 +26,7 @@ GOLDEN = {
     "peg_in_hole_ambiguous.toml": "ambiguous",
     "guarded_wedge_on_floor.toml": "guarded",
     "free_cluttered.toml": "free",
-    "peg_in_hole_jam.toml": "ambiguous",
+    "peg_in_hole_jam.toml": "guarded",
     "peg_in_hole_slide.toml": "compliant",
 }
 
@@ -140,7 +140,8 @@ def test_two_point_contact_examples():
     acting together; with friction 0.1 their certain joint motion slides (both contacts
     sliding, the peg moves) and is error-corrective; with friction 0.5 it is certainly
     jammed (both stick, v = 0), so that sample is not compliant although the per-contact
-    answers are the same in both files. The two files differ only in the friction."""
+    answers are the same in both files; the sensed force identifies the jam (e = 0), so
+    it is guarded. The two files differ only in the friction."""
     ts, slide = _report("peg_in_hole_slide.toml")
     tj, jam = _report("peg_in_hole_jam.toml")
     assert tj.replace(name=ts.name, control=ts.control) == ts
@@ -152,7 +153,9 @@ def test_two_point_contact_examples():
     assert js.jammed is False and js.corrective is Truth.TRUE
     assert rs.cls == "compliant"
     assert jj.modes == ("stick", "stick") and jj.jammed is True and jj.velocity == (0, 0, 0)
-    assert rj.cls == "ambiguous" and any("jam" in why for why in rj.reasons)
+    assert rj.cls == "guarded" and any("jam" in why for why in rj.reasons)
+    assert rj.identified is True and not rj.distinguishable
+    assert rs.identified is None or rs.cls == "compliant"
 
 
 def test_bundled_example():
