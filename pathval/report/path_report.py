@@ -120,7 +120,7 @@ def segment_as_dict(p) -> dict:
     ``segment`` (index of the path segment it lies on), ``start`` and ``end`` (exact
     strings, as ``configuration_exact``), ``t`` (its parameter interval on the segment,
     exact strings), ``velocity_exact`` (its command), ``class``, ``collision``,
-    ``distinguishable``, ``contacts`` (as in ``configurations``: every basic contact that
+    ``distinguishable``, ``state_identified``, ``contacts`` (as in ``configurations``: every basic contact that
     may occur somewhere on the piece; witness proofs are not attempted), ``joint_motion``
     (as in ``configurations``), ``reasons`` and ``resolution`` (how far any point of the object moves over the piece)."""
     r = p.result
@@ -133,6 +133,7 @@ def segment_as_dict(p) -> dict:
         "class": r.cls,
         "collision": r.collision,
         "distinguishable": bool(r.distinguishable),
+        "state_identified": r.identified,
         "contacts": [cr.as_dict(False) for cr in r.contacts],
         "joint_motion": joint_motion_as_dict(r, False),
         "reasons": list(r.reasons),
@@ -143,7 +144,10 @@ def segment_as_dict(p) -> dict:
 def configuration_as_dict(r: ConfigurationResult, prove: bool = True) -> dict:
     """A JSON-ready dict of one configuration result: ``index``, ``configuration`` (floats)
     and ``configuration_exact`` (exact strings), the same for ``velocity``, ``class``,
-    ``collision`` ("free"/"colliding"/"possible"), ``distinguishable``, ``contacts`` (one
+    ``collision`` ("free"/"colliding"/"possible"), ``distinguishable`` (d),
+    ``state_identified`` (the contact state identified by the sensed force,
+    :mod:`pathval.evaluation.contact_states`: true/false when asked, with several
+    contacts and d false; null otherwise), ``contacts`` (one
     object per compatible basic contact: kind, features, obstacle, region, region_name,
     reason and witness of a −1, error_corrective true/false/null and its reason) and
     ``reasons`` (why the configuration is not free/compliant, in words). ``prove``:
@@ -157,6 +161,7 @@ def configuration_as_dict(r: ConfigurationResult, prove: bool = True) -> dict:
         "class": r.cls,
         "collision": r.collision,
         "distinguishable": bool(r.distinguishable),
+        "state_identified": r.identified,
         "contacts": [cr.as_dict(prove) for cr in r.contacts],
         "joint_motion": joint_motion_as_dict(r, prove),
         "joint_motions": [_joint_dict(r, j, prove) for j in r.joint if j.occurs],

@@ -260,6 +260,7 @@ def test_explain_json_joint_motion(capsys):
     d = json.loads(out)
     jm = d["joint_motion"]
     assert code == 0 and d["class"] == "guarded"  # the sensed force identifies the jam
+    assert d["distinguishable"] is False and d["state_identified"] is True
     assert jm["contacts"] == d["contacts"]
     assert jm["modes"] == ["stick", "stick"] and jm["jammed"] is True
     assert jm["velocity"] == ["0", "0", "0"]
