@@ -115,39 +115,62 @@ def _reaction(task, contacts, v):
     return jm, tuple(B[i] * (jm.velocity[i] - v[i]) for i in range(3))
 
 
-def test_a_jam_identified_by_the_sensed_force_is_guarded_and_no_realization_contradicts_it():
-    base = load_task(JAM)
-    c, v = discretize_path(base)[-1]
+SWEEP = [(0, 0), ("0.001", "0.01"), ("0.01", "0.1"), ("0.02", "0.4"), ("0.025", "0.79"),
+         ("0.05", "0.81"), ("1", "100")]
+
+
+def _check(base, c, v):
+    """The oracle and the e sweep at one (task, c, v); the verdicts, best sensor first."""
     cf = base.control
     jam_force = (-cf.b * v[0], -cf.b * v[1], -cf.b_theta * v[2])
     reals = _realizations(c)
     assert {s for s, *_ in reals} == {"both", "side", "corner"}
     forces = {"side": [], "corner": []}
+    jammed = set()
     for state, x, y, t in reals:
         jm, w = _reaction(base, _contacts(x, y, t, state != "corner", state != "side"), v)
         if state == "both":
-            assert jm.jammed is True and w == jam_force
+            jammed.add(jm.jammed)
+            if jm.jammed:
+                assert w == jam_force
         else:
             forces[state].append(w)
     verdicts = []
-    for ef, et in [(0, 0), ("0.001", "0.01"), ("0.01", "0.1"), ("0.02", "0.4"), ("0.025", "0.79"),
-                   ("0.05", "0.81"), ("1", "100")]:
+    for ef, et in SWEEP:
         task = _with_sensor(base, ef, et)
         (r,) = evaluate_samples(task, [(c, v)], mode="certified")
         verdicts.append(r.cls)
-        assert r.cls in (GUARDED, AMBIGUOUS)
         if r.cls == GUARDED:
             assert r.identified is True and not r.distinguishable
+            assert jammed == {True}  # every sampled two-contact realization is jammed
             e = (Q(ef), Q(ef), Q(et))
             for state, ws in forces.items():
                 for w in ws:
                     assert any(abs(w[i] - jam_force[i]) > 2 * e[i] for i in range(3)), \
                         (ef, et, state, w, jam_force)
     # a better sensor never makes it less certain
-    first_amb = verdicts.index(AMBIGUOUS) if AMBIGUOUS in verdicts else len(verdicts)
-    assert all(x == GUARDED for x in verdicts[:first_amb]), verdicts
-    assert all(x == AMBIGUOUS for x in verdicts[first_amb:]), verdicts
-    assert verdicts[0] == GUARDED and verdicts[-1] == AMBIGUOUS, verdicts
+    first = next((k for k, x in enumerate(verdicts) if x != GUARDED), len(verdicts))
+    assert all(x != GUARDED for x in verdicts[first:]), verdicts
+    return verdicts
+
+
+def test_a_jam_identified_by_the_sensed_force_is_guarded_and_no_realization_contradicts_it():
+    base = load_task(JAM)
+    c, v = discretize_path(base)[-1]
+    verdicts = _check(base, c, v)
+    assert verdicts[:4] == [GUARDED] * 4 and verdicts[4:] == [AMBIGUOUS] * 3, verdicts
+
+
+@pytest.mark.parametrize("mu, v", [
+    ("0.4", ("0", "-0.05", "0.0004")), ("0.8", ("0", "-0.05", "0.0004")),
+    ("0.5", ("0", "-0.05", "0.0002")), ("0.5", ("0.002", "-0.05", "0.0004")),
+    ("0.35", ("0", "-0.04", "0.0006")), ("0.2", ("0", "-0.05", "0.0004"))])
+def test_other_frictions_and_commands(mu, v):
+    base = load_task(JAM)
+    base = dataclasses.replace(base, control=dataclasses.replace(
+        base.control, mu_lo=Q(mu), mu_hi=Q(mu)))
+    c, _ = discretize_path(base)[-1]
+    _check(base, c, tuple(Q(x) for x in v))
 
 
 def test_lone_reactions_enclose_the_sampled_ones():
