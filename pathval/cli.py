@@ -160,8 +160,7 @@ def _build_parser() -> argparse.ArgumentParser:
                    default=limits.MAX_SAMPLES, metavar="N",
                    help="refuse a path that needs more than N samples at its step, counted "
                         f"exactly before sampling (default {limits.MAX_SAMPLES})")
-    v.add_argument("--corrective", choices=CORRECTIVE_CHOICES, help="the error-corrective "
-                   "test (default: the task's [method] corrective, 'constrained'; docs/model.md)")
+    v.add_argument("--corrective", choices=CORRECTIVE_CHOICES, help="the error-corrective test")
     _add_parallel_options(v, "; used only with several tasks")
 
     m = sub.add_parser(
@@ -216,8 +215,7 @@ def _build_parser() -> argparse.ArgumentParser:
     e.add_argument("--format", choices=("text", "json"), default="text")
     e.add_argument("--plot", metavar="FILE.png",
                    help="draw the chosen contact (world view and dual plane) to this file")
-    e.add_argument("--corrective", choices=CORRECTIVE_CHOICES, help="the error-corrective "
-                   "test (default: the task's [method] corrective, 'constrained'; docs/model.md)")
+    e.add_argument("--corrective", choices=CORRECTIVE_CHOICES, help="the error-corrective test")
     e.add_argument("--contact", type=_int_option("--contact", 0), default=0, metavar="N",
                    help="index of the contact to draw with --plot (default 0)")
     from .simulation.command import add_simulate_parser
