@@ -10,7 +10,10 @@ or remote results that differ from the serial ones (verify and margin).
 
 from __future__ import annotations
 
+import atexit
 import json
+import shutil
+import tempfile
 import socket
 from pathlib import Path
 
@@ -29,7 +32,16 @@ from pathval.margin import margin
 from pathval.parallel import ClusterError, SerialRunner, open_runner, separate_loopback_cluster
 from pathval.task.loader import load_task
 
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+ALL_EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+#: The bundled examples a directory run is checked on: every one but the long sliding
+#: examples of issue 12 (each is verified alone by test_examples.py); the directory is a
+#: copy, so the glob of the command itself is what is tested.
+SLOW = {"peg_along_wall.toml", "peg_along_wall_tilted.toml", "peg_chamfer_insertion.toml"}
+EXAMPLES = Path(tempfile.mkdtemp(prefix="pathval-batch-examples-"))
+atexit.register(shutil.rmtree, EXAMPLES, True)
+for _p in ALL_EXAMPLES.glob("*.toml"):
+    if _p.name not in SLOW:
+        shutil.copy(_p, EXAMPLES / _p.name)
 NAMES = sorted(p.name for p in EXAMPLES.glob("*.toml"))
 
 

@@ -237,12 +237,18 @@ def test_the_task_key_chooses_the_test():
         parse_task({**base, "method": {"test": "paper"}})
 
 
-def test_cli_option_chooses_the_test(capsys):
-    assert main(["verify", str(WALL), "-q"]) == 0
+def test_cli_option_chooses_the_test(capsys, tmp_path):
+    # the first eighth of the flush wall's slide (the whole slide is checked by
+    # test_examples.py): compliant under the default test, ambiguous under the paper's
+    text = WALL.read_text().replace('["-0.05", "41.5", 0]', '["-0.00625", "5.1875", 0]')
+    short = tmp_path / "wall_short.toml"
+    short.write_text(text)
+    assert text != WALL.read_text()
+    assert main(["verify", str(short), "-q"]) == 0
     assert capsys.readouterr().out.strip().lower().startswith("compliant")
-    assert main(["verify", str(WALL), "-q", "--corrective", "paper"]) == 1
+    assert main(["verify", str(short), "-q", "--corrective", "paper"]) == 1
     assert capsys.readouterr().out.strip().lower().startswith("ambiguous")
-    assert main(["verify", str(WALL), "--corrective", "strict"]) == 2
+    assert main(["verify", str(short), "--corrective", "strict"]) == 2
     err = capsys.readouterr().err
     assert "invalid choice: 'strict'" in err and "Traceback" not in err
 

@@ -98,7 +98,10 @@ def test_thin_wall_cli_exit_1(tmp_path):
     assert doc["segments"] and {s["class"] for s in doc["segments"]} - {"free"}
 
 
-EXAMPLES = sorted((ROOT / "examples").glob("*.toml"))
+#: The sliding examples of issue 12 are long; their segments are checked by test_examples.py's
+#: golden verdicts (the structure checked here does not depend on the example).
+EXAMPLES = sorted(p for p in (ROOT / "examples").glob("*.toml")
+                  if p.name not in {"peg_along_wall.toml", "peg_along_wall_tilted.toml"})
 
 
 @pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.name)
