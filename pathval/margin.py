@@ -82,6 +82,8 @@ __all__ = [
     "scan",
     "write_scaled_task",
     "check_write_target",
+    "check_output_target",
+    "decimal_strings",
     "check_margin_options",
     "exact_text",
 ]
@@ -737,6 +739,13 @@ def check_write_target(target, task_path) -> None:
     """Refuse (:class:`MarginError`) a ``--write-scaled`` path that is the task file (also
     through a link), a directory, in a missing directory, or without a .toml/.json
     suffix. Checked before any work is done."""
+    check_output_target(target, task_path, "--write-scaled", MarginError)
+
+
+def check_output_target(target, task_path, option: str, error=InputError) -> None:
+    """Refuse (``error``, one line naming ``option``) an output path that is the task file
+    (also through a link), a directory, in a missing directory, or without a .toml/.json
+    suffix: the one check of every command that writes a task file."""
     t = Path(target)
     if task_path is not None:
         same = False
@@ -745,26 +754,26 @@ def check_write_target(target, task_path) -> None:
         except OSError:
             same = False
         if same or os.path.realpath(t) == os.path.realpath(task_path):
-            raise MarginError(f"--write-scaled: refusing to overwrite the task file "
-                              f"{str(task_path)!r}; name a new file")
+            raise error(f"{option}: refusing to overwrite the task file "
+                        f"{str(task_path)!r}; name a new file")
     if t.suffix.lower() not in WRITE_SUFFIXES:
-        raise MarginError(f"--write-scaled: expected a file name ending in .toml or .json, "
-                          f"got {str(target)!r}")
+        raise error(f"{option}: expected a file name ending in .toml or .json, "
+                    f"got {str(target)!r}")
     parent = t.parent if str(t.parent) else Path(".")
     if not parent.is_dir():
-        raise MarginError(f"--write-scaled: directory {str(parent)!r} does not exist")
+        raise error(f"{option}: directory {str(parent)!r} does not exist")
     if t.is_dir():
-        raise MarginError(f"--write-scaled: {str(target)!r} is a directory")
+        raise error(f"{option}: {str(target)!r} is a directory")
 
 
-def _decimals(d, key=None):
+def decimal_strings(d, key=None):
     """``task_to_dict``'s exact number strings rewritten as decimals where they have a finite
     expansion (``"231/5000"`` -> ``"0.0462"``); names and the test's name
     (``method.corrective``) are left alone."""
     if isinstance(d, dict):
-        return {k: (v if k in ("name", "corrective") else _decimals(v, k)) for k, v in d.items()}
+        return {k: (v if k in ("name", "corrective") else decimal_strings(v, k)) for k, v in d.items()}
     if isinstance(d, list):
-        return [_decimals(v, key) for v in d]
+        return [decimal_strings(v, key) for v in d]
     if isinstance(d, str):
         return exact_text(Q(d))
     return d
@@ -777,7 +786,7 @@ def write_scaled_task(task, keys: Iterable[str], scale, target) -> "object":
     :class:`~pathval.errors.CertificationError` (a defect, never expected)."""
     keys = tuple(keys)
     scaled = scale_task(task, {k: scale for k in keys})
-    data = _decimals(task_to_dict(scaled))
+    data = decimal_strings(task_to_dict(scaled))
     target = Path(target)
     note = (f"written by pathval margin --write-scaled: the task {json.dumps(task.name)} with "
             f"the bounds of {', '.join(keys) or 'no source'} scaled by {exact_text(scale)}")
