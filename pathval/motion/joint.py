@@ -347,12 +347,7 @@ def joint_batch(td, ch, groups, budget=DEFAULT_JOINT_BUDGET, T=None):
         level = [(roots[0].obj_rot, roots[0].mu)]
         answers, jams, undecided, evaluated = set(), set(), [], 0
         while level:
-            flat, bounds = [], []
-            for ob, mu in level:
-                for it, root in zip(items, roots):
-                    flat.append(Item(smp, it.kind, it.f_obj, it.obs, it.g))
-                    bounds.append(box_bounds(td.cls, ParameterBox(ob, root.obs_rot, mu)))
-            G, smps = enclosures_at(td, ch, flat, bounds, need="motion")
+            G, smps = _level_enclosures(td, ch, smp, items, roots, level, "motion")
             comp = G.compatible()
             k = len(items)
             L = len(level)
@@ -458,12 +453,7 @@ def joint_corrective(td, ch, smp, items, modes, T, budget=DEFAULT_JOINT_BUDGET):
     saw_t = saw_f = False
     evaluated = 0
     while level:
-        flat, bounds = [], []
-        for ob, mu in level:
-            for it, root in zip(items, roots):
-                flat.append(Item(smp, it.kind, it.f_obj, it.obs, it.g))
-                bounds.append(box_bounds(td.cls, ParameterBox(ob, root.obs_rot, mu)))
-        G, smps = enclosures_at(td, ch, flat, bounds, need="corrective")
+        G, smps = _level_enclosures(td, ch, smp, items, roots, level, "corrective")
         comp = G.compatible()
         L = len(level)
         margin = _joint_margin(td, G, ch.velocities(smps), modes, k, L, T)
@@ -530,6 +520,18 @@ def _joint_margin(td, G, v, modes, k, L, T):
         wr = [wr[c] + fn * N[c] + ft * Tt[c] for c in range(3)]
     quad = (wr[0].square() + wr[1].square()) / b + wr[2].square() / bt
     return margin_formula(pairing, quad, T).rounded(80)
+
+
+def _level_enclosures(td, ch, smp, items, roots, level, need):
+    """The enclosures of every contact of ``items`` (sample ``smp``) over each shared
+    sub-box ``(object rotation, μ)`` of a bisection ``level``, flattened level-major
+    (sub-box l, contact i at row ``l·k + i``), with their samples."""
+    flat, bounds = [], []
+    for ob, mu in level:
+        for it, root in zip(items, roots):
+            flat.append(Item(smp, it.kind, it.f_obj, it.obs, it.g))
+            bounds.append(box_bounds(td.cls, ParameterBox(ob, root.obs_rot, mu)))
+    return enclosures_at(td, ch, flat, bounds, need=need)
 
 
 def _assignment_rows(C, alpha, mu):

@@ -8,7 +8,7 @@ the start and the goal.
 
 from __future__ import annotations
 
-from ..report.plot import CLASS_COLORS, object_outline, require_matplotlib
+from ..report.plot import CLASS_COLORS, object_outline, require_matplotlib, set_view
 
 __all__ = ["plot_plan"]
 
@@ -48,14 +48,6 @@ def _panel(ax, result, cs, outlines, legend):
         ax.legend(loc="best", fontsize=8)
 
 
-def _view(ax, pts, frac=0.08):
-    xs, ys = [p[0] for p in pts], [p[1] for p in pts]
-    pad = frac * max(max(xs) - min(xs), max(ys) - min(ys), 1e-3)
-    ax.set_xlim(min(xs) - pad, max(xs) + pad)
-    ax.set_ylim(min(ys) - pad, max(ys) + pad)
-    ax.set_aspect("equal", adjustable="box")
-
-
 def plot_plan(result, filename, *, outlines: int = 4) -> str:
     """Draw ``result`` (a :class:`~pathval.planning.planner.PlanResult`) to ``filename``:
     the scene with the path and the object outline along it, and a zoom on the
@@ -69,10 +61,10 @@ def plot_plan(result, filename, *, outlines: int = 4) -> str:
     fig, (ax, az) = plt.subplots(1, 2, figsize=(13, 6.2), dpi=100)
     try:
         _panel(ax, result, cs, outlines, legend=False)
-        _view(ax, scene)
+        set_view(ax, scene, pad_frac=0.08, min_pad=8e-5)
         ax.set_title("scene: the path and the object along it", fontsize=9)
         _panel(az, result, cs, 0, legend=True)
-        _view(az, tree)
+        set_view(az, tree, pad_frac=0.08, min_pad=8e-5)
         az.set_title("zoom: the planner's tree and the path of the reference point "
                      "(samples coloured by class)", fontsize=9)
         verdict = (f"certified {result.report.path_class}" if result.certified

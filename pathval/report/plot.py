@@ -29,6 +29,8 @@ __all__ = [
     "CLASS_COLORS",
     "require_matplotlib",
     "object_outline",
+    "outline_bbox",
+    "set_view",
     "nominal_contact_frame",
     "plot_path",
     "plot_contact_world",
@@ -147,14 +149,17 @@ def nominal_contact_frame(task, c, contact):
     return p, nu
 
 
-def _outline_bbox(points):
+def outline_bbox(points):
+    """(x_min, x_max, y_min, y_max) of float points."""
     xs = [p[0] for p in points]
     ys = [p[1] for p in points]
     return min(xs), max(xs), min(ys), max(ys)
 
 
-def _set_view(ax, points, pad_frac=0.15, min_pad=1.0):
-    x0, x1, y0, y1 = _outline_bbox(points)
+def set_view(ax, points, pad_frac=0.15, min_pad=1.0):
+    """Equal-aspect limits of ``ax`` around ``points``, padded by ``pad_frac`` of the
+    larger span and at least ``min_pad`` (the one view rule of every figure)."""
+    x0, x1, y0, y1 = outline_bbox(points)
     pad = max(min_pad, pad_frac * max(x1 - x0, y1 - y0))
     ax.set_xlim(x0 - pad, x1 + pad)
     ax.set_ylim(y0 - pad, y1 + pad)
@@ -163,7 +168,7 @@ def _set_view(ax, points, pad_frac=0.15, min_pad=1.0):
 
 def _figsize(points, width=8.5):
     """A figure size whose aspect follows the view (equal axes leave no wide margins)."""
-    x0, x1, y0, y1 = _outline_bbox(points)
+    x0, x1, y0, y1 = outline_bbox(points)
     w, h = max(x1 - x0, 1e-9), max(y1 - y0, 1e-9)
     return (width, min(10.0, max(4.0, width * h / w + 1.3)))
 
@@ -305,7 +310,7 @@ def _zoom_points(report, task):
 
 
 def _extent(points):
-    x0, x1, y0, y1 = _outline_bbox(points)
+    x0, x1, y0, y1 = outline_bbox(points)
     return max(x1 - x0, y1 - y0)
 
 
@@ -338,12 +343,12 @@ def plot_path(report, task, filename, *, max_outlines: int = 8, max_ghosts: int 
     try:
         _draw_path_panel(ax, report, task, max_outlines=max_outlines, max_ghosts=max_ghosts,
                          legend=az is None)
-        _set_view(ax, view_pts)
+        set_view(ax, view_pts)
         _label_obstacles(ax, task)
         if az is not None:
             _draw_path_panel(az, report, task, max_outlines=max_outlines,
                              max_ghosts=max_ghosts, legend=True)
-            _set_view(az, zoom_pts, pad_frac=0.35, min_pad=0.5)
+            set_view(az, zoom_pts, pad_frac=0.35, min_pad=0.5)
             _label_obstacles(az, task)
             az.set_title("zoom on the path of the reference point and its contacts",
                          fontsize=9)
@@ -418,7 +423,7 @@ def plot_contact_world(ax, task, c, contact, v, *, mu=None):
         view.append(tip)
     elif om != 0:
         ax.plot([], [], color="#2ca02c", lw=1.8, label=f"command: rotation only, omega = {om:.3g}")
-    _set_view(ax, view, pad_frac=0.3, min_pad=0.5)
+    set_view(ax, view, pad_frac=0.3, min_pad=0.5)
     ax.grid(True, linewidth=0.3, alpha=0.5)
     ax.set_xlabel("x")
     ax.set_ylabel("y")

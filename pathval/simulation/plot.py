@@ -9,24 +9,10 @@ realized object outlines there (or on the path's end when no rollout touched).
 
 from __future__ import annotations
 
-from ..report.plot import require_matplotlib
+from ..report.plot import outline_bbox, require_matplotlib, set_view
 from .realization import compose_pose, place_points
 
 __all__ = ["plot_rollouts"]
-
-
-def _bbox(pts):
-    xs = [p[0] for p in pts]
-    ys = [p[1] for p in pts]
-    return min(xs), max(xs), min(ys), max(ys)
-
-
-def _view(ax, pts, pad_frac=0.12, min_pad=0.5):
-    x0, x1, y0, y1 = _bbox(pts)
-    pad = max(min_pad, pad_frac * max(x1 - x0, y1 - y0))
-    ax.set_xlim(x0 - pad, x1 + pad)
-    ax.set_ylim(y0 - pad, y1 + pad)
-    ax.set_aspect("equal", adjustable="box")
 
 
 def _panel(ax, task, report, outlines, dots=False, at_contact=False):
@@ -88,13 +74,13 @@ def plot_rollouts(report, filename, *, outlines: int = 12) -> str:
                                  gridspec_kw={"width_ratios": [1, 1.2]})
     try:
         _panel(ax, task, report, outlines)
-        _view(ax, scene)
+        set_view(ax, scene, pad_frac=0.12, min_pad=0.5)
         ax.set_title("scene, nominal path and rollouts", fontsize=9)
         _panel(az, task, report, outlines, dots=True, at_contact=True)
-        x0, x1, y0, y1 = _bbox(focus)
+        x0, x1, y0, y1 = outline_bbox(focus)
         span = max(x1 - x0, y1 - y0, 8 * report.tolerances.goal)
         cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
-        _view(az, [(cx - span / 2, cy - span / 2), (cx + span / 2, cy + span / 2)],
+        set_view(az, [(cx - span / 2, cy - span / 2), (cx + span / 2, cy + span / 2)],
               pad_frac=0.1, min_pad=0.0)
         az.set_title("zoom on the contacts (object outlines where contact begins)", fontsize=9)
         az.legend(loc="best", fontsize=8)
