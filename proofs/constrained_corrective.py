@@ -31,7 +31,15 @@ with dΔ'/dt = B⁻¹ D, D = w_R(c_A) − w_R(c_P). This script shows:
    dropped;
 7. a realization of the peg along the wall (tilted 0.05 rad, sliding up) with a rotation
    error of 0.002 rad where E' > 0: the deviation from the constrained nominal motion
-   grows, so the test must not certify rotating single contacts (docs/model.md).
+   grows, so the test must not certify rotating single contacts (docs/model.md);
+8. with no rotation error at all, two realizations of that peg reaching the wall at
+   different times turn apart (the single corner's reaction has a moment) and then E' > 0
+   for a slip along the wall: E' certifies nothing where the motion turns, and the code
+   reports `still` only where the moments at c_A and c_P are exactly 0 (checked against
+   the reference at the random points), and margins(method="constrained") uses E' only
+   there (the decision rule of claim 5);
+9. two kept vertex-edge contacts on one edge force ω = 0 (the flush face,
+   pathval.motion.constrained.rigid_vertex_edge_set).
 """
 import os
 import random
@@ -229,16 +237,20 @@ def run(pts, Tv, bb, bbt):
     act = np.flatnonzero(mode > 0)
     margin = X.zeros(len(pts))
     has = np.zeros(len(pts), dtype=bool)
-    m_c, has_c, _ = con.constrained_margins(td, G, v, mode, act, kinds[act], rigid[act], Tv,
-                                            code.margin_formula)
+    m_c, has_c, _, still_c = con.constrained_margins(td, G, v, mode, act, kinds[act],
+                                                     rigid[act], Tv, code.margin_formula)
     margin[act] = m_c
     has[act] = has_c
+    still = np.zeros(len(pts), dtype=bool)
+    still[act] = still_c
     comb, has_comb, _ = code.margins(td, G, v, Tv, "constrained", kinds, rigid)
-    COMBINED.append((paper, margin, has, comb, has_comb, mode))
+    COMBINED.append((paper, margin, has & still, comb, has_comb, mode))
+    STILL.append((pts, geo, mode, still, Tv, bb, bbt))
     return geo, mode, has, margin
 
 
 COMBINED: list = []
+STILL: list = []
 
 
 def reference(P, g, mode, Tv, bb, bbt):
@@ -295,7 +307,8 @@ claim(f"the code's constrained margin encloses the reference E' at {sum(seen.val
 
 
 def rule(pc, cc, hc):
-    """The definition: error-corrective when E <= 0 or E' <= 0, not when both > 0."""
+    """The definition: error-corrective when E <= 0 or E' <= 0, not when both > 0; E' only
+    where the reference's mode is certain and the motion certainly does not turn (hc)."""
     if pc == -1 or (hc and cc == -1):
         return -1  # certainly <= 0
     if pc == 1 and hc and cc == 1:
@@ -313,6 +326,21 @@ for paper, m_c, has_c, comb, has_comb, mode in COMBINED:
 claim(f"margins(method='constrained') decides as 'E <= 0 or E' <= 0' / 'both > 0' from the "
       f"two margins ({sum(int((m > 0).sum()) for *_, m in COMBINED)} items; mismatches {mism})",
       mism == 0)
+# the rotation gate: `still` only where the reaction's moment is 0 at c_A and at c_P
+turning_still = 0
+for pts_, geo_, mode_, still_, Tv_, bb_, bbt_ in STILL:
+    for k in np.flatnonzero(still_):
+        m = mechanics.MODES[mode_[k]]
+        NA, TA = forms(geo_[k]["dA"], geo_[k]["nA"])
+        NP, TP = forms(geo_[k]["dP"], geo_[k]["nP"])
+        wA = reaction(NA, TA, [mpf(x) for x in pts_[k]["v"]], mpf(bb_), mpf(bbt_),
+                      mpf(pts_[k]["mu"]), m)[0]
+        wP = reaction(NP, TP, [mpf(x) for x in pts_[k]["v"]], mpf(bb_), mpf(bbt_),
+                      mpf(pts_[k]["mu"]), m)[0]
+        turning_still += abs(wA[2]) > mp.mpf(10)**-30 or abs(wP[2]) > mp.mpf(10)**-30
+claim(f"constrained_margins reports `still` (no turn) only where the reference's moments at "
+      f"c_A and c_P are 0 ({sum(int(x[3].sum()) for x in STILL)} items still, "
+      f"{turning_still} of them turning)", turning_still == 0)
 # rigid vertex-edge items with φ(c) <= 0: exactly zero
 rng = random.Random(7)
 pts = [draw(rng, 0, True) for _ in range(40)]
@@ -374,4 +402,44 @@ for dy_ in (mp.mpf("-0.1"), mp.mpf("0.1")):
     worst = e_ if worst is None else max(worst, e_)
 claim(f"peg along the wall, rotation error 0.002 rad, slip ±0.1 along the wall: "
       f"max E' = {mp.nstr(worst, 6)} > 0 (the deviation grows: not certifiable)", worst > 0)
+
+# 8. ------------------------------------------------------------------------------------
+# the same tilted peg with NO rotation error: two realizations whose translations differ
+# by 0.1 along the wall's normal. The reference touches the wall first and, while the other
+# still moves freely (at the command's normal speed 1/840), it turns with ω = w_R,θ / b_θ;
+# when the second touches, their orientations differ by ω·Δt (first order), and with that
+# difference the deviation grows for one sign of the slip along the wall.
+dP8 = rot(mp.mpf("0.05")) * U_
+wP8, fp8, _ = reaction(*forms(dP8, n_), v_, 1, 400, mp.mpf("0.3"), mechanics.SLIDE_NEG)
+omega = wP8[2] / 400
+dt8 = mp.mpf("0.1") / (mp.mpf(1) / 840)
+dth8 = omega * dt8
+claim(f"a single corner on the wall turns: ω = {mp.nstr(omega, 6)} rad per unit time "
+      f"(f_n = {mp.nstr(fp8, 6)} > 0)", fp8 > 0 and abs(omega) > mp.mpf(10)**-6)
+worst8 = None
+for dy_ in (mp.mpf("-0.1"), mp.mpf("0.1")):
+    dA8 = rot(mp.mpf("0.05") + dth8) * U_
+    wA8, fa8, _ = reaction(*forms(dA8, n_), v_, 1, 400, mp.mpf("0.3"), mechanics.SLIDE_NEG)
+    Dd = mp.matrix([(-5 - dA8[0]) - (-5 - dP8[0]), dy_, dth8])
+    e8 = 2 * (Dd.T * (wA8 - wP8))[0]
+    worst8 = e8 if worst8 is None else max(worst8, e8)
+claim(f"the second realization reaches the wall {mp.nstr(dt8, 4)} time units later, turned "
+      f"apart by {mp.nstr(dth8, 4)} rad; with a slip of ±0.1 along the wall max E' = "
+      f"{mp.nstr(worst8, 6)} > 0: the deviation grows, so a motion that turns is not "
+      f"certified by E' (the rotation gate, pathval.motion.corrective.margins)",
+      worst8 > 0 and abs(dth8) > 0)
+
+# 9. ------------------------------------------------------------------------------------
+# two kept contacts on one edge: the constraint rows ν·v + (d_i × ν) ω = 0 with
+# d₁ − d₂ = s·τ (τ the edge's direction, τ ⟂ ν, s ≠ 0) force ω = 0 and ν·v = 0
+nx_, ny_, s_, px_, py_, vx_, vy_, om_ = sp.symbols("n_x n_y s p_x p_y v_x v_y omega", real=True)
+nu9 = sp.Matrix([nx_, ny_])
+tau9 = sp.Matrix([-ny_, nx_])
+d1 = sp.Matrix([px_, py_])
+d2 = d1 - s_ * tau9
+crs = lambda a, c: a[0] * c[1] - a[1] * c[0]  # noqa: E731
+rows = [nu9.dot(sp.Matrix([vx_, vy_])) + crs(d, nu9) * om_ for d in (d1, d2)]
+diff = sp.expand(rows[0] - rows[1])
+claim("two kept contacts on one edge: the difference of their rows is −s |ν|² ω, so ω = 0",
+      zero(diff + s_ * (nx_**2 + ny_**2) * om_))
 finish()

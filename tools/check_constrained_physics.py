@@ -25,15 +25,17 @@ sink off the surface) plus the largest difference of the growth between the roll
 at the time step and at half of it, measured on the first ``--halve`` pairs (the engine's
 integration error of the measured quantity). Nothing of pathval's certified code is used by the oracle.
 
-``--break rigid`` makes the test treat every contact as free of rotation error
-(``D = 0``: the margin is 0 wherever the mode is certain), ``--break sign`` flips the sign
-of the constrained margin's pairing (``−2Δ'·D``); the check must catch a break that
-certifies paths whose deviation grows.
+``--break rigid`` makes the test treat every contact as free of rotation error and of
+compliant rotation (``D = 0``: the margin is 0 wherever the mode is certain), ``--break
+turn`` drops only the rotation gate (E' used where the compliant motion turns: the test
+before the gate), ``--break sign`` flips the sign of the constrained margin's pairing
+(``−2Δ'·D``) and drops the gate; the check must catch a break that certifies paths whose
+deviation grows.
 
 Usage::
 
     python tools/check_constrained_physics.py [--tasks 60] [--rollouts 500] [--seed 1]
-        [--break rigid|sign] [--halve 10]
+        [--break rigid|turn|sign] [--halve 10]
 
 Exit status 0 when no rollout pair's deviation grows beyond the simulation's error.
 """
@@ -199,13 +201,21 @@ def apply_break(mode):
         return
     orig = constrained.constrained_margins
     if mode == "rigid":
+        # every contact free of rotation error and of compliant rotation: D = 0, E' = 0
         def broken(td, G, v_rel, mode_A, act, kinds, rigid, T, formula):
-            return orig(td, G, v_rel, mode_A, act, np.zeros_like(kinds),
-                        np.ones_like(rigid), T, formula)
+            m, h, s, still = orig(td, G, v_rel, mode_A, act, np.zeros_like(kinds),
+                                  np.ones_like(rigid), T, formula)
+            return m, h, s, np.ones_like(still)
+    elif mode == "turn":
+        # the compliant rotation ignored (the test as it was before the rotation gate)
+        def broken(td, G, v_rel, mode_A, act, kinds, rigid, T, formula):
+            m, h, s, still = orig(td, G, v_rel, mode_A, act, kinds, rigid, T, formula)
+            return m, h, s, np.ones_like(still)
     elif mode == "sign":
         def broken(td, G, v_rel, mode_A, act, kinds, rigid, T, formula):
-            return orig(td, G, v_rel, mode_A, act, kinds, rigid, T,
-                        lambda p, q, T_: formula(-p, q, T_))
+            m, h, s, still = orig(td, G, v_rel, mode_A, act, kinds, rigid, T,
+                                  lambda p, q, T_: formula(-p, q, T_))
+            return m, h, s, np.ones_like(still)
     else:
         raise SystemExit(f"--break: unknown mode {mode!r}")
     import pathval.motion.corrective as corrective
@@ -258,17 +268,18 @@ def run(tasks=60, rollouts=500, seed=1, brk=None, halve=10, first=0, quiet=False
                 continue
             gr, t_0, e = g
             pen = max(ra.max_penetration, rp.max_penetration)
-            checks.append((task, real, gr, pen, t_0, e))
+            checks.append((task, real, gr, pen, t_0, e, 1000 * k + j))
             if len(checks) <= halve:
                 ha, hp = pair(task, real, tol.halved(), compliance)
                 g2 = growth(task, ha, hp, L2, tol.dt / 2)
                 if g2 is not None:  # the integration error of the measured growth
                     halve_err = max(halve_err, abs(g2[0] - gr))
-    for task, real, gr, pen, t_0, e in checks:
+    for task, real, gr, pen, t_0, e, key in checks:
         allowed = 2 * pen + halve_err
         worst = max(worst, gr - allowed)
         if gr > allowed:
-            violations.append({"task": task.name, "growth": gr, "allowed": allowed,
+            violations.append({"task": task.name, "realization": key, "growth": gr,
+                               "allowed": allowed,
                                "rotation_error": float(task.uncertainty.gripper.theta) * 2})
     figures.update(rollouts=done, checked=len(checks), unsettled=unsettled,
                    halving_error=halve_err, violations=len(violations),

@@ -55,6 +55,7 @@ from ..errors import PathvalError
 from .escalation import robust_test, thin_corrective, thin_motion
 from .contact_states import identified_samples
 from .joint_sets import joint_groups, joint_verdict
+from .partners import lone_impossible
 from ..contacts.features import body_pose_error_bound
 from ..contacts.identification import ContactIdentification, identify_block
 from ..limits import MAX_SAMPLES, check_sample_count, segment_sample_count
@@ -126,7 +127,7 @@ class ConfigurationResult:
         return self.cls
 
 
-def _feasible_reason(results: list[ContactResult]) -> tuple[bool, str | None]:
+def _feasible_reason(results: list[ContactResult], paired=frozenset()) -> tuple[bool, str | None]:
     active = [r for r in results if r.region.label != 0]
     if not active:
         return True, None
@@ -141,22 +142,23 @@ def _feasible_reason(results: list[ContactResult]) -> tuple[bool, str | None]:
     if len(active) > 1 and k > 4:
         return False, (f"sticking (region {k}) at several possible contacts is not accepted as "
                        "compliant motion")
-    for r in active:
-        if r.corrective is None or r.corrective.value is not Truth.TRUE:
+    for r in active:  # a contact that cannot act alone needs no lone motion (partners.py)
+        if r.contact not in paired and (r.corrective is None or r.corrective.value is not Truth.TRUE):
             why = r.corrective.reason if r.corrective else "not evaluated"
             return False, f"contact motion not error-corrective at {r.contact.describe()}: {why}"
     return True, None
 
 
 def classify_configuration(c, v, ident, results, *, index: int | None = None,
-                           joint=(), identified=None) -> ConfigurationResult:
+                           joint=(), identified=None, paired=frozenset()) -> ConfigurationResult:
     """The class of a configuration from its identification, the per-contact motion
     regions and error-corrective answers, and the joint motions ``joint``
     (:class:`pathval.motion.joint.JointResult`) of the sets of contacts that may act
     together (the reading in the module docstring; the default, no sets, is the caller's
     claim that no two contacts of S can occur at once). ``identified``: None, or
     ``(bool, why)`` of :func:`pathval.evaluation.contact_states.states_identified` (is the
-    contact state identified by the sensed force?). Shared by every evaluation backend so
+    contact state identified by the sensed force?). ``paired``: the contacts that cannot
+    act alone (:func:`pathval.evaluation.partners.lone_impossible`). Shared by every evaluation backend so
     that they classify identically."""
     reasons = list(ident.notes)
     results, joint = tuple(results), tuple(joint)
@@ -173,7 +175,7 @@ def classify_configuration(c, v, ident, results, *, index: int | None = None,
         return out(AMBIGUOUS)
     if not ident.contacts:
         return ConfigurationResult(c, v, FREE, True, ident.collision, (), tuple(reasons), index)
-    feasible, why = _feasible_reason(list(results))
+    feasible, why = _feasible_reason(list(results), paired)
     jv = joint_verdict(results, joint)
     if feasible:
         active = [r for r in results if r.region.label != 0]
@@ -404,7 +406,9 @@ def _evaluate_block(td, ch, certified, stats, motion_budget, corrective_budget, 
     for s, idf in enumerate(idents):
         out.append(classify_configuration(ch.c_exact[s], ch.v_exact[s], idf.ident, per[s],
                                           index=ch.start + s, joint=joint[s],
-                                          identified=named[s]))
+                                          identified=named[s], paired=lone_impossible(
+                                              td.task, [r.contact for r in per[s]],
+                                              ch.c_exact[s], ch.c_end[s])))
         if progress is not None:
             progress(ch.start + s + 1, total)
     return out

@@ -29,21 +29,32 @@ wide enclosures; a difference that is structurally zero is carried as ``None`` (
 in every arithmetic). For an object vertex on an obstacle edge whose relative rotation
 error is zero (no rotation uncertainty of the object nor of the obstacle's placement) the
 contact point relative to r and the normal are the same at ``c_A`` and ``c_P``, so
-``D = 0`` and the margin is exactly 0 (the deviation does not grow). Otherwise ``D`` is
-first order in the rotation error (vertex-edge) or in the slip along the object's edge
-(edge-vertex), ``Δ'`` takes both signs along the surface, and the margin is not proven:
-undetermined (``docs/model.md`` gives a realization where the deviation does grow).
+``D = 0`` and the margin is exactly 0 (the deviation does not grow) *while both have the
+same orientation*. Otherwise ``D`` is first order in the rotation error (vertex-edge) or in
+the slip along the object's edge (edge-vertex), ``Δ'`` takes both signs along the surface,
+and the margin is not proven: undetermined (``docs/model.md`` gives a realization where
+the deviation does grow).
+
+The margin certifies nothing where the compliant motion **turns** (the rotation of the
+reaction at ``c_A`` or ``c_P`` is not certainly 0): realizations reach the surface at
+different times (a translation error along the normal), the one in contact turns while
+the other still moves freely, and when both are in contact their orientations differ, so
+the deviation can grow although no rotation error was stated (``docs/model.md``; a
+physics rollout shows it). A face flush on a wall, two vertices on one edge, does not turn
+(:func:`rigid_vertex_edge_set`).
 
 Written once over interval arrays (any arithmetic of :mod:`exactgeo.arithmetics`).
 
-May use: :mod:`exactgeo`, :mod:`pathval.contacts.mechanics`, :mod:`pathval.contacts.planar`.
+May use: :mod:`exactgeo`, :mod:`pathval.contacts.features`, :mod:`pathval.contacts.mechanics`,
+:mod:`pathval.contacts.planar`.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ..contacts.mechanics import MODES, SLIDE_NEG, SLIDE_POS, STICK, ContactForms, \
+from ..contacts.features import VERTEX_EDGE
+from ..contacts.mechanics import BREAK, MODES, SLIDE_NEG, SLIDE_POS, STICK, ContactForms, \
     contact_forms, modes_and_labels
 from ..contacts.planar import inverse, rotate, rotation
 
@@ -176,28 +187,33 @@ def _reaction(f, mode, mu, b, inv_L2, cls, K):
 def constrained_margins(td, G, v_rel, mode_A, act, kinds, rigid, T, formula):
     """Enclosures of the constrained margin ``E' = 2 Δ'·D + T DᵀB⁻¹D`` of the active items
     ``act`` (indices into the batch of ``G``, their certain mode at ``c_A`` in ``mode_A``):
-    ``(margin, has, scale)``. ``kinds``: 0 vertex-edge, 1 edge-vertex (per active item);
-    ``rigid``: the item's relative rotation error is exactly zero (its parameter box has
-    zero object and obstacle rotations). ``has`` is False where the mode at ``c_P`` is not
-    certainly the mode at ``c_A`` (then ``E'`` means nothing). ``scale``: magnitudes of the
-    terms (floats) for the escalation's thin test, or None. ``formula``:
-    :func:`pathval.motion.corrective.margin_formula`. Certified."""
+    ``(margin, has, scale, still)``. ``kinds``: 0 vertex-edge, 1 edge-vertex (per active
+    item); ``rigid``: the item's relative rotation error is exactly zero (its parameter box
+    has zero object and obstacle rotations). ``has`` is False where the mode at ``c_P`` is
+    not certainly the mode at ``c_A`` (then ``E'`` means nothing). ``still``: the compliant
+    motion turns at neither ``c_A`` nor ``c_P`` (the rotation component of both reactions
+    is certainly exactly 0); where it may turn, ``E'`` certifies nothing, because
+    realizations that reach the surface at different times turn apart in between and the
+    deviation then grows (``docs/model.md``, proofs/constrained_corrective.py claim 8), so
+    :func:`pathval.motion.corrective.margins` uses ``E'`` only where ``has & still``.
+    ``scale``: magnitudes of the terms (floats) for the escalation's thin test, or None.
+    ``formula``: :func:`pathval.motion.corrective.margin_formula`. Certified."""
     cls = td.cls
     n = act.size
     margin = cls.zeros(n)
     has = np.ones(n, dtype=bool)
+    still = np.zeros(n, dtype=bool)
     scale = np.zeros(n) if not cls.exact else None
+    if not n:
+        return margin, has, scale, still
     zero = (kinds == 0) & rigid  # vertex on edge, no relative rotation: D = 0 exactly
-    J = np.flatnonzero(~zero)
-    if not J.size:
-        return margin, has, scale
-    I = act[J]
+    I = act
     vrx, vry, w = (x[I] for x in v_rel)
     gap = G.gap_c[I]
     nA = (G.nrx[I], G.nry[I])
     dA = (G.drx[I], G.dry[I])
     dth = G.dth[I]
-    ev = kinds[J] == 1
+    ev = kinds == 1
     rinv = inverse(rotation(dth))
     # the normal at c_P: vertex-edge the obstacle edge's (the same); edge-vertex the object
     # edge's at the orientation of c, R(−Δθ) ν_A
@@ -211,8 +227,8 @@ def constrained_margins(td, G, v_rel, mode_A, act, kinds, rigid, T, formula):
     dPx = cls.where(ev, dA[0] + ddx, rPx).rounded(80)
     dPy = cls.where(ev, dA[1] + ddy, rPy).rounded(80)
     dDx, dDy = (dA[0] - dPx).rounded(80), (dA[1] - dPy).rounded(80)
-    nDx = cls.where(ev, (nA[0] - nPx).rounded(80), cls.zeros(J.size))
-    nDy = cls.where(ev, (nA[1] - nPy).rounded(80), cls.zeros(J.size))
+    nDx = cls.where(ev, (nA[0] - nPx).rounded(80), cls.zeros(n))
+    nDy = cls.where(ev, (nA[1] - nPy).rounded(80), cls.zeros(n))
     D = Differences
     f = contact_forms((D(dPx, dDx), D(dPy, dDy)), (D(nPx, nDx), D(nPy, nDy)),
                       (D(vrx), D(vry), D(w)), D(td.b), D(td.bt), D(td.inv_L2))
@@ -223,32 +239,58 @@ def constrained_margins(td, G, v_rel, mode_A, act, kinds, rigid, T, formula):
     _, mode_P, _, _, _ = modes_and_labels(fP, mu)
     mA = mode_A[I]
     same = (mode_P == mA) & (mA > 0)
-    has[J] = same
+    has[:] = same
     mode = np.where(same, mA, -1)
-    for idx, fn, ft, N, Tt in _reaction(f, mode, mu, td.b, td.inv_L2, cls, J.size):
+    for idx, fn, ft, N, Tt in _reaction(f, mode, mu, td.b, td.inv_L2, cls, n):
+        turn = (fn * N[2]) + (ft * Tt[2])  # the rotation component of w_R (times b_θ)
+        still[idx] = _certainly_zero(turn.p) & _certainly_zero(turn.actual())
         Dw = [((fn * N[i]) + (ft * Tt[i])).d for i in range(3)]
         Dw = [cls.zeros(idx.size) if x is None else x.rounded(80) for x in Dw]
         pairing = ddx[idx] * Dw[0] + ddy[idx] * Dw[1] + dth[idx] * Dw[2]
         quad = (Dw[0].square() + Dw[1].square()) / td.b + Dw[2].square() / td.bt
-        margin[J[idx]] = formula(pairing, quad, T).rounded(80)
+        margin[idx] = formula(pairing, quad, T).rounded(80)
         if scale is not None:
-            scale[J[idx]] = 2.0 * (ddx[idx].mag() * Dw[0].mag() + ddy[idx].mag() * Dw[1].mag()
-                                   + dth[idx].mag() * Dw[2].mag()) + quad.mag()
-    return margin, has, scale
+            scale[idx] = 2.0 * (ddx[idx].mag() * Dw[0].mag() + ddy[idx].mag() * Dw[1].mag()
+                                + dth[idx].mag() * Dw[2].mag()) + quad.mag()
+    Z = np.flatnonzero(zero & same)
+    if Z.size:  # D = 0 exactly (claim 4): the margin is exactly 0
+        margin[Z] = cls.zeros(Z.size)
+        if scale is not None:
+            scale[Z] = 0.0
+    return margin, has, scale, still
 
 
-def rigid_vertex_edge_set(kinds, boxes) -> bool:
+def _certainly_zero(x) -> np.ndarray:
+    """True where the enclosure is exactly ``[0, 0]``."""
+    return np.asarray(x.mag() == 0, dtype=bool)
+
+
+def rigid_vertex_edge_set(task, contacts, boxes, modes) -> bool:
     """The constrained test of a contact *set* that slides together (``docs/model.md``):
-    True when every contact of the set is an object vertex on an obstacle edge (kind 0)
-    and every parameter box (:class:`pathval.contacts.features.ParameterBox`) has no
-    rotation error of the object nor of the obstacle's placement. Then, for a
-    realization where the set acts together at c_A, the translations at the orientation
-    of c where every contact of the set holds form an affine set that contains c_A's;
-    the nominal constrained configuration c_P is its point nearest to c, and at c_P every
-    contact point relative to r (the same body vertex at the same orientation) and every
-    normal (the same realized edge) is the one at c_A. The joint damping law has the same
-    data at both, so a joint motion that is certain (one solution) is the same at both:
-    D = 0, E' = 0, the deviation does not grow. Exact (a structural rule on the boxes)."""
-    return all(int(k) == 0 for k in kinds) and all(
-        b.obj_rot.lo == 0 and b.obj_rot.hi == 0 and b.obs_rot.lo == 0 and b.obs_rot.hi == 0
-        for b in boxes)
+    True when the set is at least two object vertices on **one** obstacle edge (kind
+    vertex-edge, the same obstacle and edge: a face flush on a wall), every contact is kept
+    by the certain joint motion (no mode is "break"), the object and that obstacle have no
+    shape tolerance (``task``: their realized shapes are the nominal ones), and no parameter box
+    (:class:`pathval.contacts.features.ParameterBox`) has a rotation error of the object
+    nor of the obstacle's placement.
+
+    Then two kept contacts with the same normal ν at distinct points of the edge's line
+    give ``ν·v + (d_i × ν) ω = 0`` for both, so ``((d₁ − d₂) × ν) ω = 0`` with
+    ``d₁ − d₂`` along the edge, non-zero: ω = 0, and the orientation is the one that puts
+    both vertices on the line, the same at c_A and at c_P whatever happened before (both
+    vertices touch at once). The translations at that orientation where the set holds form
+    an affine set containing c_A's; c_P is its point nearest to c, and at c_P every contact
+    point relative to r and every normal is the one at c_A. The joint damping law has the
+    same data at both, so a certain joint motion is the same at both: D = 0, E' = 0, the
+    deviation does not grow (proofs/constrained_corrective.py, claim 9). A set on two
+    edges (a peg on both walls of a hole) is not covered: its contacts need not engage at
+    once, and a single contact in between turns the realizations apart (claim 8). Exact (a
+    structural rule on the contacts, modes and boxes)."""
+    return len(contacts) >= 2 and all(c.kind == VERTEX_EDGE for c in contacts) and \
+        task.object.tolerance == 0 and \
+        all(task.obstacle(c.obstacle).tolerance == 0 for c in contacts) and \
+        len({(c.obstacle, c.obstacle_feature) for c in contacts}) == 1 and \
+        len({c.object_feature for c in contacts}) == len(contacts) and \
+        all(m != BREAK for m in modes) and all(
+            b.obj_rot.lo == 0 and b.obj_rot.hi == 0 and b.obs_rot.lo == 0 and b.obs_rot.hi == 0
+            for b in boxes)

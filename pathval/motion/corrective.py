@@ -142,8 +142,10 @@ def margins(td, G, v, T=1, method="paper", kinds=None, rigid=None):
     of min(E, E'), E' the margin against the nominal constrained configuration c_P: a box
     is error-corrective when the deviation from c_P does not grow (E' <= 0) or the paper's
     condition holds (E <= 0), and not when both fail (E > 0 and E' > 0); where the mode
-    at c_P is not certainly that at c_A, E' is not used (the box has no margin unless
-    E <= 0 is certain)."""
+    at c_P is not certainly that at c_A, or where the compliant motion may turn at c_A or
+    c_P (the rotation of its reaction is not certainly 0: realizations that reach the
+    surface at different times turn apart, ``docs/model.md``), E' is not used (the box has
+    no margin unless E <= 0 is certain)."""
     cls = td.cls
     vx, vy, w = v
     # velocities in the obstacle's actual frame (rotation-invariant quantities)
@@ -187,8 +189,9 @@ def margins(td, G, v, T=1, method="paper", kinds=None, rigid=None):
         raise ValueError(f"unknown error-corrective method {method!r}")
     if method == "constrained" and act.size:
         paper = margin[act]
-        con, has_c, sc = constrained_margins(td, G, (vrx, vry, w), mode, act, kinds[act],
-                                             rigid[act], T, margin_formula)
+        con, has_c, sc, still = constrained_margins(td, G, (vrx, vry, w), mode, act,
+                                                    kinds[act], rigid[act], T, margin_formula)
+        has_c = has_c & still  # E' certifies only a motion that does not turn
         pc, cc = paper.is_positive(), con.is_positive()
         # an enclosure of min(E, E') (E' only where the reference's mode is certain):
         # <= 0 certain when either is, > 0 certain when both are

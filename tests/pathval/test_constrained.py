@@ -193,11 +193,66 @@ def test_constrained_answers_hold_on_exact_realizations(th, obs_th, mu):
     assert counts[Truth.TRUE] >= 5, counts
     assert checked >= 5, checked
     if th == "0" and obs_th == "0":
-        # no rotation error: pressing configurations are certified where the paper's test is not
-        assert gained >= 5, gained
+        # no rotation error, but the tip's reaction turns the object (its moment is not 0):
+        # E' is not used (realizations reaching the slope at different times turn apart,
+        # docs/model.md), so only what the paper's test certifies is certified
+        assert gained == 0, gained
     else:
         # a rotation error: the deviation from the constrained reference grows at some samples
         assert violated >= 5, violated
+
+
+def floor_spec(mu="0", tol="0"):
+    """The tip of the pointed object right below r, over a level floor (edge 2, y = −5)."""
+    d = spec("0", "0", mu)
+    d["object"]["tolerance"] = tol
+    d["obstacle"][0]["vertices"] = [[-20, -30], [20, -30], [20, -5], [-20, -5]]
+    d["obstacle"][0]["tolerance"] = tol
+    return d
+
+
+FLOOR = BasicContact("vertex-edge", 0, "slope", 2)
+
+
+def test_a_motion_that_does_not_turn_is_certified_when_pressing():
+    """A frictionless tip right below r on a level floor, no tolerance and no rotation
+    error: the reaction has no moment (d × ν = 0, f_t = 0), so the compliant motion does not
+    turn at any c_A nor at c_P, and E' is used: configurations pressing into the floor are
+    TRUE where the paper's test is not. At sampled realizations (placement shift and
+    object translation within their bounds, the tip on the floor) the reaction solved here
+    again at c_A and at c_P is the same and E' = 0. With friction (or a tolerance) the
+    reaction turns the object and nothing the paper's test refuses is certified. Fails if the rotation gate
+    refused a motion that does not turn, or let one that turns through."""
+    task = parse_task(floor_spec())
+    rng = random.Random(5)
+    gained = 0
+    for v in [(F(3, 10), F(-1, 5), F(0)), (F(-1, 2), F(-1, 10), F(0))]:
+        qv = tuple(Q(x) for x in v)
+        for cy in ["0.9", "0.8", "0.7"]:
+            for T in (0, 1):
+                c = (Q(0), Q(cy), 0)
+                res = error_corrective(task, c, FLOOR, qv, T=T, method="constrained")
+                paper = error_corrective(task, c, FLOOR, qv, T=T, method="paper")
+                assert res.value is Truth.TRUE, (v, cy, T, res)
+                gained += paper.value is not Truth.TRUE
+                for _ in range(6):  # the oracle: c_A and c_P have one reaction, E' = 0
+                    px = F(rng.randint(-50, 50), 1000)
+                    tx = F(rng.randint(-500, 500), 1000)
+                    nu = (F(0), F(40))
+                    d = (F(0), F(-6))  # the tip relative to r, at c_A and at c_P
+                    wA = reaction(d, nu, v, F(0), F(1), F(50))[1]
+                    wP = reaction(d, nu, v, F(0), F(1), F(50))[1]
+                    dP = (tx - px, F(0), F(0))  # c_A − c_P: along the floor
+                    D = [a - b for a, b in zip(wA, wP)]
+                    assert wA[2] == 0 and sum(x * y for x, y in zip(dP, D)) == 0
+    assert gained >= 6, gained
+    turning = parse_task(floor_spec(mu="0.3"))
+    for cy in ["0.9", "0.8"]:
+        c = (Q(0), Q(cy), 0)
+        qv = (Q(F(3, 10)), Q(F(-1, 5)), Q(0))
+        con = error_corrective(turning, c, FLOOR, qv, T=0, method="constrained").value
+        paper = error_corrective(turning, c, FLOOR, qv, T=0, method="paper").value
+        assert paper is not Truth.TRUE and con is not Truth.TRUE, (cy, con, paper)
 
 
 def test_rotation_error_is_never_certified_when_pressing():

@@ -60,7 +60,7 @@ def _growths(task, indices):
     return [(gr, 2 * pen + halving) for gr, pen in out]
 
 
-@pytest.mark.parametrize("i", [0, 4])
+@pytest.mark.parametrize("i", [4, 6])
 def test_certified_slides_do_not_drift_from_the_constrained_motion(i):
     task = _task(i)
     assert task.uncertainty.gripper.theta == 0
@@ -79,8 +79,9 @@ def test_the_check_catches_a_test_that_ignores_rotation_errors(monkeypatch):
     orig = corrective.constrained_margins
 
     def broken(td, G, v_rel, mode_A, act, kinds, rigid, T, formula):
-        return orig(td, G, v_rel, mode_A, act, np.zeros_like(kinds), np.ones_like(rigid), T,
-                    formula)
+        m, h, s, still = orig(td, G, v_rel, mode_A, act, np.zeros_like(kinds),
+                              np.ones_like(rigid), T, formula)
+        return m, h, s, np.ones_like(still)
 
     monkeypatch.setattr(corrective, "constrained_margins", broken)
     assert evaluate_path(task).path_class == "compliant"  # the broken test certifies it

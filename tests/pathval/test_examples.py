@@ -27,7 +27,7 @@ GOLDEN = {
     "guarded_wedge_on_floor.toml": "guarded",
     "free_cluttered.toml": "free",
     "peg_along_wall.toml": "compliant",
-    "peg_along_wall_tilted.toml": "compliant",
+    "peg_along_wall_tilted.toml": "guarded",
     "peg_chamfer_insertion.toml": "ambiguous",
     "peg_in_hole_jam.toml": "guarded",
     "peg_in_hole_slide.toml": "compliant",
@@ -140,41 +140,49 @@ def _sliding(rep, lo, hi):
     return [rep.configurations[i] for i in range(lo, hi)]
 
 
-@pytest.mark.parametrize("name", ["peg_along_wall.toml", "peg_along_wall_tilted.toml"])
-def test_wall_examples_slide_compliantly_and_the_paper_cannot_say_so(name):
-    """The peg pushed up a wall while pressing into it: every sample and piece compliant
-    under the constrained test, each with the peg's left corners (flush: vertices 0 and 3;
-    tilted: vertex 3 only) sliding up (region 3); the paper's test certifies none (it fails
-    by construction when the nominal path presses into the surface)."""
-    task, rep = _report(name)
+def test_flush_wall_slide_is_compliant_and_the_paper_cannot_say_so():
+    """The square peg pushed up a wall while pressing into it, its left face flush: every
+    sample and piece compliant under the constrained test, with the peg's left corners
+    (vertices 0 and 3) sliding up (region 3) together: the joint motion of the flush face
+    does not turn and neither corner can act alone (pathval.evaluation.partners); the
+    paper's test certifies none (it fails by construction when the nominal path presses
+    into the surface)."""
+    task, rep = _report("peg_along_wall.toml")
     assert rep.counts["compliant"] == rep.total_samples
     assert {p.cls for p in rep.segments} == {"compliant"}
-    want = {0, 3} if name == "peg_along_wall.toml" else {3}
     for r in rep.configurations:
         active = [cr for cr in r.contacts if cr.region.label != 0]
-        assert {cr.contact.object_feature for cr in active} == want
+        assert {cr.contact.object_feature for cr in active} == {0, 3}
         assert {cr.region.label for cr in active} == {3}
     paper = evaluate_path(task.replace(corrective="paper"), continuous=False)
     assert paper.counts["compliant"] == 0
 
 
-def test_chamfer_insertion_slide_is_compliant():
-    """The chamfer-following insertion: the slide down the chamfer (samples 31-92) is
-    compliant with the peg's corner on the chamfer (region 1); the paper's test leaves it
-    guarded (90 free, 6 compliant, 56 guarded, 13 ambiguous; the issue's 91/6/56/12 before
-    the joint sets of issue 11); the only ambiguous samples are where the corner passes the
-    chamfer's lower end."""
+def test_single_corner_slides_turn_and_are_not_certified():
+    """The tilted peg (one corner on the wall) and the chamfer-following insertion (one
+    corner on the chamfer): the single corner's reaction turns the peg, so realizations
+    that reach the surface at different times turn apart and the deviation from the
+    constrained motion can grow (proofs/constrained_corrective.py, claim 8): the test of
+    constrained motion certifies nothing the paper's test does not, and the counts are the
+    paper's (tilted: guarded at every sample; chamfer: 90 free, 6 compliant, 56 guarded,
+    13 ambiguous, the issue's 91/6/56/12 before the joint sets of issue 11). Fails if a
+    turning single contact were certified by E' (the rotation gate removed)."""
+    task, rep = _report("peg_along_wall_tilted.toml")
+    assert rep.counts["guarded"] == rep.total_samples
+    for r in rep.configurations:
+        active = [cr for cr in r.contacts if cr.region.label != 0]
+        assert {cr.contact.object_feature for cr in active} == {3}
+        assert {cr.region.label for cr in active} == {3}
     task, rep = _report("peg_chamfer_insertion.toml")
-    assert rep.counts == {"free": 90, "compliant": 62, "guarded": 0, "ambiguous": 13,
-                          "colliding": 0}
-    for r in _sliding(rep, 31, 93):
-        assert r.cls == "compliant"
+    want = {"free": 90, "compliant": 6, "guarded": 56, "ambiguous": 13, "colliding": 0}
+    assert rep.counts == want
+    for r in _sliding(rep, 37, 93):
+        assert r.cls == "guarded"
         assert {(cr.contact.object_feature, cr.contact.obstacle_feature, cr.region.label)
                 for cr in r.contacts if cr.region.label != 0} == {(0, 2, 1)}
     assert all(93 <= i <= 105 for i in rep.ambiguous)
     paper = evaluate_path(task.replace(corrective="paper"), continuous=False)
-    assert paper.counts == {"free": 90, "compliant": 6, "guarded": 56, "ambiguous": 13,
-                            "colliding": 0}
+    assert paper.counts == want
 
 
 def test_free_example_details():

@@ -1,0 +1,117 @@
+"""Contacts that cannot act alone (pathval.evaluation.partners.lone_impossible) against
+sampled exact realizations.
+
+The flush wall example: the peg's left corners (vertices 0 and 3) on the wall's edge 1.
+For each contact the rule declares unable to act alone, realizations are drawn with exact
+rationals (the object's pose error and the wall's placement translation within their
+bounds, the vertex put exactly on the wall's line); the partner must then lie on the
+wall's edge too. Near the wall's top end the upper corner can pass beyond it, so the lower
+corner can touch alone: the rule must not declare it, and the oracle finds a realization
+where it does touch alone (or the case tests nothing). Orientations other than 0, shape
+tolerances and orientation errors are outside the rule: nothing is declared.
+
+What makes it fail: a partner not checked against the edge's extent, a slack that misses
+the placement error, the rule applied with a tolerance or an orientation error.
+"""
+
+import random
+from fractions import Fraction as F
+from pathlib import Path
+
+from pathval import load_task
+from pathval.contacts.canonical import canonical_task
+from pathval.contacts.features import BasicContact
+from pathval.evaluation.partners import lone_impossible
+
+WALL = Path(__file__).resolve().parents[2] / "examples" / "peg_along_wall.toml"
+LOW = BasicContact("vertex-edge", 0, "wall", 1)
+HIGH = BasicContact("vertex-edge", 3, "wall", 1)
+
+
+def _task(**changes):
+    task = canonical_task(load_task(WALL))
+    return task.replace(**changes) if changes else task
+
+
+def _alone(task, c, contact, partner, rng, n=400):
+    """Realizations (exact) where ``contact`` touches and ``partner`` is off the edge."""
+    q = lambda x: F(str(x))  # noqa: E731  (fmpq -> Fraction, exactly)
+    X = q(task.uncertainty.gripper.x + task.uncertainty.object_in_gripper.x)
+    Y = q(task.uncertainty.gripper.y + task.uncertainty.object_in_gripper.y)
+    ob = task.obstacle("wall")
+    (ax, ay), (bx, by) = [(q(x), q(y)) for x, y in ob.edge(1)]
+    verts = [(q(x), q(y)) for x, y in task.object.vertices]
+    plx, ply = q(ob.placement.x), q(ob.placement.y)
+    found = []
+    for _ in range(n):
+        ty = F(rng.randint(-1000, 1000), 1000) * Y
+        py = F(rng.randint(-1000, 1000), 1000) * ply
+        px = F(rng.randint(-1000, 1000), 1000) * plx
+        vi, vj = verts[contact.object_feature], verts[partner.object_feature]
+        # the object's translation along x solved so that vertex i is on the wall's line
+        tx = (F(ax) + px) - (F(c[0]) + F(vi[0]))
+        if abs(tx) > X:
+            continue
+        yi = F(c[1]) + F(vi[1]) + ty
+        if not (F(ay) + py <= yi <= F(by) + py):
+            continue  # vertex i is not on the edge itself
+        xj, yj = F(c[0]) + F(vj[0]) + tx, F(c[1]) + F(vj[1]) + ty
+        on = xj == F(ax) + px and F(ay) + py <= yj <= F(by) + py
+        if not on:
+            found.append((tx, ty, px, py))
+    return found
+
+
+def test_flush_corners_cannot_touch_alone():
+    task = _task()
+    rng = random.Random(3)
+    c = (0, F(20), 0)
+    got = lone_impossible(task, [LOW, HIGH], c)
+    assert got == {LOW, HIGH}
+    assert not _alone(task, c, LOW, HIGH, rng) and not _alone(task, c, HIGH, LOW, rng)
+    # on a piece: both ends checked
+    assert lone_impossible(task, [LOW, HIGH], c, (F(-1, 20), F(30), 0)) == {LOW, HIGH}
+
+
+def test_a_corner_whose_partner_can_pass_the_wall_end_may_touch_alone():
+    task = _task()
+    rng = random.Random(4)
+    c = (0, F(5497, 100), 0)  # the upper corner at y = 59.97, 0.03 below the wall's top
+    got = lone_impossible(task, [LOW, HIGH], c)
+    assert LOW not in got and HIGH in got
+    assert _alone(task, c, LOW, HIGH, rng)  # the oracle: the lower corner touches alone
+    assert not _alone(task, c, HIGH, LOW, rng)
+    # a piece that ends there: the end decides
+    assert LOW not in lone_impossible(task, [LOW, HIGH], (0, F(20), 0), c)
+
+
+def test_outside_the_rule_nothing_is_declared():
+    task = _task()
+    assert lone_impossible(task, [LOW, HIGH], (0, F(20), F(1, 1000))) == frozenset()
+    tol = task.replace(object=task.object.__class__(task.object.vertices, F(1, 50)))
+    assert lone_impossible(tol, [LOW, HIGH], (0, F(20), 0)) == frozenset()
+    u = task.uncertainty
+    rot = task.replace(uncertainty=u.__class__(u.gripper.__class__(u.gripper.x, u.gripper.y,
+                                                                   F(1, 1000)),
+                                               u.object_in_gripper))
+    assert lone_impossible(rot, [LOW, HIGH], (0, F(20), 0)) == frozenset()
+    assert lone_impossible(task, [LOW], (0, F(20), 0)) == frozenset()
+
+
+def test_the_wall_placement_error_counts_in_the_extent():
+    """The upper corner 0.1 below the wall's top, with the object's 0.1 of translation
+    error: on the edge for every realization when the wall is placed exactly, not when the
+    wall may also be 0.02 lower (then the lower corner can touch alone)."""
+    import dataclasses
+
+    from pathval.task.model import PoseBound
+
+    task = _task()
+    c = (0, F(549, 10), 0)  # the upper corner at y = 59.9
+    assert LOW in lone_impossible(task, [LOW, HIGH], c)
+    assert not _alone(task, c, LOW, HIGH, random.Random(5))
+    ob = task.obstacle("wall")
+    placed = task.replace(obstacles=(dataclasses.replace(
+        ob, placement=PoseBound(F(1, 50), F(1, 50), 0)),))
+    assert LOW not in lone_impossible(placed, [LOW, HIGH], c)
+    assert _alone(placed, c, LOW, HIGH, random.Random(5), n=4000)
