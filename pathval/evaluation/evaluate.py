@@ -10,7 +10,8 @@ the order of S:
    broken the command never moves in contact, the §3.1 intent).
 3. Motion-feasible: either M has one contact with region 1..6, or M has several contacts
    all with the same region 1..4 (the pseudo-code admits sticking regions 5, 6 only when a
-   single contact is involved), and Error-Corrective is TRUE (certified) at each of them,
+   single contact is involved), and Error-Corrective is TRUE (certified) at each of them
+   that can act alone (:mod:`pathval.evaluation.partners`),
    **and** every set of two or more contacts that may act together has a certain joint
    motion that allows it (:mod:`pathval.evaluation.joint_sets`: not jammed, carried by at
    most one contact). Then COMPLIANT (FREE when M is empty and every such set breaks).
@@ -55,7 +56,7 @@ from ..errors import PathvalError
 from .escalation import robust_test, thin_corrective, thin_motion
 from .contact_states import identified_samples
 from .joint_sets import joint_groups, joint_verdict
-from .partners import lone_impossible
+from .partners import paired_contacts
 from ..contacts.features import body_pose_error_bound
 from ..contacts.identification import ContactIdentification, identify_block
 from ..limits import MAX_SAMPLES, check_sample_count, segment_sample_count
@@ -406,9 +407,9 @@ def _evaluate_block(td, ch, certified, stats, motion_budget, corrective_budget, 
     for s, idf in enumerate(idents):
         out.append(classify_configuration(ch.c_exact[s], ch.v_exact[s], idf.ident, per[s],
                                           index=ch.start + s, joint=joint[s],
-                                          identified=named[s], paired=lone_impossible(
-                                              td.task, [r.contact for r in per[s]],
-                                              ch.c_exact[s], ch.c_end[s])))
+                                          identified=named[s], paired=paired_contacts(
+                                              td.task, per[s], joint[s], ch.c_exact[s],
+                                              ch.c_end[s])))
         if progress is not None:
             progress(ch.start + s + 1, total)
     return out

@@ -34,7 +34,7 @@ from exactgeo import Q
 
 from ..contacts.features import VERTEX_EDGE, body_pose_error_bound
 
-__all__ = ["lone_impossible"]
+__all__ = ["lone_impossible", "paired_contacts"]
 
 
 def _rigid(task, obstacle) -> bool:
@@ -89,3 +89,12 @@ def lone_impossible(task, contacts, c, c_end=None) -> frozenset:
                 out.add(ci)
                 break
     return frozenset(out)
+
+
+def paired_contacts(task, results, joint, c, c_end=None) -> frozenset:
+    """The contacts of ``results`` (per-contact results of one sample or piece) that need
+    no lone motion: :func:`lone_impossible`, kept only where a set containing the contact
+    was analysed (``joint``: its :class:`pathval.motion.joint.JointResult` list), so that
+    what does occur, the set, is decided by its joint motion."""
+    lone = lone_impossible(task, [r.contact for r in results], c, c_end)
+    return frozenset(x for x in lone if any(x in j.contacts for j in joint))

@@ -88,3 +88,38 @@ def test_the_check_catches_a_test_that_ignores_rotation_errors(monkeypatch):
     monkeypatch.undo()
     res = _growths(task, range(12))
     assert any(gr > allowed for gr, allowed in res), res
+
+
+def test_a_turning_slide_drifts_and_is_not_certified(monkeypatch):
+    """The generated tilted slide slide-1-9 (one corner on the face, no orientation error,
+    b_θ = 25): without the rotation gate (``--break turn`` of the tool, E' used where the
+    compliant motion turns) the test certified it, and the physics check found the
+    realization below, whose deviation from the constrained motion grows beyond the
+    simulation's error: the actual object reaches the face after the reference, which has
+    turned meanwhile (proofs/constrained_corrective.py, claim 8). With the gate the path
+    is not certified. Fails if the gate is removed (the first assertion) or if this
+    realization stopped drifting (then the demonstration is gone)."""
+    from pathval.simulation import realization_rng as rr
+
+    task = _task(9)
+    assert task.uncertainty.gripper.theta == 0
+    assert evaluate_path(task).path_class != "compliant"
+    import pathval.motion.corrective as corrective
+    orig = corrective.constrained_margins
+
+    def no_gate(td, G, v_rel, mode_A, act, kinds, rigid, T, formula):
+        m, h, s, still = orig(td, G, v_rel, mode_A, act, kinds, rigid, T, formula)
+        return m, h, s, np.ones_like(still)
+
+    monkeypatch.setattr(corrective, "constrained_margins", no_gate)
+    assert evaluate_path(task).path_class == "compliant"  # certified without the gate
+    monkeypatch.undo()
+    tol = default_tolerances(task, float(task.path.step) / 40)
+    L2 = float(task.control.b_theta / task.control.b)
+    real = sample_realization(task, rr(1, 3024))  # the tool's realization key
+    ra, rp = check.pair(task, real, tol)
+    gr = check.growth(task, ra, rp, L2, tol.dt)[0]
+    ha, hp = check.pair(task, real, tol.halved())
+    halving = abs(check.growth(task, ha, hp, L2, tol.dt / 2)[0] - gr)
+    allowed = 2 * max(ra.max_penetration, rp.max_penetration) + halving
+    assert gr > allowed, (gr, allowed)

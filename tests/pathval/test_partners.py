@@ -115,3 +115,18 @@ def test_the_wall_placement_error_counts_in_the_extent():
         ob, placement=PoseBound(F(1, 50), F(1, 50), 0)),))
     assert LOW not in lone_impossible(placed, [LOW, HIGH], c)
     assert _alone(placed, c, LOW, HIGH, random.Random(5), n=4000)
+
+
+def test_a_lone_motion_is_skipped_only_where_the_set_is_analysed():
+    """paired_contacts keeps a contact only when a joint result containing it exists:
+    without the set's analysis the lone motion is still asked for."""
+    import types
+
+    from pathval.evaluation.partners import paired_contacts
+
+    task = _task()
+    res = [types.SimpleNamespace(contact=LOW), types.SimpleNamespace(contact=HIGH)]
+    c = (0, F(20), 0)
+    assert paired_contacts(task, res, (), c) == frozenset()
+    both = types.SimpleNamespace(contacts=(LOW, HIGH))
+    assert paired_contacts(task, res, (both,), c) == {LOW, HIGH}
