@@ -34,7 +34,8 @@ with dΔ'/dt = B⁻¹ D, D = w_R(c_A) − w_R(c_P). This script shows:
    grows, so the test must not certify rotating single contacts (docs/model.md);
 8. with no rotation error at all, two realizations of that peg reaching the wall at
    different times turn apart (the single corner's reaction has a moment) and then E' > 0
-   for a slip along the wall: E' certifies nothing where the motion turns, and the code
+   for a slip along the wall, and likewise for the corner of the chamfer-following
+   insertion on its 45° chamfer: E' certifies nothing where the motion turns, and the code
    reports `still` only where the moments at c_A and c_P are exactly 0 (checked against
    the reference at the random points), and margins(method="constrained") uses E' only
    there (the decision rule of claim 5);
@@ -428,6 +429,41 @@ claim(f"the second realization reaches the wall {mp.nstr(dt8, 4)} time units lat
       f"{mp.nstr(worst8, 6)} > 0: the deviation grows, so a motion that turns is not "
       f"certified by E' (the rotation gate, pathval.motion.corrective.margins)",
       worst8 > 0 and abs(dth8) > 0)
+
+# the chamfer-following insertion (peg_chamfer_insertion.toml): the peg's lower-left
+# corner d = (−5, 0) (r at the bottom's middle) on the 45° chamfer of outward normal
+# (1, 1)/√2, command of the chamfer segment (1.8, −1.9)/53 per step, μ = 0.2,
+# B = diag(1, 1, 400); the realizations 0.1 apart across the chamfer
+n8 = mp.matrix([1, 1]) / mp.sqrt(2)
+t8 = mp.matrix([n8[1], -n8[0]])
+v8 = [mp.mpf("1.8") / 53, mp.mpf("-1.9") / 53, 0]
+U8 = mp.matrix([-5, 0])
+found8 = None
+for m8 in (mechanics.SLIDE_POS, mechanics.SLIDE_NEG):
+    wP, fP8, _ = reaction(*forms(U8, n8), v8, 1, 400, mp.mpf("0.2"), m8)
+    vo = [v8[0] + wP[0], v8[1] + wP[1], wP[2] / 400]
+    slip = (vo[0] - vo[2] * U8[1]) * t8[0] + (vo[1] + vo[2] * U8[0]) * t8[1]
+    normal = (vo[0] - vo[2] * U8[1]) * n8[0] + (vo[1] + vo[2] * U8[0]) * n8[1]
+    if fP8 >= 0 and (slip > 0) == (m8 == mechanics.SLIDE_POS) and abs(normal) < mp.mpf(10)**-15:
+        found8 = (m8, wP)
+claim("  the chamfer witness has one consistent sliding mode (f_n >= 0, slip along it)",
+      found8 is not None)
+m8, wP8c = found8
+vn8 = -(v8[0] * n8[0] + v8[1] * n8[1])  # the command's speed into the chamfer
+dth8c = wP8c[2] / 400 * (mp.mpf("0.1") / vn8)
+worst8c = None
+for sl in (mp.mpf("-0.1"), mp.mpf("0.1")):
+    dA = rot(dth8c) * U8
+    wA, fA8, _ = reaction(*forms(dA, n8), v8, 1, 400, mp.mpf("0.2"), m8)
+    # c_A − c_P: the slip along the chamfer plus what keeps the turned corner on it
+    shift = -((dA[0] - U8[0]) * n8[0] + (dA[1] - U8[1]) * n8[1])
+    Dd = mp.matrix([sl * t8[0] + shift * n8[0], sl * t8[1] + shift * n8[1], dth8c])
+    e8c = 2 * (Dd.T * (wA - wP8c))[0]
+    worst8c = e8c if worst8c is None else max(worst8c, e8c)
+claim(f"the chamfer insertion: the corner's reaction turns the peg "
+      f"(ω = {mp.nstr(wP8c[2] / 400, 4)}), realizations 0.1 apart across the chamfer turn "
+      f"apart by {mp.nstr(dth8c, 4)} rad, and then max E' = {mp.nstr(worst8c, 6)} > 0",
+      worst8c > 0 and abs(dth8c) > 0)
 
 # 9. ------------------------------------------------------------------------------------
 # two kept contacts on one edge: the constraint rows ν·v + (d_i × ν) ω = 0 with

@@ -11,9 +11,12 @@ more than the simulation's own error (twice the deeper penetration, plus the dif
 of the growth between the pair rolled out at the time step and at half of it).
 
 What makes it fail: a certified path whose realizations drift apart from the constrained
-nominal motion. The second test breaks the test on purpose (every contact treated as free
-of rotation error, ``--break rigid`` of the tool): it then certifies a task with a
-0.024 rad orientation error, and the rollouts catch it.
+nominal motion. The first test takes two flush slides (the face on the wall: what the test
+certifies). The second breaks the test on purpose (every contact treated as free of
+rotation error, ``--break rigid`` of the tool): it then certifies a task with a 0.024 rad
+orientation error, and the rollouts catch it. The third removes the rotation gate
+(``--break turn``): a tilted slide with no orientation error is then certified, and the
+realization the tool found drifts.
 """
 
 import importlib.util
