@@ -33,6 +33,7 @@ __all__ = [
     "ContactGeometry",
     "body_pose_error_bound",
     "parameter_box",
+    "realized_as_nominal",
     "candidate_contacts",
     "touch_code",
     "compatible_code",
@@ -145,6 +146,16 @@ def body_pose_error_bound(task) -> tuple[fmpq, fmpq, fmpq]:
         gc.y + gd.y + gd.x * gc.theta,
         gc.theta + gd.theta,
     )
+
+
+def realized_as_nominal(task, obstacle) -> bool:
+    """True when every realization has the nominal shapes and the nominal relative
+    orientation of the object and ``obstacle`` (an Obstacle): no shape tolerance (a) of
+    either, no orientation error of the gripper (c) nor of the grasp (d), none of the
+    obstacle's placement (b). Only translations remain uncertain. Exact."""
+    u = task.uncertainty
+    return task.object.tolerance == 0 and obstacle.tolerance == 0 and \
+        u.gripper.theta == 0 and u.object_in_gripper.theta == 0 and obstacle.placement.theta == 0
 
 
 def parameter_box(task, obstacle) -> ParameterBox:

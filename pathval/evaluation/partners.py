@@ -32,15 +32,9 @@ from __future__ import annotations
 
 from exactgeo import Q
 
-from ..contacts.features import VERTEX_EDGE, body_pose_error_bound
+from ..contacts.features import VERTEX_EDGE, body_pose_error_bound, realized_as_nominal
 
 __all__ = ["lone_impossible", "paired_contacts"]
-
-
-def _rigid(task, obstacle) -> bool:
-    u = task.uncertainty
-    return task.object.tolerance == 0 and obstacle.tolerance == 0 and \
-        u.gripper.theta == 0 and u.object_in_gripper.theta == 0 and obstacle.placement.theta == 0
 
 
 def _partner_on_edge(task, obstacle, edge, vj, ends) -> bool:
@@ -72,7 +66,7 @@ def lone_impossible(task, contacts, c, c_end=None) -> frozenset:
         if ci.kind != VERTEX_EDGE:
             continue
         ob = task.obstacle(ci.obstacle)
-        if not _rigid(task, ob):
+        if not realized_as_nominal(task, ob):
             continue
         a, b = ob.edge(ci.obstacle_feature)
         ux, uy = b[0] - a[0], b[1] - a[1]

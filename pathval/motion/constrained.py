@@ -53,7 +53,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..contacts.features import VERTEX_EDGE
+from ..contacts.features import VERTEX_EDGE, realized_as_nominal
 from ..contacts.mechanics import BREAK, MODES, SLIDE_NEG, SLIDE_POS, STICK, ContactForms, \
     contact_forms, modes_and_labels
 from ..contacts.planar import inverse, rotate, rotation
@@ -265,14 +265,14 @@ def _certainly_zero(x) -> np.ndarray:
     return np.asarray(x.mag() == 0, dtype=bool)
 
 
-def rigid_vertex_edge_set(task, contacts, boxes, modes) -> bool:
+def rigid_vertex_edge_set(task, contacts, modes) -> bool:
     """The constrained test of a contact *set* that slides together (``docs/model.md``):
     True when the set is at least two object vertices on **one** obstacle edge (kind
     vertex-edge, the same obstacle and edge: a face flush on a wall), every contact is kept
-    by the certain joint motion (no mode is "break"), the object and that obstacle have no
-    shape tolerance (``task``: their realized shapes are the nominal ones), and no parameter box
-    (:class:`pathval.contacts.features.ParameterBox`) has a rotation error of the object
-    nor of the obstacle's placement.
+    by the certain joint motion (no mode is "break"), and every realization has the nominal
+    shapes and relative orientation
+    (:func:`pathval.contacts.features.realized_as_nominal`: no shape tolerance, no
+    orientation error of the object nor of the obstacle's placement).
 
     Then two kept contacts with the same normal ν at distinct points of the edge's line
     give ``ν·v + (d_i × ν) ω = 0`` for both, so ``((d₁ − d₂) × ν) ω = 0`` with
@@ -285,12 +285,9 @@ def rigid_vertex_edge_set(task, contacts, boxes, modes) -> bool:
     deviation does not grow (proofs/constrained_corrective.py, claim 9). A set on two
     edges (a peg on both walls of a hole) is not covered: its contacts need not engage at
     once, and a single contact in between turns the realizations apart (claim 8). Exact (a
-    structural rule on the contacts, modes and boxes)."""
+    structural rule on the task, the contacts and their modes)."""
     return len(contacts) >= 2 and all(c.kind == VERTEX_EDGE for c in contacts) and \
-        task.object.tolerance == 0 and \
-        all(task.obstacle(c.obstacle).tolerance == 0 for c in contacts) and \
         len({(c.obstacle, c.obstacle_feature) for c in contacts}) == 1 and \
         len({c.object_feature for c in contacts}) == len(contacts) and \
-        all(m != BREAK for m in modes) and all(
-            b.obj_rot.lo == 0 and b.obj_rot.hi == 0 and b.obs_rot.lo == 0 and b.obs_rot.hi == 0
-            for b in boxes)
+        all(m != BREAK for m in modes) and \
+        realized_as_nominal(task, task.obstacle(contacts[0].obstacle))

@@ -441,7 +441,7 @@ def joint_corrective(td, ch, smp, items, modes, T, budget=DEFAULT_JOINT_BUDGET):
     contacts = [td.contact_of(it) for it in items]
     roots = [parameter_box(task, task.obstacle(c.obstacle)) for c in contacts]
     if getattr(task, "corrective", "paper") == "constrained" and \
-            rigid_vertex_edge_set(task, contacts, roots, modes):
+            rigid_vertex_edge_set(task, contacts, modes):
         return Truth.TRUE, None  # the constrained test: D = 0 exactly
     obs = {it.obs for it in items}
     if len(obs) > 1 and any(ob.placement.x or ob.placement.y or ob.placement.theta

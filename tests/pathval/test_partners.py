@@ -230,21 +230,19 @@ def test_the_flush_set_rule_needs_one_edge_kept_contacts_no_tolerance_no_rotatio
     one edge, both kept; False for contacts on two edges (a peg on both walls: they engage
     one after the other and turn in between), a contact that breaks, a shape tolerance,
     an orientation error, or a single contact."""
-    from pathval.contacts.features import parameter_box
+    import dataclasses
+
     from pathval.motion.constrained import rigid_vertex_edge_set as rule
 
     task = _task()
-    box = parameter_box(task, task.obstacle("wall"))
-    boxes = [box, box]
     kept = ("slide-", "slide-")
-    assert rule(task, [LOW, HIGH], boxes, kept)
-    assert not rule(task, [LOW, BasicContact("vertex-edge", 3, "wall", 2)], boxes, kept)
-    assert not rule(task, [LOW, HIGH], boxes, ("slide-", "break"))
-    assert not rule(task, [LOW], [box], ("slide-",))
+    assert rule(task, [LOW, HIGH], kept)
+    assert not rule(task, [LOW, BasicContact("vertex-edge", 3, "wall", 2)], kept)
+    assert not rule(task, [LOW, HIGH], ("slide-", "break"))
+    assert not rule(task, [LOW], ("slide-",))
     tol = task.replace(object=task.object.__class__(task.object.vertices, F(1, 50)))
-    assert not rule(tol, [LOW, HIGH], boxes, kept)
-    import dataclasses
-
-    from exactgeo import Interval
-    turned = dataclasses.replace(box, obj_rot=Interval(F(-1, 1000), F(1, 1000)))
-    assert not rule(task, [LOW, HIGH], [turned, turned], kept)
+    assert not rule(tol, [LOW, HIGH], kept)
+    ob = task.obstacle("wall")
+    turned = task.replace(obstacles=(dataclasses.replace(
+        ob, placement=dataclasses.replace(ob.placement, theta=F(1, 1000))),))
+    assert not rule(turned, [LOW, HIGH], kept)
