@@ -57,6 +57,7 @@ from exactgeo import Q
 from .mechanics import BREAK, MODES, SLIDE_NEG, SLIDE_POS, STICK
 
 __all__ = [
+    "assignment_rows",
     "MAX_JOINT_CONTACTS",
     "UNIQUE",
     "ILL_POSED",
@@ -193,12 +194,13 @@ def feasible_point(constraints, n: int):
 
 
 # --------------------------------------------------------------------------- one assignment
-def assignment_system(contacts, v_c, il2, mu, assignment):
-    """The linear system of one mode assignment: ``(G, h, W, R, owners)`` with
-    ``G = R M W``, ``h = R v_c`` (solve ``G x = −h``), ``W`` the reaction generators
-    (columns, as 3-tuples, in ``F = W x``), ``R`` the constrained rows, ``owners[j]`` =
-    (contact, "n" | "t") of unknown j. ``il2 = b / b_θ``; ``mu`` one coefficient per
-    contact."""
+def assignment_rows(contacts, assignment, mu):
+    """The reaction generators ``W`` (3-tuples), the constrained rows ``R`` and their
+    owners ``(contact, "n" | "t")`` of one mode assignment: a stick contributes N and T
+    to both, a slide its friction cone's edge ``N − σμT`` (σ = +1 for slide+) to W and N
+    to R, a break nothing. ``contacts``: per contact ``(N, T)``; ``mu`` one coefficient
+    per contact. Written once for every arithmetic (the exact joint motion here, the
+    certified one of :mod:`pathval.motion.joint`)."""
     W, R, owners = [], [], []
     for i, ((N, T), m) in enumerate(zip(contacts, assignment)):
         if m == BREAK:
@@ -208,10 +210,19 @@ def assignment_system(contacts, v_c, il2, mu, assignment):
             R += [N, T]
             owners += [(i, "n"), (i, "t")]
         else:
-            s = 1 if m == SLIDE_POS else -1
-            W.append(tuple(n - s * mu[i] * t for n, t in zip(N, T)))
+            mt = [mu[i] * t for t in T]
+            W.append(tuple(n - x for n, x in zip(N, mt)) if m == SLIDE_POS
+                     else tuple(n + x for n, x in zip(N, mt)))
             R.append(N)
             owners.append((i, "n"))
+    return W, R, owners
+
+
+def assignment_system(contacts, v_c, il2, mu, assignment):
+    """The linear system of one mode assignment: ``(G, h, W, R, owners)`` with
+    ``G = R M W``, ``h = R v_c`` (solve ``G x = −h``), ``W``, ``R`` and ``owners`` of
+    :func:`assignment_rows`. ``il2 = b / b_θ``; ``mu`` one coefficient per contact."""
+    W, R, owners = assignment_rows(contacts, assignment, mu)
     MW = [(w[0], w[1], il2 * w[2]) for w in W]
     G = [[_dot(r, mw) for mw in MW] for r in R]
     h = [_dot(r, v_c) for r in R]

@@ -47,6 +47,7 @@ from exactgeo.floatintervals import (TRUTH_FALSE, TRUTH_TRUE, TRUTH_UNDETERMINED
                                      truth_or)
 
 from ..contacts.enclosures import enclosures_at, parameter_box
+from ..contacts.joint import assignment_rows
 from ..contacts.features import ParameterBox
 from ..contacts.mechanics import BREAK, MODES, SLIDE_POS, STICK
 from ..contacts.planar import inverse, rotate
@@ -151,7 +152,7 @@ def assignment_code(C, v, il2, mu, alpha, zero):
     ``C``: per contact ``(N, T)``; ``v``: the command; ``il2 = b/b_θ``; ``zero``: an array
     of zeros of the arithmetic (shape K)."""
     K = v[0].shape[0]
-    W, R, owners = _assignment_rows(C, alpha, mu)
+    W, R, owners = assignment_rows(C, alpha, [mu] * len(C))
     m = len(W)
     if m == 0:
         code = np.full(K, TRUTH_TRUE, dtype=np.int8)
@@ -534,30 +535,10 @@ def _level_enclosures(td, ch, smp, items, roots, level, need):
     return enclosures_at(td, ch, flat, bounds, need=need)
 
 
-def _assignment_rows(C, alpha, mu):
-    """The wrench directions W, the constrained rows R and their owners ``(contact, "n"
-    or "t")`` of the assignment ``alpha``: a stick contributes N and T to both, a slide
-    its cone edge N − σμT to W and N to R, a break nothing."""
-    W, R, owners = [], [], []
-    for i, ((N, T), m) in enumerate(zip(C, alpha)):
-        if m == BREAK:
-            continue
-        if m == STICK:
-            W += [N, T]
-            R += [N, T]
-            owners += [(i, "n"), (i, "t")]
-        else:
-            s = 1 if m == SLIDE_POS else -1
-            W.append(tuple(n - (mu * t)._scale(s) for n, t in zip(N, T)))
-            R.append(N)
-            owners.append((i, "n"))
-    return W, R, owners
-
-
 def _forces(C, v, il2, mu, alpha):
     """Per contact (det·F_n, det·F_t) of the Cramer solution (F = w/b; a slide's
     F_t = −σμF_n)."""
-    W, R, owners = _assignment_rows(C, alpha, mu)
+    W, R, owners = assignment_rows(C, alpha, [mu] * len(C))
     m = len(W)
     MW = [(w[0], w[1], w[2] * il2) for w in W]
     G = [[_dot(r, mw) for mw in MW] for r in R]
