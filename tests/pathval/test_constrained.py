@@ -29,6 +29,7 @@ import pytest
 from flint import arb, ctx, fmpq
 
 from exactgeo import Q, Truth
+from tests.pathval.exact_oracles import disc_point, one_contact_reaction, rational_rotation
 from pathval.contacts.enclosures import BasicContact
 from pathval.motion.corrective import error_corrective
 from pathval.task.loader import parse_task
@@ -49,50 +50,6 @@ def spec(th, obs_th, mu="0.3"):
     }
 
 
-def reaction(d, nu, v, mu, b, bt):
-    """(mode, w) of the one-contact damping law (closed forms of the mechanics notes)."""
-    tx, ty = nu[1], -nu[0]
-    N = (nu[0], nu[1], d[0] * nu[1] - d[1] * nu[0])
-    T = (tx, ty, d[0] * ty - d[1] * tx)
-    A = (1 / b, 1 / b, 1 / bt)
-    g = (b * v[0], b * v[1], bt * v[2])
-
-    def ip(x, y):
-        return sum(A[i] * x[i] * y[i] for i in range(3))
-
-    if ip(N, g) >= 0:
-        return "break", (0, 0, 0)
-    a11, a12, a22 = ip(N, N), ip(N, T), ip(T, T)
-    det = a11 * a22 - a12 * a12
-    fn = (-ip(N, g) * a22 + a12 * ip(T, g)) / det
-    ft = (-a11 * ip(T, g) + a12 * ip(N, g)) / det
-    found = []
-    if fn >= 0 and abs(ft) <= mu * fn:
-        found.append(("stick", tuple(fn * N[i] + ft * T[i] for i in range(3))))
-    for sigma in (1, -1):
-        D = tuple(N[i] - sigma * mu * T[i] for i in range(3))
-        f = -ip(N, g) / ip(N, D)
-        w = tuple(f * D[i] for i in range(3))
-        vel = tuple(A[i] * (g[i] + w[i]) for i in range(3))
-        if f >= 0 and sigma * sum(T[i] * vel[i] for i in range(3)) > 0:
-            found.append((f"slide{sigma:+d}", w))
-    assert len(found) == 1, found
-    return found[0]
-
-
-def _rot(rng, bound):
-    """An exact rotation (cos, sin, t) by 2 atan t, |2 atan t| <= bound."""
-    t = F(rng.randint(-1000, 1000), 1000) * F(bound) / 2
-    return (1 - t * t) / (1 + t * t), 2 * t / (1 + t * t), t
-
-
-def _disc(rng, r):
-    while True:
-        e = (F(rng.randint(-1000, 1000), 1000) * r, F(rng.randint(-1000, 1000), 1000) * r)
-        if e[0] ** 2 + e[1] ** 2 <= r * r:
-            return e
-
-
 def _apply(cs, p):
     return (cs[0] * p[0] - cs[1] * p[1], cs[1] * p[0] + cs[0] * p[1])
 
@@ -104,12 +61,12 @@ def realizations(c, th, obs_th, rng, n):
     out, tries = [], 0
     while len(out) < n and tries < 80 * n:
         tries += 1
-        eP, eA, eB = _disc(rng, TOL), _disc(rng, TOL), _disc(rng, TOL)
+        eP, eA, eB = disc_point(rng, TOL), disc_point(rng, TOL), disc_point(rng, TOL)
         A = (F(20) + eA[0], F(-5) + eA[1])
         B = (F(-20) + eB[0], F(-15) + eB[1])
         Pb = (eP[0], F(-6) + eP[1])
-        oc, os_, to = _rot(rng, obs_th)
-        pc, ps, tp = _rot(rng, th)
+        oc, os_, to = rational_rotation(rng, obs_th)
+        pc, ps, tp = rational_rotation(rng, th)
         s = (F(rng.randint(-1000, 1000), 1000) * OBS_XY, F(rng.randint(-1000, 1000), 1000) * OBS_XY)
         rel = (pc * oc + ps * os_, ps * oc - pc * os_)  # R(ψ − φ)
         d = _apply(rel, Pb)
@@ -136,10 +93,10 @@ def margins_of(samples, c, v, mu, T, b=F(1), bt=F(50)):
     out = []
     with ctx.workprec(200):
         for s in samples:
-            mode, wA = reaction(s["d"], s["nu"], v, mu, b, bt)
+            mode, wA = one_contact_reaction(s["d"], s["nu"], v, mu, b, bt)
             dth = 2 * arb(fmpq(s["t"][0].numerator, s["t"][0].denominator)).atan() - \
                 2 * arb(fmpq(s["t"][1].numerator, s["t"][1].denominator)).atan()
-            modeP, wP = reaction(s["dP"], s["nu"], v, mu, b, bt)
+            modeP, wP = one_contact_reaction(s["dP"], s["nu"], v, mu, b, bt)
             signs = []
             refs = [((c[0], c[1]), wA)]
             if modeP == mode:
@@ -240,8 +197,8 @@ def test_a_motion_that_does_not_turn_is_certified_when_pressing():
                     tx = F(rng.randint(-500, 500), 1000)
                     nu = (F(0), F(40))
                     d = (F(0), F(-6))  # the tip relative to r, at c_A and at c_P
-                    wA = reaction(d, nu, v, F(0), F(1), F(50))[1]
-                    wP = reaction(d, nu, v, F(0), F(1), F(50))[1]
+                    wA = one_contact_reaction(d, nu, v, F(0), F(1), F(50))[1]
+                    wP = one_contact_reaction(d, nu, v, F(0), F(1), F(50))[1]
                     dP = (tx - px, F(0), F(0))  # c_A − c_P: along the floor
                     D = [a - b for a, b in zip(wA, wP)]
                     assert wA[2] == 0 and sum(x * y for x, y in zip(dP, D)) == 0
@@ -329,7 +286,7 @@ def test_flush_face_joint_motion_is_unique_and_slides_without_turning():
     rng = random.Random(12)
     nu = (F(80), F(0))  # the wall's edge (0, 80) turned: (a_y, -a_x)
     for _ in range(12):
-        e0, e3 = _disc(rng, TOL), _disc(rng, TOL)
+        e0, e3 = disc_point(rng, TOL), disc_point(rng, TOL)
         d0 = (F(-5) + e0[0], F(-5) + e0[1])
         d3 = (F(-5) + e3[0], F(5) + e3[1])
         mu = F(rng.randint(200, 400), 1000)

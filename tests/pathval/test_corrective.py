@@ -19,6 +19,8 @@ import pytest
 from flint import arb, ctx, fmpq
 
 from exactgeo import Q, Truth
+from tests.pathval.exact_oracles import disc_point, mode_kind, one_contact_reaction, \
+    rational_rotation
 from pathval.contacts.enclosures import BasicContact
 from pathval.motion.corrective import error_corrective
 from pathval.motion.regions import motion_region
@@ -33,43 +35,6 @@ TASK = {
     "path": {"configurations": [[0, 0, 0]], "step": "1"},
 }
 TIP = BasicContact("vertex-edge", 0, "slope", 2)
-
-
-def oracle_reaction(d, nu, v, mu, b, bt):
-    """Exact reaction wrench of the unique valid mode (notes' closed forms)."""
-    nx, ny = nu
-    tx, ty = ny, -nx
-    N = (nx, ny, d[0] * ny - d[1] * nx)
-    T = (tx, ty, d[0] * ty - d[1] * tx)
-    A = (1 / b, 1 / b, 1 / bt)
-    g = (b * v[0], b * v[1], bt * v[2])
-
-    def ip(x, y):
-        return sum(A[i] * x[i] * y[i] for i in range(3))
-
-    def dot(x, y):
-        return sum(x[i] * y[i] for i in range(3))
-
-    if ip(N, g) >= 0:
-        return ("break", (0, 0, 0))
-    modes = []
-    # stick: N·v = T·v = 0 with v = A(g + fn N + ft T)
-    a11, a12, a22 = ip(N, N), ip(N, T), ip(T, T)
-    r1, r2 = -ip(N, g), -ip(T, g)
-    det = a11 * a22 - a12 * a12
-    fn = (r1 * a22 - a12 * r2) / det
-    ft = (a11 * r2 - a12 * r1) / det
-    if fn >= 0 and abs(ft) <= mu * fn:
-        modes.append(("stick", tuple(fn * N[i] + ft * T[i] for i in range(3))))
-    for sigma in (1, -1):
-        D = tuple(N[i] - sigma * mu * T[i] for i in range(3))
-        fn = -ip(N, g) / ip(N, D)
-        w = tuple(fn * D[i] for i in range(3))
-        vel = tuple(A[i] * (g[i] + w[i]) for i in range(3))
-        if fn >= 0 and sigma * dot(T, vel) > 0:
-            modes.append(("slide", w))
-    assert len(modes) == 1, modes
-    return modes[0]
 
 
 def sample_contacts(task, c, rng, n):
@@ -110,7 +75,7 @@ def test_error_corrective_holds_on_sampled_contact_configurations(cx, cy):
     L2 = bt / b
     vv = (F(0), F(-1, 2), F(0))
     for s in samples:
-        mode, w = oracle_reaction(s["d"], s["nu"], vv, mu, b, bt)
+        mode, w = one_contact_reaction(s["d"], s["nu"], vv, mu, b, bt)
         vA = (vv[0] + w[0] / b, vv[1] + w[1] / b, vv[2] + w[2] / bt)
         dlt = s["delta"]
         after = [dlt[i] + vA[i] - vv[i] for i in range(3)]
@@ -189,19 +154,6 @@ def hard_spec(mu, th, obs_th):
     }
 
 
-def _rational_rotation(rng, bound):
-    """An exact rotation (cos, sin, t) by the angle 2 atan t, |2 atan t| <= 2|t| <= bound."""
-    t = F(rng.randint(-1000, 1000), 1000) * F(bound) / 2
-    return (1 - t * t) / (1 + t * t), 2 * t / (1 + t * t), t
-
-
-def _disc(rng, r):
-    while True:
-        e = (F(rng.randint(-1000, 1000), 1000) * r, F(rng.randint(-1000, 1000), 1000) * r)
-        if e[0] ** 2 + e[1] ** 2 <= r * r:
-            return e
-
-
 def hard_contact_samples(c, th, obs_th, rng, n):
     """Exact contact configurations of the tip on the realized slope edge at measured
     c = (x, y, 0): tip, edge ends within their discs; obstacle rotated about the origin by
@@ -211,8 +163,9 @@ def hard_contact_samples(c, th, obs_th, rng, n):
     tries = 0
     while len(out) < n and tries < 60 * n:
         tries += 1
-        eP, eA, eB = _disc(rng, HARD_TIP_TOL), _disc(rng, HARD_OBS_TOL), _disc(rng, HARD_OBS_TOL)
-        oc, os_, _ = _rational_rotation(rng, obs_th)
+        eP = disc_point(rng, HARD_TIP_TOL)
+        eA, eB = disc_point(rng, HARD_OBS_TOL), disc_point(rng, HARD_OBS_TOL)
+        oc, os_, _ = rational_rotation(rng, obs_th)
         sh = (F(rng.randint(-1000, 1000), 1000) * HARD_OBS_XY, F(rng.randint(-1000, 1000), 1000) * HARD_OBS_XY)
 
         def place(p):
@@ -220,7 +173,7 @@ def hard_contact_samples(c, th, obs_th, rng, n):
 
         A = place((F(20) + eA[0], F(-5) + eA[1]))
         B = place((F(-20) + eB[0], F(-15) + eB[1]))
-        co, si, tq = _rational_rotation(rng, th)
+        co, si, tq = rational_rotation(rng, th)
         Pb = (eP[0], F(-6) + eP[1])
         d = (co * Pb[0] - si * Pb[1], si * Pb[0] + co * Pb[1])  # p - r, world
         # contact point: x within the reach of the translation error, on the edge
@@ -244,7 +197,7 @@ def hard_outcomes(samples, v, mu_values, b=F(1), bt=F(50)):
     with ctx.workprec(200):
         for s in samples:
             for mu in mu_values:
-                mode, w = oracle_reaction(s["d"], s["nu"], v, mu, b, bt)
+                mode, w = one_contact_reaction(s["d"], s["nu"], v, mu, b, bt)
                 rational = 2 * (s["dxy"][0] * w[0] + s["dxy"][1] * w[1]) + \
                     (w[0] ** 2 + w[1] ** 2) / b + w[2] ** 2 / bt
                 dtheta = 2 * arb(fmpq(s["t"].numerator, s["t"].denominator)).atan()
@@ -293,7 +246,7 @@ def test_error_corrective_hard_cases_hold_on_exact_contact_realizations():
                     outs = hard_outcomes(samples, v, mus)
                     if res.value is Truth.TRUE:
                         assert all(ok for _, ok in outs), (key, outs)
-                        modes_true |= {m for m, _ in outs}
+                        modes_true |= {mode_kind(m) for m, _ in outs}
                     else:
                         assert not any(ok for _, ok in outs), (key, outs)
                     if outs:
