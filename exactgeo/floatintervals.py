@@ -31,9 +31,21 @@ non-finite bound: never a wrong certain answer. Division by an entry that contai
 gives ``[-inf, inf]`` for that entry (hence UNDETERMINED downstream), it does not raise.
 
 Three-valued results are int8 arrays in Kleene order, so that AND is ``np.minimum``, OR is
-``np.maximum`` and NOT is negation: :data:`TRUTH_TRUE` = 1, :data:`TRUTH_UNDETERMINED` = 0,
-:data:`TRUTH_FALSE` = −1 (:func:`truth_and`, :func:`truth_or`, :func:`truth_not`,
-:func:`as_truth`). Signs are int8 −1/0/+1 with :data:`SIGN_UNDETERMINED` = 2.
+``np.maximum`` and NOT is negation (:func:`truth_and`, :func:`truth_or`, :func:`truth_not`).
+Each array code is the :attr:`~exactgeo.signs.Truth.code` of one scalar
+:class:`exactgeo.Truth` value, and :func:`as_truth` (:meth:`Truth.from_code`) maps back:
+
+========================  ==========  =============================
+scalar (``exactgeo``)      array code  named constant (this module)
+========================  ==========  =============================
+``Truth.TRUE``             1           :data:`TRUTH_TRUE`
+``Truth.UNDETERMINED``     0           :data:`TRUTH_UNDETERMINED`
+``Truth.FALSE``            −1          :data:`TRUTH_FALSE`
+========================  ==========  =============================
+
+Write the named constants, never the bare literals. Signs are int8 −1/0/+1 (the values of
+:class:`exactgeo.Sign`) with :data:`SIGN_UNDETERMINED` = 2 standing for
+:data:`exactgeo.UNDETERMINED`.
 
 Guarantee of every function here: certified (may answer undetermined or give a wider
 interval than the exact one, never exclude a true value). Shapes broadcast as numpy does.

@@ -418,3 +418,18 @@ def test_subnormal_results_on_zero_dimensional_intervals(op):
             else:
                 fr, ex = (A * B).square(), (a * b).square()
             assert encloses(fr, ex), (op, a, b)
+
+
+def test_truth_codes_cross_reference_the_scalar_truth():
+    """The array codes are the scalar Truth's codes, both ways, and exported from exactgeo."""
+    import exactgeo
+
+    pairs = [(Truth.TRUE, TRUTH_TRUE), (Truth.UNDETERMINED, TRUTH_UNDETERMINED),
+             (Truth.FALSE, TRUTH_FALSE)]
+    for scalar, code in pairs:
+        assert code.dtype == np.int8
+        assert scalar.code == int(code)
+        assert as_truth(code) is scalar
+    assert int(TRUTH_UNDETERMINED) == 0
+    for name in ("TRUTH_TRUE", "TRUTH_UNDETERMINED", "TRUTH_FALSE", "SIGN_UNDETERMINED"):
+        assert name in exactgeo.__all__ and getattr(exactgeo, name) is not None
