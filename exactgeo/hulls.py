@@ -37,7 +37,8 @@ from .primitives import (
     as_point,
     as_vector3,
 )
-from .predicates import _orient2d_float_points, orient2d
+from .predicates import orient2d
+from .predicates.orientation import _orient2d_float_points
 from .signs import Membership, Sign
 
 __all__ = [

@@ -61,6 +61,7 @@ import numpy as np  # noqa: E402
 
 from exactgeo import expansions as ex  # noqa: E402
 from exactgeo import predicates as pr  # noqa: E402
+from exactgeo.predicates import adaptive  # noqa: E402  (the stage under proof)
 
 from _check import claim, finish  # noqa: E402
 
@@ -90,7 +91,7 @@ def range_claims() -> None:
     C = Fraction(pr.ORIENT2D_ERRBOUND_C)
     claim("stage C: ORIENT2D_ERRBOUND_C = 16 u^2 = 2^-102 exactly", C == 16 * U * U and C == Fraction(1, 2**102))
     claim("range: T = fl(C S) is normal when S != 0 (C * 2^-904 >= 2^-1022)", C * G * G >= Fraction(1, 2**1022))
-    top = pr._RESCALE_TOP
+    top = adaptive._RESCALE_TOP
     claim("rescale: scaled maxima 2^(top-1) <= m < 2^top lie inside [lo, hi]", lo <= Fraction(2) ** (top - 1) and Fraction(2) ** top <= hi)
 
 
@@ -394,14 +395,14 @@ def sampled() -> None:
         if trial % 3 == 0:
             py, qy, ry = px.copy(), qx.copy(), rx.copy()  # exactly on y = x
         cols = [px, py, qx, qy, rx, ry]
-        ok = pr._adaptive_in_range(*cols)
+        ok = adaptive._adaptive_in_range(*cols)
         c = [x[ok] for x in cols]
         ref = np.array([_exact_sign(r) for r in np.column_stack(c).tolist()])
-        det, T = pr._o2d_stage_c(*c)
+        det, T = adaptive._o2d_stage_c(*c)
         dec = np.abs(det) > T
         n_c += int(dec.sum())
         bad_c += int((np.sign(det[dec]) != ref[dec]).sum())
-        bad_d += int((pr._o2d_expansion_sign(*c) != ref).sum())
+        bad_d += int((adaptive._o2d_expansion_sign(*c) != ref).sum())
         got = pr.orient2d_many(np.column_stack([px, py]), np.column_stack([qx, qy]), np.column_stack([rx, ry]))
         ref_all = np.array([_exact_sign(r) for r in np.column_stack(cols).tolist()])
         bad_all += int((got != ref_all).sum())

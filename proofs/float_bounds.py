@@ -2,7 +2,7 @@
 
 Run ``python proofs/float_bounds.py``: one line per claim; exit status 1 when a claim fails.
 
-Claims proved here (each used by a named constant in ``exactgeo/predicates.py``):
+Claims proved here (each used by a named constant in ``exactgeo/predicates/constants.py``):
 
 * ``ORIENT2D_ERRBOUND_A = (3 + 16u)u`` (Shewchuk's stage-A constant) is a valid
   certificate for the float evaluation of ``(qx-px)(ry-py) - (qy-py)(rx-px)`` with the
@@ -50,6 +50,7 @@ import sympy as sp
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 from exactgeo import predicates as code  # noqa: E402  (the constants under proof)
+from exactgeo.predicates import line_side, orientation  # noqa: E402  (the float stages)
 
 u = sp.Symbol("u", positive=True)
 U_VAL = sp.Rational(1, 2**53)
@@ -330,7 +331,7 @@ def empirical_sweep() -> None:
         t = rnd.random()
         px = qx + t * (rx - qx) + rnd.randint(-8, 8) * 2.0**-52
         py = qy + t * (ry - qy) + rnd.randint(-8, 8) * 2.0**-52
-        sgn, _ = code._o2d_float(px, py, qx, qy, rx, ry)
+        sgn, _ = orientation._o2d_float(px, py, qx, qy, rx, ry)
         if sgn is not None:
             decided += 1
             ex = (F(qx) - F(px)) * (F(ry) - F(py)) - (F(qy) - F(py)) * (F(rx) - F(px))
@@ -339,7 +340,7 @@ def empirical_sweep() -> None:
         # side_of_line on the line through q, r (a x + b y + c with float coefficients)
         a, b = ry - qy, qx - rx
         c = -(a * qx + b * qy)
-        sgn, _ = code._sol_float(a, b, c, px, py)
+        sgn, _ = line_side._sol_float(a, b, c, px, py)
         if sgn is not None:
             decided_sol += 1
             ex = F(a) * F(px) + F(b) * F(py) + F(c)

@@ -23,6 +23,7 @@ from hypothesis import strategies as st
 
 from exactgeo import expansions as ex
 from exactgeo import predicates as pr
+from exactgeo.predicates import adaptive
 from exactgeo.errors import InvalidNumberError
 from exactgeo.hulls import _hull_indices_exact, convex_hull, convex_hull_indices
 from exactgeo.numbers import Q
@@ -130,14 +131,14 @@ def test_adaptive_stages_against_oracle(e, span):
             cols[1], cols[3], cols[5] = cols[0].copy(), cols[2].copy(), cols[4].copy()
         if variant == 2:
             cols[4], cols[5] = cols[2].copy(), cols[3].copy()
-        ok = pr._adaptive_in_range(*cols)
+        ok = adaptive._adaptive_in_range(*cols)
         assert ok.mean() > 0.9  # (a perturbed 0 becomes a subnormal: out of range)
         cols = [x[ok] for x in cols]
         ref = exact_sign_rows(np.column_stack(cols).tolist())
-        det, T = pr._o2d_stage_c(*cols)
+        det, T = adaptive._o2d_stage_c(*cols)
         dec = np.abs(det) > T
         assert (np.sign(det[dec]) == ref[dec]).all()
-        assert (pr._o2d_expansion_sign(*cols) == ref).all()
+        assert (adaptive._o2d_expansion_sign(*cols) == ref).all()
         if variant == 0:
             assert dec.mean() > 0.5  # stage C decides most non-zero near-degenerate rows
 

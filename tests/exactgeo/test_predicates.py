@@ -171,7 +171,8 @@ def test_orient2d_float_stage_never_wrong(tri):
 def test_orient2d_batch_float_stage_never_wrong_and_matches_scalar(tris):
     """The vectorised float stage decides exactly the rows the scalar float stage decides,
     with the exact sign (fails on a wrong batch certificate or a batch/scalar mismatch)."""
-    from exactgeo.predicates import _o2d_batch, adaptive_stage_disabled
+    from exactgeo.predicates import adaptive_stage_disabled
+    from exactgeo.predicates.orientation import _o2d_batch
 
     A = np.array([[c for pt in t for c in pt] for t in tris], dtype=np.float64)
     out = np.full(len(A), 99, dtype=np.int8)
@@ -248,7 +249,7 @@ def _near_line_cases(rng, n):
 
 def test_side_of_line_float_stage_decides_exactly_by_the_proven_rule():
     """The filter rule proven in proofs/float_bounds.py, recomputed here from its statement
-    (exactgeo/predicates.py, SIDE_OF_LINE_ERRBOUND_A): D = fl(fl(fl(a x) + fl(b y)) + c),
+    (exactgeo/predicates/constants.py, SIDE_OF_LINE_ERRBOUND_A): D = fl(fl(fl(a x) + fl(b y)) + c),
     S = fl(fl(|ax| + |by|) + |c|); the stage answers iff |D| > fl(fl(E S) + TINY). A stage
     that decides where this rule refuses is using a bound nobody proved."""
     from exactgeo.predicates import SIDE_OF_LINE_ERRBOUND_A as E
@@ -324,7 +325,7 @@ def test_errbound_constant_is_shewchuks():
 def test_float_environment_is_ieee():
     """The run-time environment checks pass here; otherwise the float stage never runs
     and the usefulness test above would be the one to fail."""
-    from exactgeo.predicates import _numpy_env_ok, _python_env_ok
+    from exactgeo.predicates.stages import _numpy_env_ok, _python_env_ok
 
     assert _python_env_ok() and _numpy_env_ok()
 
