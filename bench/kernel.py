@@ -32,7 +32,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from exactgeo.hulls import _hull_indices_exact, convex_hull, convex_hull_indices  # noqa: E402
+from exactgeo.hulls import convex_hull, convex_hull_indices  # noqa: E402
+from exactgeo.hulls.planar import _hull_indices_exact  # noqa: E402
 from exactgeo.numbers import Q  # noqa: E402
 from exactgeo.predicates import StageCounts, orient2d, orient2d_many  # noqa: E402
 

@@ -25,7 +25,8 @@ from exactgeo import expansions as ex
 from exactgeo import predicates as pr
 from exactgeo.predicates import adaptive
 from exactgeo.errors import InvalidNumberError
-from exactgeo.hulls import _hull_indices_exact, convex_hull, convex_hull_indices
+from exactgeo.hulls import convex_hull, convex_hull_indices
+from exactgeo.hulls.planar import _hull_indices_exact
 from exactgeo.numbers import Q
 from exactgeo.predicates import (
     ORIENT2D_ADAPTIVE_RANGE,

@@ -1,0 +1,315 @@
+"""Planar convex hulls: Andrew's monotone chain with exact orientation tests. Exact.
+
+Float input is filtered (Akl-Toussaint box discarding, vectorised chain rounds, the
+certified orient2d stages of :mod:`exactgeo.predicates`); other input runs in ``fmpq``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import DegenerateError, InvalidNumberError, InvalidShapeError
+from ..numbers import fmpq
+from ..predicates import orient2d
+from ..predicates.orientation import _orient2d_float_points
+from ..primitives import _orient, as_point
+
+__all__ = ["convex_hull", "convex_hull_indices"]
+
+#: Inputs with at most this many points take the scalar monotone chain (Python floats and
+#: the scalar filtered orient2d); larger float inputs the vectorised one.
+_SMALL_HULL = 48
+
+#: After this many vectorised rounds of the chain reduction, the rest of the chain is
+#: scanned sequentially (a long cascade of removals would otherwise cost one round each).
+_MAX_ROUNDS = 48
+
+_TWO53 = 2**53
+
+#: Above this many points left after the box, they are also tested against the edges of
+#: the candidates' polygon (one vectorised exact orient2d pass per edge).
+_EDGE_FILTER_MIN = 4096
+
+
+def convex_hull(points) -> list[tuple[fmpq, fmpq]]:
+    """The strictly convex hull of a finite set of affine points. Exact.
+
+    Returns the hull vertices counter-clockwise, starting at the lexicographically
+    smallest point (smallest x, then smallest y); duplicates and points on hull edges
+    are dropped; the result does not depend on the input order. Degenerate input: one
+    distinct point gives ``[p]``; collinear points give the two extreme points
+    ``[min, max]``. Raises :class:`DegenerateError` for no points and
+    :class:`InvalidShapeError` for malformed points.
+
+    Input whose coordinates are all binary64 values (a float array, or floats and ints
+    up to 2^53) takes the filtered path (:func:`convex_hull_indices`): Akl-Toussaint
+    discarding and a vectorised monotone chain decided by the exact
+    :func:`~exactgeo.predicates.orient2d` stages; other input (rationals, decimal
+    strings, large ints) the exact ``fmpq`` monotone chain. Both are exact.
+    """
+    pts, X = _hull_input(points)
+    if X is not None:
+        idx = _hull_indices_float(X)
+        return [(_q(x), _q(y)) for x, y in X[idx].tolist()]
+    return [pts[i] for i in _hull_indices_exact(pts)]
+
+
+def convex_hull_indices(points) -> np.ndarray:
+    """Indices (int array) into ``points`` of the vertices of :func:`convex_hull`. Exact.
+
+    Same order as :func:`convex_hull` (counter-clockwise from the lexicographically
+    smallest vertex); among duplicate points the first occurrence is reported. Same
+    input and errors as :func:`convex_hull`. For a float array of shape (n, 2) it works
+    without building any ``fmpq`` unless a turn cannot be decided by the float filter
+    and the adaptive stage.
+    """
+    pts, X = _hull_input(points)
+    if X is not None:
+        return _hull_indices_float(X)
+    return np.asarray(_hull_indices_exact(pts), dtype=np.intp)
+
+
+def _q(x: float) -> fmpq:
+    n, d = x.as_integer_ratio()
+    return fmpq(n, d)
+
+
+def _hull_input(points):
+    """``(pts, X)``: X a finite float64 array (n, 2) when every coordinate is exactly a
+    binary64 number (pts is then None), else X None and pts the exact points."""
+    if isinstance(points, np.ndarray):
+        X = _float_array(points)
+        if X is not None:
+            if len(X) == 0:
+                raise DegenerateError("convex_hull: no points given")
+            return None, X
+        seq = list(points)
+    else:
+        try:
+            seq = list(points)
+        except TypeError:
+            raise InvalidShapeError("convex_hull: expected an iterable of (x, y) points") from None
+        X = _float_list(seq)
+        if X is not None:
+            return None, X
+    if not seq:
+        raise DegenerateError("convex_hull: no points given")
+    try:
+        pts = [as_point(p) for p in seq]
+    except TypeError:
+        raise InvalidShapeError("convex_hull: expected an iterable of (x, y) points") from None
+    return pts, None
+
+
+def _float_array(a: np.ndarray):
+    if a.ndim != 2 or a.shape[1] != 2:
+        if a.size == 0:
+            return np.empty((0, 2))
+        return None
+    k = a.dtype.kind
+    if k == "f" and a.dtype.itemsize <= 8:
+        X = np.ascontiguousarray(a, dtype=np.float64)
+    elif k in "iu" and (a.size == 0 or (int(a.max()) <= _TWO53 and int(a.min()) >= -_TWO53)):
+        X = a.astype(np.float64)
+    else:
+        return None
+    if not np.isfinite(X).all():
+        bad = int(np.flatnonzero(~np.isfinite(X).all(axis=1))[0])
+        raise InvalidNumberError(f"convex_hull: point {bad} must have finite coordinates, got {X[bad].tolist()}")
+    return X
+
+
+def _float_list(seq):
+    """A float64 array for a list of pairs of floats / ints up to 2^53, else None."""
+    if not seq:
+        return None
+    try:
+        types = {type(c) for p in seq for c in p}
+    except TypeError:
+        return None
+    if not types <= {float, int, np.float64}:
+        return None
+    if int in types and not all(-_TWO53 <= c <= _TWO53 for p in seq for c in p if type(c) is int):
+        return None
+    try:
+        X = np.array(seq, dtype=np.float64)
+    except (ValueError, TypeError):
+        return None
+    if X.ndim != 2 or X.shape[1] != 2 or not np.isfinite(X).all():
+        return None  # the exact path raises the precise error
+    return X
+
+
+def _hull_indices_exact(pts) -> list[int]:
+    """Monotone chain on exact points (any numbers), with exact orientation values."""
+    order = sorted(range(len(pts)), key=pts.__getitem__)
+    uniq = [order[0]]
+    for i in order[1:]:
+        if pts[i] != pts[uniq[-1]]:
+            uniq.append(i)
+    if len(uniq) == 1:
+        return uniq
+
+    def chain(seq):
+        out: list = []
+        for i in seq:
+            while len(out) >= 2 and _orient(pts[out[-2]], pts[out[-1]], pts[i]) <= 0:
+                out.pop()
+            out.append(i)
+        return out
+
+    return chain(uniq)[:-1] + chain(uniq[::-1])[:-1]
+
+
+def _scalar_chain(X, seq) -> list[int]:
+    """Sequential monotone chain over the rows ``seq`` of X (Python floats, exact turns)."""
+    pts = X[seq].tolist()
+    out: list = []
+    for j, p in enumerate(pts):
+        while len(out) >= 2 and orient2d(pts[out[-2]], pts[out[-1]], p) <= 0:
+            out.pop()
+        out.append(j)
+    return [int(seq[j]) for j in out]
+
+
+def _sorted_unique(X, idx) -> np.ndarray:
+    """The rows ``idx`` (increasing) of X in lexicographic order, first occurrence of each
+    point (ties in x ordered by y then by index; equal points keep the first)."""
+    x = X[:, 0].take(idx)
+    order = np.argsort(x)
+    xs = x[order]
+    eq = xs[1:] == xs[:-1]
+    if eq.any():
+        tied = np.zeros(len(idx), dtype=bool)
+        tied[1:] |= eq
+        tied[:-1] |= eq
+        T = np.flatnonzero(tied)
+        gid = np.cumsum(np.concatenate(([True], ~eq)))
+        sub = order[T]
+        order[T] = sub[np.lexsort((sub, X[:, 1].take(idx[sub]), gid[T]))]
+    idx = idx[order]
+    if len(idx) > 1:
+        P = X.take(idx, axis=0)
+        new = np.empty(len(idx), dtype=bool)
+        new[0] = True
+        np.not_equal(P[1:, 0], P[:-1, 0], out=new[1:])
+        new[1:] |= P[1:, 1] != P[:-1, 1]
+        idx = idx[new]
+    return idx
+
+
+def _vector_chain(Xs) -> np.ndarray:
+    """One monotone chain over the rows of Xs (lexicographically increasing for the lower
+    chain, decreasing for the upper), by rounds of simultaneous removals; returns the
+    kept row positions.
+
+    Invariant: the chain keeps its first and last point, and a point is removed only when
+    its turn with its current neighbours is not strictly left (exact sign), so it is not a
+    vertex of this chain (a run of such points is a convex arc above the chord joining the
+    kept neighbours). Only the kept neighbours of removed points are re-tested. Stops when
+    every turn is a strict left turn.
+    """
+    chain = np.arange(len(Xs))
+    dirty = np.ones(len(chain), dtype=bool)
+    dirty[0] = dirty[-1] = False
+    for _ in range(_MAX_ROUNDS):
+        pos = np.flatnonzero(dirty)
+        if len(pos) == 0:
+            return chain
+        c = chain[pos]
+        s = _orient2d_float_points(
+            Xs.take(chain[pos - 1], axis=0), Xs.take(c, axis=0), Xs.take(chain[pos + 1], axis=0)
+        )
+        rem = pos[s <= 0]
+        if len(rem) == 0:
+            return chain
+        keep = np.ones(len(chain), dtype=bool)
+        keep[rem] = False
+        left = np.cumsum(keep)[rem] - 1  # new index of the kept left neighbour
+        chain = chain[keep]
+        dirty = np.zeros(len(chain), dtype=bool)
+        dirty[left] = True
+        dirty[np.minimum(left + 1, len(chain) - 1)] = True
+        dirty[0] = dirty[-1] = False
+    return np.asarray(_scalar_chain(Xs, chain), dtype=np.intp)
+
+
+def _candidate_polygon(X, cand):
+    """The exact hull (CCW, a (k, 2) array) of the candidate extreme points, or None when
+    it has fewer than 3 vertices."""
+    seq = _sorted_unique(X, cand)
+    if len(seq) < 3:
+        return None
+    H = _scalar_chain(X, seq)[:-1] + _scalar_chain(X, seq[::-1])[:-1]
+    return X[H] if len(H) >= 3 else None
+
+
+def _interior_box(V):
+    """An axis-parallel box strictly inside the convex polygon V (CCW, strictly convex):
+    a heuristic box whose four corners are checked with exact orient2d against every
+    edge (the closed box is then inside the open polygon), or None."""
+    # heuristic box from the diagonal extremes, shrunk about its centre
+    x = np.sort(V[:, 0])
+    y = np.sort(V[:, 1])
+    xl, xh = float(x[1]), float(x[-2])
+    yl, yh = float(y[1]), float(y[-2])
+    if not (xl < xh and yl < yh):
+        return None
+    cx, cy = 0.5 * xl + 0.5 * xh, 0.5 * yl + 0.5 * yh
+    for t in (1.0 - 2.0**-20, 1.0 - 2.0**-10, 0.99, 0.97, 0.93, 0.85, 0.7, 0.5):
+        hx, hy = t * (0.5 * xh - 0.5 * xl), t * (0.5 * yh - 0.5 * yl)
+        box = (cx - hx, cy - hy, cx + hx, cy + hy)
+        corners = np.array([[box[0], box[1]], [box[2], box[1]], [box[2], box[3]], [box[0], box[3]]])
+        if not np.isfinite(corners).all():
+            return None
+        k = len(V)
+        E0 = np.repeat(V, 4, axis=0)
+        E1 = np.repeat(np.roll(V, -1, axis=0), 4, axis=0)
+        C = np.tile(corners, (k, 1))
+        if (_orient2d_float_points(E0, E1, C) > 0).all():
+            return box
+    return None
+
+
+def _hull_indices_float(X) -> np.ndarray:
+    """Exact hull vertex indices of a finite float64 array (n, 2) (see convex_hull)."""
+    n = len(X)
+    if n <= _SMALL_HULL:
+        seq = _sorted_unique(X, np.arange(n))
+        if len(seq) == 1:
+            return seq
+        return np.asarray(_scalar_chain(X, seq)[:-1] + _scalar_chain(X, seq[::-1])[:-1], dtype=np.intp)
+    x, y = X[:, 0], X[:, 1]
+    with np.errstate(all="ignore"):
+        s, d = x + y, x - y  # only to pick candidate extreme points (any choice is sound)
+    cand = np.unique(
+        np.array(
+            [x.argmin(), x.argmax(), y.argmin(), y.argmax(), s.argmin(), s.argmax(), d.argmin(), d.argmax()]
+        )
+    )
+    V = _candidate_polygon(X, cand)
+    box = None if V is None else _interior_box(V)
+    if box is None:
+        keep = np.arange(n)
+    else:
+        # Akl-Toussaint: points in the closed box are interior points of the hull of the
+        # candidates, so not vertices; exact comparisons of floats
+        inside = (x >= box[0]) & (x <= box[2]) & (y >= box[1]) & (y <= box[3])
+        keep = np.flatnonzero(~inside)
+    if V is not None and len(keep) > _EDGE_FILTER_MIN:
+        # then the polygon itself: strictly left of every edge (exact signs) = interior
+        Xk = X.take(keep, axis=0)  # one gather; every edge test then reads it in order
+        inside = np.ones(len(keep), dtype=bool)
+        k = len(V)
+        for i in range(k):
+            j = (i + 1) % k
+            inside &= _orient2d_float_points(V[i : i + 1], V[j : j + 1], Xk) > 0
+        keep = keep[~inside]
+    seq = _sorted_unique(X, keep)
+    if len(seq) == 1:
+        return seq
+    Xs = X.take(seq, axis=0)  # sorted copy: the chain rounds then read it in increasing order
+    m = len(seq)
+    lower = _vector_chain(Xs)
+    upper = (m - 1) - _vector_chain(Xs[::-1])
+    return seq[np.concatenate([lower[:-1], upper[:-1]])]
