@@ -74,64 +74,96 @@ def parse_task(data: dict, source: str = "<dict>", *, default_name: str = "task"
     """
     c = _Checker(source)
     top = c.table(data, "", _TOP_KEYS, ("object", "control", "path"))
-
+    # one section after the other, in this order: the first problem found is reported
     name = c.string(top["name"], "name") if "name" in top else default_name
+    obj = _parse_object(c, top["object"])
+    obstacles = _parse_obstacles(c, top["obstacle"]) if "obstacle" in top else []
+    unc = _parse_uncertainty(c, top["uncertainty"]) if "uncertainty" in top else Uncertainty()
+    control = _parse_control(c, top["control"], source)
+    path = _parse_path(c, top["path"])
+    corrective = _parse_method(c, top["method"]) if "method" in top else "constrained"
+    return Task(
+        name=name,
+        object=obj,
+        obstacles=tuple(obstacles),
+        uncertainty=unc,
+        control=control,
+        path=path,
+        source=source,
+        corrective=corrective,
+    )
 
-    # object -------------------------------------------------------------------------
-    o = c.table(top["object"], "object", ("vertices", "tolerance"), ("vertices",))
+
+def _parse_object(c: _Checker, raw) -> ObjectModel:
+    """The ``[object]`` table: its polygon and tolerance."""
+    o = c.table(raw, "object", ("vertices", "tolerance"), ("vertices",))
     obj = ObjectModel(
         c.polygon(o["vertices"], "object.vertices"),
         c.nonneg(o["tolerance"], "object.tolerance", "tolerance") if "tolerance" in o else _ZERO,
     )
     c.check_tolerance(obj.vertices, obj.tolerance, "object.tolerance")
+    return obj
 
-    # obstacles ------------------------------------------------------------------------
+
+def _parse_obstacles(c: _Checker, raw_obs) -> list[Obstacle]:
+    """The ``[[obstacle]]`` array: each with a unique name, a polygon, a tolerance and an
+    optional placement bound."""
     obstacles: list[Obstacle] = []
     names: dict[str, int] = {}
-    if "obstacle" in top:
-        raw_obs = top["obstacle"]
-        if isinstance(raw_obs, dict):
-            c.fail("obstacle", "expected an array of tables ([[obstacle]] in TOML), got a single table")
-        raw_obs = c.seq(raw_obs, "obstacle", "an array of tables ([[obstacle]] in TOML)")
-        for i, rob in enumerate(raw_obs):
-            f = f"obstacle[{i}]"
-            t = c.table(rob, f, ("name", "vertices", "tolerance", "placement"), ("name", "vertices"))
-            oname = c.string(t["name"], f"{f}.name")
-            if oname in names:
-                c.fail(f"{f}.name", f"duplicate obstacle name {oname!r} (also obstacle[{names[oname]}])")
-            names[oname] = i
-            verts = c.polygon(t["vertices"], f"{f}.vertices")
-            tol = c.nonneg(t["tolerance"], f"{f}.tolerance", "tolerance") if "tolerance" in t else _ZERO
-            placement, origin = PoseBound.zero(), (_ZERO, _ZERO)
-            if "placement" in t:
-                placement, pt = c.pose_bound(t["placement"], f"{f}.placement", ("origin",))
-                if "origin" in pt:
-                    origin = c.point(pt["origin"], f"{f}.placement.origin")
-            c.check_tolerance(verts, tol, f"{f}.tolerance")
-            obstacles.append(Obstacle(oname, verts, tol, placement, origin))
+    if isinstance(raw_obs, dict):
+        c.fail("obstacle", "expected an array of tables ([[obstacle]] in TOML), got a single table")
+    raw_obs = c.seq(raw_obs, "obstacle", "an array of tables ([[obstacle]] in TOML)")
+    for i, rob in enumerate(raw_obs):
+        f = f"obstacle[{i}]"
+        t = c.table(rob, f, ("name", "vertices", "tolerance", "placement"), ("name", "vertices"))
+        oname = c.string(t["name"], f"{f}.name")
+        if oname in names:
+            c.fail(f"{f}.name", f"duplicate obstacle name {oname!r} (also obstacle[{names[oname]}])")
+        names[oname] = i
+        verts = c.polygon(t["vertices"], f"{f}.vertices")
+        tol = c.nonneg(t["tolerance"], f"{f}.tolerance", "tolerance") if "tolerance" in t else _ZERO
+        placement, origin = PoseBound.zero(), (_ZERO, _ZERO)
+        if "placement" in t:
+            placement, pt = c.pose_bound(t["placement"], f"{f}.placement", ("origin",))
+            if "origin" in pt:
+                origin = c.point(pt["origin"], f"{f}.placement.origin")
+        c.check_tolerance(verts, tol, f"{f}.tolerance")
+        obstacles.append(Obstacle(oname, verts, tol, placement, origin))
+    return obstacles
 
-    # uncertainty ----------------------------------------------------------------------
-    unc = Uncertainty()
-    if "uncertainty" in top:
-        u = c.table(top["uncertainty"], "uncertainty", ("gripper", "object_in_gripper", "force_sensor"))
-        gr = c.pose_bound(u["gripper"], "uncertainty.gripper")[0] if "gripper" in u else PoseBound.zero()
-        og = (
-            c.pose_bound(u["object_in_gripper"], "uncertainty.object_in_gripper")[0]
-            if "object_in_gripper" in u
-            else PoseBound.zero()
+
+def _parse_uncertainty(c: _Checker, raw) -> Uncertainty:
+    """The ``[uncertainty]`` table: gripper and object-in-gripper pose bounds, force-sensor
+    bounds (each zero when absent)."""
+    u = c.table(raw, "uncertainty", ("gripper", "object_in_gripper", "force_sensor"))
+    gr = c.pose_bound(u["gripper"], "uncertainty.gripper")[0] if "gripper" in u else PoseBound.zero()
+    og = (
+        c.pose_bound(u["object_in_gripper"], "uncertainty.object_in_gripper")[0]
+        if "object_in_gripper" in u
+        else PoseBound.zero()
+    )
+    fs = ForceBound.zero()
+    if "force_sensor" in u:
+        ft = c.table(u["force_sensor"], "uncertainty.force_sensor", ("force", "torque"), ("force", "torque"))
+        fs = ForceBound(
+            c.nonneg(ft["force"], "uncertainty.force_sensor.force"),
+            c.nonneg(ft["torque"], "uncertainty.force_sensor.torque"),
         )
-        fs = ForceBound.zero()
-        if "force_sensor" in u:
-            ft = c.table(u["force_sensor"], "uncertainty.force_sensor", ("force", "torque"), ("force", "torque"))
-            fs = ForceBound(
-                c.nonneg(ft["force"], "uncertainty.force_sensor.force"),
-                c.nonneg(ft["torque"], "uncertainty.force_sensor.torque"),
-            )
-        unc = Uncertainty(gr, og, fs)
+    return Uncertainty(gr, og, fs)
 
-    # control --------------------------------------------------------------------------
-    ct = c.table(top["control"], "control", ("damping", "friction"), ("damping", "friction"))
-    d = c.table(ct["damping"], "control.damping", ("b", "b_x", "b_y", "b_theta"), ("b_theta",))
+
+def _parse_control(c: _Checker, raw, source: str) -> Control:
+    """The ``[control]`` table: damping, then friction."""
+    ct = c.table(raw, "control", ("damping", "friction"), ("damping", "friction"))
+    b, b_theta = _parse_damping(c, ct["damping"], source)
+    mu_lo, mu_hi = _parse_friction(c, ct["friction"])
+    return Control(b, b_theta, mu_lo, mu_hi)
+
+
+def _parse_damping(c: _Checker, raw, source: str):
+    """``control.damping``: ``(b, b_theta)``; ``b`` given once, or as equal ``b_x`` and
+    ``b_y`` (anisotropic translational damping is refused as unsupported)."""
+    d = c.table(raw, "control.damping", ("b", "b_x", "b_y", "b_theta"), ("b_theta",))
     if "b" in d:
         for k in ("b_x", "b_y"):
             if k in d:
@@ -152,7 +184,11 @@ def parse_task(data: dict, source: str = "<dict>", *, default_name: str = "task"
             )
         b = bx
     b_theta = c.positive(d["b_theta"], "control.damping.b_theta", "damping b_theta")
-    fr = ct["friction"]
+    return b, b_theta
+
+
+def _parse_friction(c: _Checker, fr):
+    """``control.friction``: ``(mu_lo, mu_hi)`` from a number or an interval ``[lo, hi]``."""
     if isinstance(fr, (list, tuple)):
         if len(fr) != 2:
             c.fail("control.friction", f"expected a number or an interval [lo, hi], got an array of {len(fr)}")
@@ -162,10 +198,13 @@ def parse_task(data: dict, source: str = "<dict>", *, default_name: str = "task"
             c.fail("control.friction", f"empty interval: lower bound {_fmt(mu_lo)} > upper bound {_fmt(mu_hi)}")
     else:
         mu_lo = mu_hi = c.nonneg(fr, "control.friction", "friction coefficient")
-    control = Control(b, b_theta, mu_lo, mu_hi)
+    return mu_lo, mu_hi
 
-    # path -----------------------------------------------------------------------------
-    pt = c.table(top["path"], "path", ("configurations", "step"), ("configurations", "step"))
+
+def _parse_path(c: _Checker, raw) -> PathSpec:
+    """The ``[path]`` table: the configurations (at least one, at most the limit) and the
+    step."""
+    pt = c.table(raw, "path", ("configurations", "step"), ("configurations", "step"))
     raw_cfg = c.seq(pt["configurations"], "path.configurations", "an array of configurations [x, y, theta]")
     if not raw_cfg:
         c.fail("path.configurations", "at least one configuration is required, got none")
@@ -180,28 +219,19 @@ def parse_task(data: dict, source: str = "<dict>", *, default_name: str = "task"
             c.fail(f, f"expected a configuration [x, y, theta] of 3 numbers, got an array of {len(v)}")
         cfgs.append(Pose(*(c.number(v[k], f"{f}[{k}]") for k in range(3))))
     step = c.positive(pt["step"], "path.step", "step")
+    return PathSpec(tuple(cfgs), step)
 
-    # method ---------------------------------------------------------------------------
+
+def _parse_method(c: _Checker, raw) -> str:
+    """The ``[method]`` table: the corrective test (``"constrained"`` when not given)."""
     corrective = "constrained"
-    if "method" in top:
-        mt = c.table(top["method"], "method", ("corrective",))
-        if "corrective" in mt:
-            corrective = c.string(mt["corrective"], "method.corrective")
-            if corrective not in CORRECTIVE_CHOICES:
-                c.fail("method.corrective", f"expected one of {', '.join(CORRECTIVE_CHOICES)}, "
-                                            f"got {_short(corrective)}")
-
-    return Task(
-        name=name,
-        object=obj,
-        obstacles=tuple(obstacles),
-        uncertainty=unc,
-        control=control,
-        path=PathSpec(tuple(cfgs), step),
-        source=source,
-        corrective=corrective,
-    )
-
+    mt = c.table(raw, "method", ("corrective",))
+    if "corrective" in mt:
+        corrective = c.string(mt["corrective"], "method.corrective")
+        if corrective not in CORRECTIVE_CHOICES:
+            c.fail("method.corrective", f"expected one of {', '.join(CORRECTIVE_CHOICES)}, "
+                                        f"got {_short(corrective)}")
+    return corrective
 
 class _DuplicateKey(Exception):
     pass
