@@ -375,36 +375,68 @@ def plot_dual_plane(ax, task, c, contact, v, *, sign=None, window=None, samples=
     ctl = task.control
     mu = ctl.mu.mid
     part = partition(d, nu, mu, ctl.b, ctl.b_theta)
-    fr = part.frame
-    vx, vy, w = _triple(v, "v")
-    g = (fr.b * vx, fr.b * vy, fr.b_theta * w)
-    X = _H(g)
-    cmd = HPoint(*X) if any(X) else None
+    cmd = _command_dual_point(part.frame, v)
     s = sign if sign is not None else (1 if cmd is None or cmd.W >= 0 else -1)
     s = 1 if s >= 0 else -1
     label = region_by_dual_plane(d, nu, mu, ctl.b, ctl.b_theta, v)
+    pts = _points_of_interest(part, cmd)
+    if window is None:
+        window = _window_around(pts, cmd)
+    (wx0, wx1), (wy0, wy1) = window
+    fwin = ((fmpq(*_ratio(wx0)), fmpq(*_ratio(wx1))), (fmpq(*_ratio(wy0)), fmpq(*_ratio(wy1))))
+    _draw_regions(ax, part, s, fwin)
+    _draw_bands(ax, geom, fwin)
+    if samples:
+        _draw_sampled_pi_t(ax, geom, ctl, window)
+    _draw_lines(ax, part, window)
+    _draw_friction_segment(ax, part, fwin)
+    _draw_points(ax, part, d, window)
+    _draw_command(ax, cmd, window)
+    ax.set_xlim(wx0, wx1)
+    ax.set_ylim(wy0, wy1)
+    ax.set_aspect("equal", adjustable="box")
+    posed = "" if part.well_posed else " (ill-posed: regions overlap)"
+    ax.set_title(f"{contact.describe()}\nregions of '{'+' if s > 0 else '−'}' points; "
+                 f"command: region {label} ({REGION_NAMES[label]}){posed}", fontsize=9)
+    return part
 
-    # window: around the finite points of interest
+
+def _command_dual_point(fr, v):
+    """The signed dual point of the applied force ``B v`` of the command (None for v = 0)."""
+    vx, vy, w = _triple(v, "v")
+    g = (fr.b * vx, fr.b * vy, fr.b_theta * w)
+    X = _H(g)
+    return HPoint(*X) if any(X) else None
+
+
+def _points_of_interest(part, cmd):
+    """The float affine points the default window is built around: r, T'_r, then the
+    finite ones of N', the friction-cone ends, T'_p and the command."""
     pts = [(0.0, 0.0), _affine_float(part.T_r)]
     for P in (part.N_prime, *part.FC, part.T_p) + ((cmd,) if cmd is not None else ()):
         if P.W != 0:
             pts.append(_affine_float(P))
-    if window is None:
-        # scale: T'_r and the finite friction-cone ends (points near infinity are left out)
-        base = max(max(abs(x), abs(y)) for x, y in pts[:4]) or 1.0
-        keep = [p for p in pts if max(abs(p[0]), abs(p[1])) <= 8 * base]
-        if cmd is not None and cmd.W != 0:
-            keep.append(_affine_float(cmd))  # the command is always shown
-        x0 = min(p[0] for p in keep); x1 = max(p[0] for p in keep)
-        y0 = min(p[1] for p in keep); y1 = max(p[1] for p in keep)
-        span = max(x1 - x0, y1 - y0, 1e-9)
-        cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
-        half = 0.65 * span
-        window = ((cx - half, cx + half), (cy - half, cy + half))
-    (wx0, wx1), (wy0, wy1) = window
-    fwin = ((fmpq(*_ratio(wx0)), fmpq(*_ratio(wx1))), (fmpq(*_ratio(wy0)), fmpq(*_ratio(wy1))))
+    return pts
 
-    # regions for signed points of sign s: X in region iff h · (s X, s) >= 0
+
+def _window_around(pts, cmd):
+    """A square window around the points of interest (those far beyond the scale of T'_r
+    and the friction-cone ends are left out; the command is always shown)."""
+    base = max(max(abs(x), abs(y)) for x, y in pts[:4]) or 1.0
+    keep = [p for p in pts if max(abs(p[0]), abs(p[1])) <= 8 * base]
+    if cmd is not None and cmd.W != 0:
+        keep.append(_affine_float(cmd))  # the command is always shown
+    x0 = min(p[0] for p in keep); x1 = max(p[0] for p in keep)
+    y0 = min(p[1] for p in keep); y1 = max(p[1] for p in keep)
+    span = max(x1 - x0, y1 - y0, 1e-9)
+    cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+    half = 0.65 * span
+    return ((cx - half, cx + half), (cy - half, cy + half))
+
+
+def _draw_regions(ax, part, s, fwin):
+    """The regions 0–6 for signed points of sign s (X in region iff h · (s X, s) >= 0),
+    clipped exactly to the window, shaded and labelled (only region 0 when ill-posed)."""
     def piece(lines):
         return DualPlanePiece([Line(*(s * x for x in ln.coefficients)) for ln in lines])
 
@@ -421,8 +453,10 @@ def plot_dual_plane(ax, task, c, contact, v, *, sign=None, window=None, samples=
             ax.text(cxp, cyp, f"{k}" if k == 0 else f"{k}\n{name}", ha="center", va="center",
                     fontsize=8, zorder=5, color="#333333")
 
-    # uncertainty bands (Fig. 3): U(π'_f) = duals of the contact points in their box,
-    # U(N') = duals of the lines through that box with directions in the normal's cone
+
+def _draw_bands(ax, geom, fwin):
+    """The uncertainty bands (Fig. 3): U(π'_f) = duals of the contact points in their box,
+    U(N') = duals of the lines through that box with directions in the normal's cone."""
     iwin = (Interval(fwin[0][0], fwin[0][1]), Interval(fwin[1][0], fwin[1][1]))
     bands = [(PointBand(_box_corners(geom.d)), "#7b3294", "////", "U(π'_f)")]
     cone = _direction_cone(geom.nu)
@@ -438,18 +472,22 @@ def plot_dual_plane(ax, task, c, contact, v, *, sign=None, window=None, samples=
             else:
                 ax.plot(xs, ys, color=col, lw=2, alpha=0.6, zorder=1)
 
-    if samples:
-        for dd in _box_corners(geom.d):
-            for nn in _box_corners(geom.nu):
-                if nn == (0, 0):
-                    continue
-                for m in {ctl.mu_lo, ctl.mu_hi}:
-                    q = partition(dd, nn, m, ctl.b, ctl.b_theta)
-                    seg = _line_segment_in_window(q.pi_t.coefficients, window)
-                    if seg:
-                        ax.plot(*zip(*seg), color="#b2182b", lw=0.4, alpha=0.4, zorder=2)
 
-    # the lines
+def _draw_sampled_pi_t(ax, geom, ctl, window):
+    """The π'_t of sampled realizations (box corners of d and ν, friction ends), thin."""
+    for dd in _box_corners(geom.d):
+        for nn in _box_corners(geom.nu):
+            if nn == (0, 0):
+                continue
+            for m in {ctl.mu_lo, ctl.mu_hi}:
+                q = partition(dd, nn, m, ctl.b, ctl.b_theta)
+                seg = _line_segment_in_window(q.pi_t.coefficients, window)
+                if seg:
+                    ax.plot(*zip(*seg), color="#b2182b", lw=0.4, alpha=0.4, zorder=2)
+
+
+def _draw_lines(ax, part, window):
+    """The lines π'_f, π'_t, π'_r and the edge lines ℓ⁺, ℓ⁻, labelled."""
     for ln, style, name in ((part.pi_f, dict(color="k", lw=1.2), "π'_f"),
                             (part.pi_t, dict(color="#b2182b", lw=1.2), "π'_t"),
                             (part.pi_r, dict(color="0.4", lw=0.8, ls=":"), "π'_r"),
@@ -460,7 +498,9 @@ def plot_dual_plane(ax, task, c, contact, v, *, sign=None, window=None, samples=
             ax.plot(*zip(*seg), zorder=3, **style)
             ax.annotate(name, seg[1], fontsize=8, xytext=(-14, -10), textcoords="offset points")
 
-    # the friction-cone segment (signed pieces)
+
+def _draw_friction_segment(ax, part, fwin):
+    """The friction-cone segment FC as its signed pieces ("+" solid, "−" dashed)."""
     fc = signed_hull_in_dual_plane(list(part.FC))
     for pc, ls in ((fc.plus, "-"), (fc.minus, "--")):
         if pc.is_empty:
@@ -470,7 +510,11 @@ def plot_dual_plane(ax, task, c, contact, v, *, sign=None, window=None, samples=
             ax.plot([float(p[0]) for p in poly], [float(p[1]) for p in poly], color="#e66101",
                     lw=3, ls=ls, zorder=4, solid_capstyle="butt")
 
-    # the points
+
+def _draw_points(ax, part, d, window):
+    """The points T'_r, N', T'_p and the friction-cone ends inside the window, with their
+    signs; the contact point p and the reference point r."""
+    (wx0, wx1), (wy0, wy1) = window
     for P, name, mk in ((part.T_r, "T'_r", "o"), (part.N_prime, "N'", "s"),
                         (part.T_p, "T'_p", "D"), (part.FC[0], "F'(N+μT)", "^"),
                         (part.FC[1], "F'(N−μT)", "v")):
@@ -486,6 +530,12 @@ def plot_dual_plane(ax, task, c, contact, v, *, sign=None, window=None, samples=
                 textcoords="offset points", color="#7b3294")
     ax.plot([0], [0], "+", color="k", ms=8, zorder=6)
     ax.annotate("r", (0, 0), fontsize=8, xytext=(4, -10), textcoords="offset points")
+
+
+def _draw_command(ax, cmd, window):
+    """The command's dual point with its sign, or an arrow toward it when it is at
+    infinity (a force through r)."""
+    (wx0, wx1), (wy0, wy1) = window
     if cmd is not None and cmd.W != 0:
         x, y = _affine_float(cmd)
         ax.plot([x], [y], "*", color="#ffd700", mec="k", ms=14, zorder=8)
@@ -501,14 +551,6 @@ def plot_dual_plane(ax, task, c, contact, v, *, sign=None, window=None, samples=
         ax.annotate("g_A' at infinity", tip, xytext=(cxw + 0.6 * r * ux / nrm, cyw + 0.6 * r * uy / nrm),
                     arrowprops=dict(arrowstyle="->", color="#b8860b", lw=1.5), fontsize=8,
                     color="#b8860b", zorder=8)
-    ax.set_xlim(wx0, wx1)
-    ax.set_ylim(wy0, wy1)
-    ax.set_aspect("equal", adjustable="box")
-    posed = "" if part.well_posed else " (ill-posed: regions overlap)"
-    ax.set_title(f"{contact.describe()}\nregions of '{'+' if s > 0 else '−'}' points; "
-                 f"command: region {label} ({REGION_NAMES[label]}){posed}", fontsize=9)
-    return part
-
 
 def _ratio(x: float):
     return float(x).as_integer_ratio()
