@@ -99,16 +99,12 @@ from .intervals import (  # noqa: F401
     Interval,
     as_interval,
     arb_to_interval,
-    interval_to_arb,
     sin_interval,
     cos_interval,
-    sin_cos_interval,
     TRIG_PRECISION_BITS,
 )
 from .numbers import (  # noqa: F401
     Q,
-    is_exact_number,
-    to_fraction,
     fmpq,
     MAX_DIGITS,
     MAX_EXPONENT,
@@ -117,8 +113,6 @@ from .numbers import (  # noqa: F401
     to_float_or_none,
 )
 from .polygons import (
-    is_simple,
-    overlapping_box_pairs,
     point_strictly_inside,
     points_strictly_inside,
     segments_cross_properly,
@@ -165,7 +159,6 @@ from .signs import (  # noqa: F401
     Truth,
     Membership,
     sign_of,
-    is_certain,
 )
 
 __version__ = "0.1.0"

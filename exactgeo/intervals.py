@@ -24,10 +24,8 @@ __all__ = [
     "Interval",
     "as_interval",
     "arb_to_interval",
-    "interval_to_arb",
     "sin_interval",
     "cos_interval",
-    "sin_cos_interval",
     "TRIG_PRECISION_BITS",
 ]
 
@@ -187,14 +185,10 @@ class Interval:
 
     def reciprocal(self) -> "Interval":
         """1/x over the interval; raises :class:`~exactgeo.errors.SingularEnclosureError`
-        (a DegenerateError) when the interval contains 0. :meth:`excludes_zero` asks first."""
+        (a DegenerateError) when the interval contains 0."""
         if self.lo <= 0 <= self.hi:
             raise SingularEnclosureError(f"division by an interval containing zero: {self}")
         return Interval(1 / self.hi, 1 / self.lo)
-
-    def excludes_zero(self) -> bool:
-        """Is 0 outside the interval (so that dividing by it is defined)? Exact."""
-        return self.lo > 0 or self.hi < 0
 
     def __truediv__(self, other):
         return self * as_interval(other).reciprocal()
@@ -265,13 +259,6 @@ def as_interval(x) -> Interval:
     return Interval.point(x)
 
 
-def interval_to_arb(x: Interval) -> arb:
-    """A ball that contains the interval (at the current arb precision)."""
-    lo = arb(x.lo)
-    hi = arb(x.hi)
-    return lo.union(hi)
-
-
 def arb_to_interval(b: arb) -> Interval:
     """The rational interval ``[lower, upper]`` of a finite ball, outward (exact bounds)."""
     if not b.is_finite():
@@ -318,8 +305,3 @@ def sin_interval(x) -> Interval:
 def cos_interval(x) -> Interval:
     """A rational interval containing ``{cos t : t in x}`` (x in radians). Sound."""
     return _trig_range(x, arb.cos)
-
-
-def sin_cos_interval(x) -> tuple[Interval, Interval]:
-    """``(sin_interval(x), cos_interval(x))``."""
-    return sin_interval(x), cos_interval(x)

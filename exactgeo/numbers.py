@@ -31,7 +31,7 @@ from flint import fmpq, fmpz
 
 from .errors import InvalidNumberError
 
-__all__ = ["Q", "is_exact_number", "to_fraction", "fmpq", "MAX_DIGITS", "MAX_EXPONENT", "GRAMMAR",
+__all__ = ["Q", "fmpq", "MAX_DIGITS", "MAX_EXPONENT", "GRAMMAR",
            "format_number", "to_float_or_none"]
 
 #: Most significant digits (leading zeros do not count) in one integer of a number
@@ -164,21 +164,6 @@ def Q(x) -> fmpq:
     except ImportError:  # pragma: no cover
         pass
     raise InvalidNumberError(f"expected a number, got {_type_word(x)}")
-
-
-def is_exact_number(x) -> bool:
-    """True when :func:`Q` would accept ``x`` (always a certain answer)."""
-    try:
-        Q(x)
-    except InvalidNumberError:
-        return False
-    return True
-
-
-def to_fraction(x) -> Fraction:
-    """``Q(x)`` as a :class:`fractions.Fraction` (for JSON output and printing)."""
-    q = Q(x)
-    return Fraction(int(q.p), int(q.q))
 
 
 def to_float_or_none(x) -> float | None:

@@ -11,9 +11,8 @@ coordinates along the last axis, in order (either orientation).
 :func:`point_strictly_inside` is the scalar form over :class:`~exactgeo.intervals.Interval`
 boxes, returning a :class:`~exactgeo.signs.Truth`.
 
-Simplicity of exact polygons (as shapely pairs ``is_valid`` with ``is_valid_reason``):
-:func:`is_simple` answers, :func:`simplicity_violation` gives the reason (the first pair of
-edges that meet, and how: :func:`segments_meet`), and
+Simplicity of exact polygons: :func:`simplicity_violation` gives None for a simple polygon,
+else the reason (the first pair of edges that meet, and how: :func:`segments_meet`), and
 :func:`simplicity_violation_under_tolerance` the first pair that could meet when every
 vertex moves within a tolerance. Exact (``orient2d``).
 """
@@ -35,8 +34,6 @@ __all__ = [
     "segments_cross_properly",
     "point_strictly_inside",
     "segments_meet",
-    "overlapping_box_pairs",
-    "is_simple",
     "simplicity_violation",
     "simplicity_violation_under_tolerance",
 ]
@@ -144,21 +141,6 @@ def segments_meet(a, b, c, d) -> str | None:
     ):
         return "touches"
     return None
-
-
-def overlapping_box_pairs(boxes):
-    """Every pair (a, b), a < b, of boxes (x0, x1, y0, y1) that overlap (closed), found by a
-    sweep over the boxes sorted by their left end."""
-    order = sorted(range(len(boxes)), key=lambda j: boxes[j][0])
-    for oi, i in enumerate(order):
-        x0i, x1i, y0i, y1i = boxes[i]
-        for j in order[oi + 1:]:
-            x0j, x1j, y0j, y1j = boxes[j]
-            if x0j > x1i:
-                break
-            if y0j > y1i or y0i > y1j:
-                continue
-            yield min(i, j), max(i, j)
 
 
 class _BoxPartners:
@@ -335,9 +317,3 @@ def simplicity_violation_under_tolerance(pts, tol) -> tuple[int, int, str] | Non
             if d2 <= lim:
                 return (a, b, "come within twice the tolerance of each other")
     return None
-
-
-def is_simple(pts) -> bool:
-    """Is the polygon (>= 3 pairwise distinct exact vertices) simple? Exact; the reason
-    of a False is :func:`simplicity_violation`."""
-    return simplicity_violation(pts) is None

@@ -24,7 +24,6 @@ __all__ = [
     "Truth",
     "Membership",
     "sign_of",
-    "is_certain",
 ]
 
 
@@ -152,13 +151,6 @@ class Membership(enum.Enum):
             "a Membership is not a bool: compare it with Membership.INSIDE etc. explicitly"
         )
 
-    @property
-    def in_closure(self) -> Truth:
-        """TRUE for INSIDE/BOUNDARY, FALSE for OUTSIDE, UNDETERMINED otherwise."""
-        if self is Membership.UNDETERMINED:
-            return Truth.UNDETERMINED
-        return Truth.of(self is not Membership.OUTSIDE)
-
 
 def sign_of(x) -> Sign:
     """The exact sign of an exact number (int, fmpq, Fraction, ...). Exact."""
@@ -167,10 +159,3 @@ def sign_of(x) -> Sign:
     if x < 0:
         return Sign.NEGATIVE
     return Sign.ZERO
-
-
-def is_certain(value) -> bool:
-    """False for UNDETERMINED (of any of the three-valued types), True otherwise."""
-    return not (
-        value is UNDETERMINED or value is Truth.UNDETERMINED or value is Membership.UNDETERMINED
-    )

@@ -17,7 +17,6 @@ from .convex import (
     _ZERO,
     Point,
     _as_pair,
-    _as_polygon,
     _box_polygon,
     _clip_all,
     _covered,
@@ -173,11 +172,6 @@ class _Band:
         plane, with the meanings of :meth:`contains_segment`. Exact: the box is clipped
         against the convex pieces of the band, not judged from its corners."""
         return self._classify(_box_polygon(xs, ys))
-
-    def contains_polygon(self, vertices) -> Membership:
-        """Membership of a closed convex polygon (CCW vertices; 1 or 2 vertices for a point
-        or a segment), with the meanings of :meth:`contains_segment`. Exact."""
-        return self._classify(list(_as_polygon(vertices, f"{type(self).__name__}.contains_polygon")))
 
     def box_witnesses(self, xs, ys) -> BandWitness:
         """:meth:`contains_box` with exact witness points (see :class:`BandWitness`)."""

@@ -258,11 +258,6 @@ class FloatIntervalArray:
         """``max |x|`` over each entry (exact: a bound)."""
         return np.maximum(np.abs(self.lo), np.abs(self.hi))
 
-    def mig(self) -> np.ndarray:
-        """``min |x|`` over each entry (0 when the entry contains 0; exact)."""
-        m = np.minimum(np.abs(self.lo), np.abs(self.hi))
-        return np.where((self.lo <= 0) & (self.hi >= 0), 0.0, m)
-
     def contains(self, other) -> np.ndarray:
         """Entrywise: does this enclosure contain ``other`` (an array, float or Interval)?
         Exact comparison of floats; for an Interval the test is on its outward enclosure,
@@ -295,10 +290,6 @@ class FloatIntervalArray:
     def trig(self):
         """``(sin, cos)`` enclosures of each entry (:func:`sin_cos`, Taylor)."""
         return self._sin_cos("taylor")
-
-    def to_intervals(self) -> list[Interval]:
-        """Every entry (C order) as an exact :class:`Interval` (see :meth:`to_interval`)."""
-        return [self[k].to_interval() for k in np.ndindex(self.shape)]
 
     # ------------------------------------------------------------------ arithmetic
     def __neg__(self):

@@ -182,18 +182,6 @@ class SignedCone:
         """The generators as given (exact 3-tuples), in input order."""
         return self._generators
 
-    @property
-    def equations(self) -> tuple:
-        """Normals e with ``e . x = 0`` on the cone (they span the orthogonal complement of
-        the generators' span): 0, 1 or 2 of them."""
-        return self._equations
-
-    @property
-    def facets(self) -> tuple:
-        """Inward normals of the relative facets (``f . x >= 0`` on the cone), without
-        repetition up to positive scale."""
-        return self._facets
-
     def halfspaces(self) -> tuple:
         """All rows h with ``cone = {x : h . x >= 0 for every h}``: the facets plus each
         equation with both signs. Exact."""

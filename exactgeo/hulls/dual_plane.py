@@ -27,7 +27,7 @@ class DualPlanePiece:
     "-" piece), ``halfplanes`` (the :class:`Line` s whose closed non-negative sides define
     the region; a line at infinity ``(0, 0, c)`` is the constant condition ``c >= 0``),
     ``is_empty``, ``dimension`` (-1 when empty, else 0, 1 or 2), ``contains_line``,
-    ``is_bounded``, and for a non-empty region without a line:
+    and for a non-empty region without a line:
 
     * ``vertices``: its vertices in counter-clockwise boundary order (for a bounded
       region: the convex polygon from :func:`convex_hull`, starting at the lexicographic
@@ -154,11 +154,6 @@ class DualPlanePiece:
         self.vertices = tuple(sorted(verts, key=lambda v: u[0] * v[0] + u[1] * v[1]))
         self.rays = (r_start, r_end)
         self.dimension = 1 if (len(rays) == 1 and len(verts) == 1) else 2
-
-    @property
-    def is_bounded(self) -> bool:
-        """True iff the region is empty or bounded. Exact."""
-        return self.is_empty or (not self.contains_line and not self.rays)
 
     def contains(self, p) -> Membership:
         """Where the affine point p lies: INSIDE (interior), BOUNDARY (in the region but

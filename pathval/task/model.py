@@ -155,10 +155,6 @@ class Uncertainty:
     object_in_gripper: PoseBound = field(default_factory=PoseBound.zero)
     force_sensor: ForceBound = field(default_factory=ForceBound.zero)
 
-    @classmethod
-    def none(cls) -> "Uncertainty":
-        return cls()
-
     @property
     def is_zero(self) -> bool:
         return self.gripper.is_zero and self.object_in_gripper.is_zero and self.force_sensor.is_zero
@@ -189,11 +185,6 @@ class Control:
     def mu(self) -> Interval:
         """The friction coefficient as an exact interval ``[mu_lo, mu_hi]``."""
         return Interval(self.mu_lo, self.mu_hi)
-
-    @property
-    def length_scale_squared(self) -> fmpq:
-        """``L**2 = b_theta / b`` (exact; L itself is usually irrational)."""
-        return self.b_theta / self.b
 
 
 @dataclass(frozen=True)

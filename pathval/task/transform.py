@@ -29,9 +29,7 @@ old vertex ``i`` becomes new vertex ``n-1-i``; old edge ``j`` (from ``v_j`` to `
 becomes new edge ``(n-2-j) mod n`` (from the image of ``v_{j+1}`` to the image of
 ``v_j``). Without a mirror the numbering is unchanged. Obstacles keep their names and order.
 
-**Vectors.** Velocities ``(vx, vy, omega)`` map to ``(A (vx, vy), s omega)``; wrenches
-``(fx, fy, tau)`` (torque about the object's reference point) to ``(A f, s tau)``, since
-``(A d) x (A f) = det(A) (d x f)``.
+**Vectors.** Velocities ``(vx, vy, omega)`` map to ``(A (vx, vy), s omega)``.
 """
 
 from __future__ import annotations
@@ -68,7 +66,7 @@ def _reverse_maps(n: int, mirror: bool) -> tuple[dict[int, int], dict[int, int]]
 
 class TaskTransform:
     """The result of :func:`transform_task`: the new task, the exact maps of points,
-    configurations, velocities and wrenches, and the index maps (old index -> new index)
+    configurations and velocities, and the index maps (old index -> new index)
     of the object's and every obstacle's vertices and edges.
 
     Guarantee (exact): for every configuration ``q`` of the original task and every body
@@ -158,13 +156,6 @@ class TaskTransform:
         vx, vy, om = v
         ax, ay = self.map_vector((vx, vy))
         return (ax, ay, self.map_angle(om))
-
-    def map_wrench(self, w) -> tuple[fmpq, fmpq, fmpq]:
-        """A wrench ``(fx, fy, tau)`` (torque about the reference point) ->
-        ``(A (fx, fy), s tau)``."""
-        fx, fy, tau = w
-        ax, ay = self.map_vector((fx, fy))
-        return (ax, ay, self.map_angle(tau))
 
     # -- inverse ------------------------------------------------------------------------
     def inverse_parameters(self) -> dict:

@@ -78,7 +78,6 @@ def test_example_loads_exactly():
     c = t.control
     assert (fr(c.b), fr(c.b_theta), fr(c.mu_lo), fr(c.mu_hi)) == (1, 400, F(3, 10), F(3, 10))
     assert c.mu == Interval("0.3", "0.3")
-    assert fr(c.length_scale_squared) == 400
     assert [tuple(map(fr, p)) for p in t.path.configurations] == [(0, 60, 0), (0, 30, 0), (0, 5, 0)]
     assert fr(t.path.step) == F(1, 2)
     assert t.has_uncertainty()

@@ -260,11 +260,10 @@ def test_uncertainty_realisations_map_into_the_new_boxes(p, cs1, cs2, sx, sy):
     assert (tr.task.control, tr.task.path.step) == (task.control, task.path.step)
 
 
-@given(params, st.tuples(rationals, rationals, rationals), st.tuples(rationals, rationals),
-       st.tuples(rationals, rationals))
-def test_velocity_and_wrench_maps(p, v, f, d):
-    """Fails unless the velocity of a body point (v + omega J d) and the torque d x f about
-    the reference point transform consistently with map_velocity / map_wrench."""
+@given(params, st.tuples(rationals, rationals, rationals), st.tuples(rationals, rationals))
+def test_velocity_map(p, v, d):
+    """Fails unless the velocity of a body point (v + omega J d) transforms consistently
+    with map_velocity."""
     name, k, t, mirror = p
     tr = transform_task(TASKS[name], quarter_turns=k, translation=t, mirror=mirror)
     g = Oracle(k, t, mirror)
@@ -273,10 +272,6 @@ def test_velocity_and_wrench_maps(p, v, f, d):
     vx2, vy2, om2 = (fr(c) for c in tr.map_velocity(v))
     d2 = g.lin(d)
     assert g.lin(point_vel) == (vx2 - om2 * d2[1], vy2 + om2 * d2[0])
-    tau = d[0] * f[1] - d[1] * f[0]
-    fx2, fy2, tau2 = (fr(c) for c in tr.map_wrench((f[0], f[1], tau)))
-    assert (fx2, fy2) == g.lin(f)
-    assert tau2 == d2[0] * fy2 - d2[1] * fx2 == g.det * tau
 
 
 def test_known_quarter_turn_and_mirror():
