@@ -295,10 +295,6 @@ _COLORS = {
 }
 
 
-def _f(x) -> float:
-    return float(x)
-
-
 def _box_corners(box):
     """CCW distinct corners of an interval box (a point, a segment or a rectangle)."""
     xs = sorted({box[0].lo, box[0].hi})
