@@ -139,10 +139,10 @@ def det3_float_stage(m):
 
 
 def _det3_float_batch(args, n, out):
-    return _det3_float_rows(args, n, out), _NO_ROWS
+    return _det3_float_rows(args, out), _NO_ROWS
 
 
-def _det3_float_rows(args, n, out):
+def _det3_float_rows(args, out):
     (A,) = args
     F = A.f
     lo, hi = DET3_ENTRY_RANGE

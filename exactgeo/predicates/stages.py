@@ -166,7 +166,7 @@ def _exact_sign(v: fmpq) -> int:
     return 1 if v > 0 else (-1 if v < 0 else 0)
 
 
-def _later_stages(fname, idx, out, stats, ball_fn, exact_fn, *args: _Arg):
+def _later_stages(idx, out, stats, ball_fn, exact_fn, *args: _Arg):
     """Run the ball then the exact stage on result rows ``idx`` (writes ``out``)."""
     if len(idx) == 0:
         return
@@ -246,5 +246,5 @@ def _run_batch(fname, args, stats, float_batch, ball_fn, exact_fn):
             stats.float += n - len(und) - len(ad)
     else:
         und = np.arange(n)
-    _later_stages(fname, und, out, stats, ball_fn, exact_fn, *args)
+    _later_stages(und, out, stats, ball_fn, exact_fn, *args)
     return out
