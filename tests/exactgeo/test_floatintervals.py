@@ -17,6 +17,7 @@ from flint import arb, ctx, fmpq
 from hypothesis import example, given
 from hypothesis import strategies as st
 
+import exactgeo
 from exactgeo import Interval, Q, Truth
 from exactgeo.errors import DegenerateError, InvalidNumberError
 from exactgeo.floatintervals import (
@@ -422,8 +423,6 @@ def test_subnormal_results_on_zero_dimensional_intervals(op):
 
 def test_truth_codes_cross_reference_the_scalar_truth():
     """The array codes are the scalar Truth's codes, both ways, and exported from exactgeo."""
-    import exactgeo
-
     pairs = [(Truth.TRUE, TRUTH_TRUE), (Truth.UNDETERMINED, TRUTH_UNDETERMINED),
              (Truth.FALSE, TRUTH_FALSE)]
     for scalar, code in pairs:
