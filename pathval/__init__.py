@@ -6,6 +6,9 @@ constrained motion with uncertainty", on the exact kernel :mod:`exactgeo`. See
 ``docs/conventions.md`` for signs and frames.
 """
 
+#: Set before the imports below (the interface's ``--version`` falls back to it).
+__version__ = "0.1.0"
+
 from . import contacts, motion, errors, evaluation, task
 from .contacts.enclosures import BasicContact, ContactGeometry, ParameterBox, contact_geometry
 from .motion.corrective import CorrectiveResult, error_corrective
@@ -64,7 +67,6 @@ from .simulation.montecarlo import simulate
 from .simulation import rollout, sample_realization
 from .planning.planner import plan
 
-__version__ = "0.1.0"
 
 __all__ = sorted(
     set(

@@ -9,10 +9,12 @@ the order given. Each entry of a valid task is exactly the single-task JSON repo
 ``pathval verify TASK --format json``; a task that is bad input gives an entry with its
 one-line error instead, and the other tasks still run.
 
-Exit codes (:func:`worst_exit_code`): each task has the exit code ``pathval verify`` gives
-it alone (0 feasible, 1 not feasible, 2 bad input); a task whose evaluation fails in a way
-that is not the input's fault (a defect of pathval) gets :data:`EXIT_INTERNAL`. The batch
-exits with the worst: internal failure > 2 (bad input) > 1 (not feasible) > 0 (feasible).
+Exit codes (:func:`~pathval.interface.exits.worst_exit_code`): each task has the exit code
+``pathval verify`` gives it alone (0 feasible, 1 not feasible, 2 bad input, as
+:func:`pathval.interface.failures.classify_failure` sorts a failure); a task whose evaluation
+fails in a way that is not the input's fault (a defect of pathval) gets
+:data:`EXIT_INTERNAL`. The batch exits with the worst: internal failure > 2 (bad input) > 1
+(not feasible) > 0 (feasible).
 """
 
 from __future__ import annotations
@@ -24,7 +26,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Sequence
 
-from .errors import InputError
+from .interface.exits import (EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_NOT_FEASIBLE, EXIT_OK,
+                              feasibility_code, worst_exit_code)
+from .interface.failures import BAD_INPUT_ERRORS
 from .report.path_report import evaluate_path
 from .task.loader import load_task
 
@@ -44,29 +48,8 @@ __all__ = [
     "without_timing",
 ]
 
-EXIT_OK, EXIT_NOT_FEASIBLE, EXIT_BAD_INPUT = 0, 1, 2
-#: A task whose evaluation raised something that is not a property of the input.
-EXIT_INTERNAL = 3
-
 #: Suffixes picked up from a directory argument.
 TASK_SUFFIXES = (".toml", ".json")
-
-_RANK = {EXIT_OK: 0, EXIT_NOT_FEASIBLE: 1, EXIT_BAD_INPUT: 2}
-
-#: What the command line reports as bad input (exit code 2), as ``pathval verify`` does
-#: (:func:`pathval.failures.classify_failure`: only InputError; OSError for a task file
-#: that cannot be read). Anything else is a defect of pathval (exit code 3).
-BAD_INPUT_ERRORS = (InputError, OSError)
-
-
-def worst_exit_code(codes) -> int:
-    """The worst of ``codes``: any code other than 0, 1, 2 (an internal failure) > 2 (bad
-    input) > 1 (not feasible) > 0 (feasible); 0 for no code at all."""
-    worst = EXIT_OK
-    for c in codes:
-        if _RANK.get(c, 3) > _RANK.get(worst, 3):
-            worst = c
-    return worst
 
 
 @dataclass(frozen=True)
@@ -123,7 +106,7 @@ def single_task_report(report) -> dict:
     d = report.as_dict()
     d["example"] = None
     d["plot"] = None
-    d["exit_code"] = EXIT_OK if report.feasible else EXIT_NOT_FEASIBLE
+    d["exit_code"] = feasibility_code(report.feasible)
     return d
 
 
@@ -213,13 +196,12 @@ def without_timing(entry: dict) -> dict:
 
 def verify_many(arguments: Sequence[str], runner, *, stop_at_first_ambiguous: bool = False,
                 progress: Callable[[int, int], None] | None = None,
-                on_error: Callable[[str], None] | None = None,
                 corrective: str | None = None) -> BatchResult:
     """Verify every task named by ``arguments`` (:func:`expand_task_arguments`) on
     ``runner`` (:func:`pathval.parallel.open_runner`) and return the entries in the order
     given. Each file is loaded here, once; a file that is bad input becomes an error entry
-    (exit code 2) and ``on_error(message)`` is called with its one-line message; the others
-    are evaluated on the runner. ``progress(done, total)`` counts evaluated tasks.
+    (exit code 2, its one-line message under ``"error"``); the others are evaluated on the
+    runner. ``progress(done, total)`` counts evaluated tasks.
     ``corrective``: the error-corrective test for every task ("constrained" or "paper";
     None: each task's own ``[method] corrective``)."""
     t0 = time.perf_counter()
@@ -241,8 +223,4 @@ def verify_many(arguments: Sequence[str], runner, *, stop_at_first_ambiguous: bo
     results = runner.map(_evaluate_entry, [item for _, item in work], progress=progress)
     for (i, _), r in zip(work, results):
         entries[i] = r
-    if on_error is not None:
-        for e in entries:
-            if "error" in e:
-                on_error(e["error"])
     return BatchResult(tuple(entries), time.perf_counter() - t0, runner.describe())

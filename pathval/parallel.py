@@ -42,7 +42,6 @@ __all__ = [
     "SerialRunner",
     "DaskRunner",
     "open_runner",
-    "ProgressLine",
     "DASK_MESSAGE",
     "separate_loopback_cluster",
 ]
@@ -178,35 +177,6 @@ def open_runner(jobs: int | None = None, scheduler: str | None = None, *,
         stack.callback(client.close)
         kind = "processes" if processes else "threads"
         yield DaskRunner(client, f"on a local Dask cluster of {n} worker {kind}")
-
-
-class ProgressLine:
-    """A progress line on ``stream`` (stderr), rewritten in place:
-    ``[pathval] 37/200 tasks (18%)``; silent unless ``enabled``."""
-
-    def __init__(self, stream, enabled: bool, unit: str):
-        self.stream = stream
-        self.enabled = enabled
-        self.unit = unit
-        self.shown = False
-        self.last = -1
-
-    def __call__(self, done: int, total: int) -> None:
-        if not self.enabled:
-            return
-        pct = int(100 * done / total) if total else 100
-        if pct == self.last and done != total:
-            return
-        self.last = pct
-        self.stream.write(f"\r[pathval] {done}/{total} {self.unit} ({pct}%)")
-        self.stream.flush()
-        self.shown = True
-
-    def close(self) -> None:
-        if self.shown:
-            self.stream.write("\n")
-            self.stream.flush()
-            self.shown = False
 
 
 @contextlib.contextmanager

@@ -1,10 +1,12 @@
 """The layout rules of docs/architecture.md, checked on the source (static, fast).
 
-What would make these fail: an import cycle between modules of pathval or exactgeo; a method
-module that hides an import inside a function (the usual way of dodging a cycle); a sub-package
-of pathval without an opening docstring; an import against the pipeline direction
-(task -> contacts -> motion -> evaluation -> report -> command line; exactgeo below all and
-importing nothing of pathval); a star import; a module of pathval over 600 lines.
+What would make these fail: an import cycle between modules of pathval or exactgeo, the imports
+inside functions included; a method module that hides an import inside a function (the usual
+way of dodging a cycle); a sub-package of pathval without an opening docstring; an import
+against the pipeline direction (task -> contacts -> motion -> evaluation -> report -> the
+interface; exactgeo below all and importing nothing of pathval); a module of the interface
+layer (pathval.interface, planning, simulation, margin, batch, parallel) importing the
+command line (pathval.cli); a star import; a module of pathval over 600 lines.
 """
 
 import ast
@@ -17,19 +19,30 @@ STAGES = ['task', 'contacts', 'motion', 'evaluation', 'report']
 #: Top-level modules of pathval every stage may use.
 FOUNDATION = ['errors', 'limits']
 
-#: Modules whose function-level imports are for optional dependencies or start-up time
-#: (matplotlib, the command line and its helpers), not cycles; and two kernel modules
-#: another change owns (numpy imported lazily in exactgeo.numbers; exactgeo.hulls).
+#: The interface layer, above the stages: the package pathval.interface (parser, options,
+#: exit codes, failures, progress, output files, one module per command), the
+#: interface-level packages and top-level modules that serve it, and the command line.
+INTERFACE = ['interface', 'planning', 'simulation', 'margin', 'batch', 'parallel', 'failures',
+             'cli', '__main__']
+
+#: Modules whose function-level imports are for optional dependencies (matplotlib, pymunk,
+#: tqdm, OMPL, dask: the extras pathval[plot], [sim], [plan], [dask], imported when a
+#: figure, a rollout, a progress bar, a plan or a cluster is made), never pathval's own
+#: modules; and two kernel modules another change owns (numpy imported lazily in
+#: exactgeo.numbers; exactgeo.hulls).
 OPTIONAL = {"pathval.report.plot", "exactgeo.hulls", "exactgeo.numbers",
-            # pymunk, tqdm, OMPL and matplotlib are the optional extras pathval[sim],
-            # [plan], [plot]: imported when a rollout, a plan, a progress bar or a figure
-            # is made
             "pathval.simulation.engine", "pathval.simulation.montecarlo",
-            "pathval.simulation.command", "pathval.simulation.plot",
-            "pathval.planning.planner", "pathval.planning.command", "pathval.planning.plot"}
+            "pathval.simulation.plot", "pathval.planning.planner", "pathval.planning.plot",
+            "pathval.margin.plot", "pathval.interface.progress", "pathval.parallel"}
+
+#: The one import of pathval's own code inside a function, with the reason: the figure of
+#: ``pathval explain --plot`` draws a placeholder when the dual-plane module cannot be
+#: imported (tests/pathval/test_cli.py::test_explain_plot_without_dualplane); not a cycle
+#: (motion is below report).
+GUARDED_IMPORTS = {("pathval.report.plot", "pathval.motion.dualplane")}
 
 #: Modules allowed over 600 lines, with the reason.
-LONG_MODULES = {'pathval.margin': "issue 16's margin search, merged as one module; split pending"}
+LONG_MODULES: dict = {}
 
 
 def _files():
@@ -79,7 +92,7 @@ def _graph():
         if is_pkg:
             continue  # a package's __init__ re-exports; its modules carry the dependencies
         deps = set()
-        for t in _targets(name, is_pkg, tree):
+        for t in _targets(name, is_pkg, tree, top_only=False):  # imports in functions too
             deps.add(t)
         g[name] = {d for d in deps if d in _known()}
     pkgs = {name for name, is_pkg, _ in _files() if is_pkg}
@@ -125,9 +138,12 @@ def _layer(name):
         return 2 + STAGES.index(parts[1])
     if len(parts) >= 2 and parts[1] in FOUNDATION:
         return 1
+    if len(parts) >= 2 and parts[1] in INTERFACE:
+        return 2 + len(STAGES)
     if name in ("pathval", "pathval.data"):
         return None
-    return 2 + len(STAGES)  # cli and the other top-level interface modules
+    raise AssertionError(f"{name}: not in a stage, the foundation or the interface layer "
+                         "(add it to STAGES, FOUNDATION or INTERFACE)")
 
 
 def test_imports_run_down_the_pipeline():
@@ -142,6 +158,16 @@ def test_imports_run_down_the_pipeline():
             assert there <= here, f"{name} imports {t}, a later stage of the pipeline"
             if name.startswith("exactgeo"):
                 assert t.startswith("exactgeo"), f"{name} imports {t}: exactgeo is below pathval"
+
+
+def test_the_interface_layer_never_imports_the_command_line():
+    """planning, simulation, margin, batch and pathval.interface use the interface's helpers,
+    never pathval.cli (only ``python -m pathval`` does)."""
+    for name, is_pkg, tree in _modules():
+        if name in ("pathval.cli", "pathval.__main__"):
+            continue
+        assert "pathval.cli" not in _targets(name, is_pkg, tree, top_only=False), \
+            f"{name} imports pathval.cli"
 
 
 def test_the_stages_are_sub_packages():
@@ -175,11 +201,34 @@ def test_no_module_over_600_lines():
             assert n <= 600, f"{name} has {n} lines (split it, or list it in LONG_MODULES)"
 
 
+def _absolute(name, node) -> str:
+    """The module an ``import``/``from`` node names, absolute (relative to ``name``)."""
+    if isinstance(node, ast.Import):
+        return node.names[0].name
+    if not node.level:
+        return node.module or ""
+    base = name.split(".")[: len(name.split(".")) - node.level]
+    return ".".join(base + ([node.module] if node.module else []))
+
+
+def _imports_own_module(node) -> bool:
+    """Is this import of a module of pathval or exactgeo (relative imports included)?"""
+    if isinstance(node, ast.ImportFrom):
+        return bool(node.level) or (node.module or "").split(".")[0] in ("pathval", "exactgeo")
+    return any(a.name.split(".")[0] in ("pathval", "exactgeo") for a in node.names)
+
+
 def test_no_deferred_imports_in_the_method():
+    """No module of pathval imports one of pathval's own modules inside a function (the way
+    of dodging a cycle), the interface included; the modules of OPTIONAL may import their
+    optional dependencies there, and only those."""
     for name, _is_pkg, tree in _modules():
-        if name in OPTIONAL or (_layer(name) == 2 + len(STAGES)):
-            continue  # the command line and its helpers import lazily for start-up time
         for node in ast.walk(tree):
             if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
                 inner = [n for n in ast.walk(node) if isinstance(n, (ast.Import, ast.ImportFrom))]
-                assert not inner, f"{name}.{node.name} imports inside a function"
+                own = [n for n in inner if _imports_own_module(n)
+                       and (name, _absolute(name, n)) not in GUARDED_IMPORTS]
+                if name.startswith("pathval"):  # exactgeo's two exceptions: see OPTIONAL
+                    assert not own, f"{name}.{node.name} imports pathval inside a function"
+                if name not in OPTIONAL:
+                    assert not inner, f"{name}.{node.name} imports inside a function"

@@ -39,6 +39,7 @@ from dataclasses import dataclass, field
 from exactgeo import Q
 
 from ..errors import InputError
+from ..interface.exits import feasibility_code
 from ..evaluation.evaluate import identify_samples, object_reach
 from ..report.path_report import evaluate_path
 from ..simulation.engine import check_float_task
@@ -98,7 +99,8 @@ class PlanResult:
 
     @property
     def exit_code(self) -> int:
-        return 0 if self.certified else 1
+        """0 a certified path was found, 1 not."""
+        return feasibility_code(self.certified)
 
 
 def _bounds(task, start, goal, bounds):

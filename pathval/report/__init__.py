@@ -1,11 +1,13 @@
 """Reports: the path report, its JSON and text forms, and the figures.
 
-Holds ``evaluate_path`` and :class:`PathReport` with the JSON of each configuration
-(``path_report``) and the matplotlib figures (``plot``, optional dependency).
+Holds the JSON and text forms of a path evaluation (:class:`PathReport`, ``evaluate_path``:
+:func:`pathval.evaluation.run.evaluate_path` with its report) and of each configuration
+(``path_report``), and the matplotlib figures (``plot``, optional dependency). Formatting
+only: the evaluation and the choice of arithmetic are :mod:`pathval.evaluation.run`'s.
 
 May use: every stage below (:mod:`pathval.evaluation`, :mod:`pathval.motion`,
 :mod:`pathval.contacts`, :mod:`pathval.task`), :mod:`pathval.errors`,
-:mod:`pathval.limits`, :mod:`exactgeo`. Used only by the command line.
+:mod:`pathval.limits`, :mod:`exactgeo`. Used by the interface layer.
 """
 
 from . import path_report, plot
@@ -19,7 +21,7 @@ from .path_report import (
     format_tuple,
     FEASIBLE_PATH_CLASSES,
     FEASIBLE_CONFIGURATION_CLASSES,
-    fits_float_path,
+    exact_text,
 )
 from .plot import (
     PlotUnavailable,
@@ -42,7 +44,7 @@ __all__ = [
     "format_tuple",
     "FEASIBLE_PATH_CLASSES",
     "FEASIBLE_CONFIGURATION_CLASSES",
-    "fits_float_path",
+    "exact_text",
     "PlotUnavailable",
     "CLASS_COLORS",
     "require_matplotlib",

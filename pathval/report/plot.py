@@ -20,6 +20,7 @@ from __future__ import annotations
 import math
 
 from exactgeo.errors import ExactGeoError
+from exactgeo.numbers import format_number
 
 from ..contacts.enclosures import contact_geometry
 from ..errors import InputError, PathvalError
@@ -84,7 +85,6 @@ def check_drawable(task, *extra) -> None:
     """Raise :class:`NotDrawable` naming the first value that a figure cannot hold: a
     magnitude above :data:`DRAWABLE_MAGNITUDE` (10^100), in the task's polygons, origins,
     path and step or in ``extra`` (a configuration, a command). Exact comparisons."""
-    from exactgeo.numbers import format_number
 
     def values():
         yield "object.vertices", [x for p in task.object.vertices for x in p]

@@ -2,8 +2,10 @@
 
 Holds the sampling of realizations (``realization``), one rollout in pymunk (``engine``),
 the Monte-Carlo run set beside the certified verdict (``montecarlo``) and its figure
-(``plot``). An interface-level package: it may use every stage of the pipeline; pymunk is
-an optional dependency (``pathval[sim]``), imported when a rollout runs.
+(``plot``); the command ``pathval simulate`` is :mod:`pathval.interface.cmd_simulate`. An
+interface-level package: it may use every stage of the pipeline and
+:mod:`pathval.interface`'s helpers (never :mod:`pathval.cli`); pymunk is an optional
+dependency (``pathval[sim]``), imported when a rollout runs.
 """
 
 from .realization import Realization, sample_realization, realization_rng

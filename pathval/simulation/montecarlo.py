@@ -27,6 +27,7 @@ import time
 from dataclasses import dataclass, field
 
 from ..errors import InputError
+from ..interface.exits import EXIT_DEFECT, EXIT_NOT_FEASIBLE, EXIT_OK
 from ..report.path_report import evaluate_path
 from .engine import (Rollout, Tolerances, check_float_task, default_tolerances,
                      require_pymunk, rollout)
@@ -76,8 +77,8 @@ class SimulationReport:
         """0 every rollout succeeded, 1 some failed, 3 a defect (a failure that contradicts
         the certified verdict)."""
         if self.defects:
-            return 3
-        return 0 if self.succeeded == self.rollouts else 1
+            return EXIT_DEFECT
+        return EXIT_OK if self.succeeded == self.rollouts else EXIT_NOT_FEASIBLE
 
     def as_dict(self) -> dict:
         return {

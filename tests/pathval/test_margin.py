@@ -26,10 +26,10 @@ from pathval.margin import (
     FRICTION,
     SOURCES,
     Probe,
-    _search,
     exact_text,
     margin,
     scale_task,
+    search_scales,
     shortest_decimal_between,
 )
 from pathval.report.path_report import evaluate_path
@@ -153,7 +153,7 @@ def _drive(oracle, precision=fmpq(1, 100), max_scale=fmpq(100), width=2):
     """Run the search generator against ``oracle(scale) -> feasible``; return the outcome
     and every probe made."""
     probes = {}
-    gen = _search(precision, max_scale, width)
+    gen = search_scales(precision, max_scale, width)
     try:
         scales = next(gen)
         while True:

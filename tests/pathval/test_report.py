@@ -1,4 +1,4 @@
-"""Tests of pathval.report.path_report: the path class table of §3.1, PathReport's bookkeeping, JSON.
+"""Tests of pathval.report.path_report and pathval.evaluation.run: the path class table of §3.1, PathReport's bookkeeping, JSON.
 
 The table is checked against an oracle written here row by row from the paper (not from
 ``path_class_of``'s code); PathReport's counts and indices against plain Python counting
@@ -16,7 +16,7 @@ from hypothesis import strategies as st
 
 from exactgeo import Q
 from pathval import load_task
-from pathval.report import path_report as report_mod
+from pathval.evaluation import run as run_mod
 from pathval.evaluation.evaluate import ConfigurationResult, path_class_of
 from pathval.report.path_report import configuration_as_dict, evaluate_path
 
@@ -85,13 +85,13 @@ def scripted(monkeypatch):
     def run(classes, **kw):
         calls = []
         samples = [((Q(i), Q(0), Q(0)), (Q(1), Q(0), Q(0))) for i in range(len(classes))]
-        monkeypatch.setattr(report_mod, "discretize_path", lambda t, **kw: samples)
+        monkeypatch.setattr(run_mod, "discretize_path", lambda t, **kw: samples)
 
         def fake_eval(t, c, v, *, index=None):
             calls.append(index)
             return _fake_result(c, v, classes[index], index)
 
-        monkeypatch.setattr(report_mod, "evaluate_configuration", fake_eval)
+        monkeypatch.setattr(run_mod, "evaluate_configuration", fake_eval)
         return evaluate_path(task, mode="exact", continuous=False, **kw), calls
 
     return run
@@ -105,8 +105,8 @@ def test_report_counts_and_class(classes):
     try:
         task = load_task(EXAMPLES / "guarded_wedge_on_floor.toml")
         samples = [((Q(i), Q(0), Q(0)), (Q(1), Q(0), Q(0))) for i in range(len(classes))]
-        mp.setattr(report_mod, "discretize_path", lambda t, **kw: samples)
-        mp.setattr(report_mod, "evaluate_configuration",
+        mp.setattr(run_mod, "discretize_path", lambda t, **kw: samples)
+        mp.setattr(run_mod, "evaluate_configuration",
                    lambda t, c, v, *, index=None: _fake_result(c, v, classes[index], index))
         rep = evaluate_path(task, mode="exact", continuous=False)
     finally:

@@ -8,8 +8,10 @@ above it are marked by vertical lines.
 
 from __future__ import annotations
 
-from .margin import SOURCE_NAMES, MarginReport, exact_text
-from .report.plot import CLASS_COLORS, require_matplotlib
+from ..report.path_report import exact_text
+from .results import MarginReport
+from .scaling import SOURCE_NAMES
+from ..report.plot import CLASS_COLORS, require_matplotlib
 
 __all__ = ["plot_margin", "CLASS_ROWS"]
 

@@ -1,4 +1,5 @@
-"""``pathval plan``: its parser and its handler (the dispatch lives in :mod:`pathval.cli`).
+"""``pathval plan TASK --goal X,Y,THETA``: its parser and its handler (the planner is
+:mod:`pathval.planning`'s).
 
 Exit codes: 0 a path was planned, verified free or compliant and written (``-o``); 1 no
 certified path was found in the time given (the best path found is reported with its
@@ -9,27 +10,23 @@ usage (also: OMPL missing); 3 an internal failure.
 from __future__ import annotations
 
 import json
-import math
 
-__all__ = ["add_plan_parser", "cmd_plan"]
+from ..planning.output import check_output_target, write_planned_task
+from ..planning.planner import DEFAULT_PLANNER, PLANNERS, plan, require_ompl
+from ..planning.plot import plot_plan
+from ..task.loader import load_task
+from .exits import UsageError
+from .files import check_plot_target, write_plot
+from .options import float_list, int_option, parse_triple, seconds
 
+__all__ = ["add_parser", "run"]
 
-def _seconds(text):
-    import argparse
-
-    try:
-        x = float(text)
-    except ValueError:
-        x = math.nan
-    if not (math.isfinite(x) and 0 < x <= 86400):
-        raise argparse.ArgumentTypeError(f"expected seconds in (0, 86400], got {text[:40]!r}")
-    return x
+#: Blocking pieces listed in the text output (``--format json`` lists them all).
+SHOWN_BLOCKING = 6
 
 
-def add_plan_parser(sub, int_option) -> None:
+def add_parser(sub) -> None:
     """Add ``plan`` to the sub-parsers ``sub``."""
-    from .planner import DEFAULT_PLANNER, PLANNERS
-
     p = sub.add_parser(
         "plan",
         help="plan a nominal path with OMPL, every motion certified free or compliant",
@@ -45,7 +42,7 @@ def add_plan_parser(sub, int_option) -> None:
                    help="start configuration (default: the task path's first one)")
     p.add_argument("--planner", default=DEFAULT_PLANNER, choices=PLANNERS,
                    help=f"OMPL planner (default {DEFAULT_PLANNER})")
-    p.add_argument("--time", type=_seconds, default=30.0, metavar="SECONDS",
+    p.add_argument("--time", type=seconds, default=30.0, metavar="SECONDS",
                    help="planning time limit (default 30)")
     p.add_argument("--seed", type=int_option("--seed", 0), default=0, metavar="S",
                    help="OMPL's random seed (default 0)")
@@ -59,32 +56,15 @@ def add_plan_parser(sub, int_option) -> None:
     p.add_argument("--format", choices=("text", "json"), default="text")
 
 
-def _floats(text, option, n):
-    from ..cli import UsageError
-
-    parts = text.split(",")
-    try:
-        vals = [float(x) for x in parts]
-    except ValueError:
-        vals = []
-    if len(vals) != n or not all(math.isfinite(v) for v in vals):
-        raise UsageError(f"{option}: expected {n} numbers separated by commas, got {text[:60]!r}")
-    return vals
-
-
-def cmd_plan(args, out, err, check_plot_target, load_task, write_plot, parse_triple) -> int:
+def run(args, out, err, ctx) -> int:
     """Handle ``pathval plan``."""
-    from .output import check_output_target, write_planned_task
-    from .planner import plan, require_ompl
-
+    ctx["task"] = args.task
     require_ompl()
     goal = parse_triple(args.goal, "--goal", "X,Y,THETA")
     start = parse_triple(args.start, "--start", "X,Y,THETA") if args.start else None
-    bounds = _floats(args.bounds, "--bounds", 4) if args.bounds else None
-    theta_range = _floats(args.theta_range, "--theta-range", 1)[0]
+    bounds = float_list(args.bounds, "--bounds", 4) if args.bounds else None
+    theta_range = float_list(args.theta_range, "--theta-range", 1)[0]
     if theta_range < 0:
-        from ..cli import UsageError
-
         raise UsageError(f"--theta-range: expected a number >= 0, got {args.theta_range!r}")
     check_plot_target(args.plot, args.task)
     if args.output:
@@ -98,46 +78,53 @@ def cmd_plan(args, out, err, check_plot_target, load_task, write_plot, parse_tri
                    "NOT certified: the best path found, blocked at the pieces pathval reports"))
         write_planned_task(r.task, args.output, note)
     if args.plot:
-        from .plot import plot_plan
-
         write_plot(plot_plan, args.plot, r, args.plot)
     if args.format == "json":
-        d = {"task": task.name, "source": task.source, "certified": r.certified,
-             "message": r.message, "planner": r.planner, "seed": args.seed,
-             "path_class": r.report.path_class, "feasible": r.report.feasible,
-             "configurations": [[str(v) for v in c] for c in r.task.path.configurations],
-             "time": r.time, "motions_checked": r.motions_checked,
-             "motions_valid": r.motions_valid, "states_checked": r.states_checked,
-             "tree_states": len(r.tree[0]), "blocking": r.blocking,
-             "output": args.output, "plot": args.plot, "exit_code": r.exit_code}
-        json.dump(d, out, indent=1)
+        json.dump(_as_dict(args, task, r), out, indent=1)
         out.write("\n")
     else:
-        lines = [f"task: {task.name} ({task.source})",
-                 f"planner: {r.planner} (OMPL), seed {args.seed}: {len(r.tree[0])} tree states, "
-                 f"{r.motions_checked} motions certified-checked ({r.motions_valid} free or "
-                 f"compliant), {r.time:.2f} s",
-                 r.message]
-        if r.certified:
-            lines.append("path: " + " -> ".join(
-                "(" + ", ".join(f"{float(v):.4g}" for v in c) + ")"
-                for c in r.task.path.configurations))
-            lines.append(r.report.summary().splitlines()[1])
-        else:
-            def fmt(c):
-                return "(" + ", ".join(f"{v:.4g}" for v in c) + ")"
-
-            for b in r.blocking[:6]:
-                where = (f"piece {fmt(b['start'])} -> {fmt(b['end'])}" if b["kind"] == "piece"
-                         else f"sample {fmt(b['configuration'])}")
-                why = "; ".join(b["reasons"][:1])
-                lines.append(f"  blocking {b['class']} {where}" + (f": {why}" if why else ""))
-            if len(r.blocking) > 6:
-                lines.append(f"  ... {len(r.blocking) - 6} more (--format json lists them)")
-        if args.output:
-            lines.append(f"planned task written to {args.output} (check it: pathval verify "
-                         f"{args.output})")
-        if args.plot:
-            lines.append(f"plot written to {args.plot}")
-        out.write("\n".join(lines) + "\n")
+        out.write("\n".join(_text_lines(args, task, r)) + "\n")
     return r.exit_code
+
+
+def _as_dict(args, task, r) -> dict:
+    return {"task": task.name, "source": task.source, "certified": r.certified,
+            "message": r.message, "planner": r.planner, "seed": args.seed,
+            "path_class": r.report.path_class, "feasible": r.report.feasible,
+            "configurations": [[str(v) for v in c] for c in r.task.path.configurations],
+            "time": r.time, "motions_checked": r.motions_checked,
+            "motions_valid": r.motions_valid, "states_checked": r.states_checked,
+            "tree_states": len(r.tree[0]), "blocking": r.blocking,
+            "output": args.output, "plot": args.plot, "exit_code": r.exit_code}
+
+
+def _fmt(c) -> str:
+    return "(" + ", ".join(f"{v:.4g}" for v in c) + ")"
+
+
+def _text_lines(args, task, r) -> list[str]:
+    lines = [f"task: {task.name} ({task.source})",
+             f"planner: {r.planner} (OMPL), seed {args.seed}: {len(r.tree[0])} tree states, "
+             f"{r.motions_checked} motions certified-checked ({r.motions_valid} free or "
+             f"compliant), {r.time:.2f} s",
+             r.message]
+    if r.certified:
+        lines.append("path: " + " -> ".join(
+            "(" + ", ".join(f"{float(v):.4g}" for v in c) + ")"
+            for c in r.task.path.configurations))
+        lines.append(r.report.summary().splitlines()[1])
+    else:
+        for b in r.blocking[:SHOWN_BLOCKING]:
+            where = (f"piece {_fmt(b['start'])} -> {_fmt(b['end'])}" if b["kind"] == "piece"
+                     else f"sample {_fmt(b['configuration'])}")
+            why = "; ".join(b["reasons"][:1])
+            lines.append(f"  blocking {b['class']} {where}" + (f": {why}" if why else ""))
+        if len(r.blocking) > SHOWN_BLOCKING:
+            lines.append(f"  ... {len(r.blocking) - SHOWN_BLOCKING} more (--format json "
+                         "lists them)")
+    if args.output:
+        lines.append(f"planned task written to {args.output} (check it: pathval verify "
+                     f"{args.output})")
+    if args.plot:
+        lines.append(f"plot written to {args.plot}")
+    return lines

@@ -1,4 +1,5 @@
-"""``pathval simulate``: its parser and its handler (the dispatch lives in :mod:`pathval.cli`).
+"""``pathval simulate TASK``: its parser and its handler (the rollouts are
+:mod:`pathval.simulation`'s).
 
 Exit codes: 0 every rollout succeeded; 1 some rollout failed (jam, penetration, goal
 missed) and none contradicts the certified verdict; 2 bad input or usage (also: pymunk
@@ -10,31 +11,24 @@ internal failure.
 from __future__ import annotations
 
 import json
-import math
 
 from ..errors import InputError
+from ..simulation.engine import require_pymunk
+from ..simulation.montecarlo import simulate
+from ..simulation.plot import plot_rollouts
+from ..task.loader import load_task
+from .files import check_plot_target, write_plot
+from .options import int_option, positive_float
+from .progress import ProgressBar, progress_wanted
 
-__all__ = ["add_simulate_parser", "cmd_simulate"]
+__all__ = ["add_parser", "run"]
 
-
-def _positive_float(option):
-    import argparse
-
-    def parse(text):
-        try:
-            x = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"expected a positive number, got {text[:40]!r}")
-        if not (math.isfinite(x) and x > 0):
-            raise argparse.ArgumentTypeError(f"expected a positive number, got {text[:40]!r}")
-        return x
-    parse.__name__ = option
-    return parse
+#: Fewer rollouts than this show no progress bar.
+BAR_MIN_ROLLOUTS = 20
 
 
-def add_simulate_parser(sub, int_option) -> None:
-    """Add ``simulate`` to the sub-parsers ``sub`` (``int_option``: the CLI's strict
-    integer type)."""
+def add_parser(sub) -> None:
+    """Add ``simulate`` to the sub-parsers ``sub``."""
     s = sub.add_parser(
         "simulate",
         help="Monte-Carlo rollouts of the damping controller in a physics engine (pymunk)",
@@ -50,7 +44,7 @@ def add_simulate_parser(sub, int_option) -> None:
                    help="rollout i uses numpy.random.default_rng([S, i]) (default 0)")
     s.add_argument("--index", type=int_option("--index", 0), default=None, metavar="I",
                    help="run only rollout I of seed S (to reproduce a failure)")
-    s.add_argument("--dt", type=_positive_float("--dt"), default=None, metavar="DT",
+    s.add_argument("--dt", type=positive_float("--dt"), default=None, metavar="DT",
                    help="time step: the largest motion of a point of the object per engine "
                         "step, in the task's length unit (default: the path step / 10)")
     s.add_argument("--step-check", type=int_option("--step-check", 0), default=10, metavar="K",
@@ -65,51 +59,23 @@ def add_simulate_parser(sub, int_option) -> None:
     s.add_argument("-q", "--quiet", action="store_true", help="text: only the counts")
 
 
-def _isatty(stream) -> bool:
-    try:
-        return stream.isatty()
-    except (AttributeError, ValueError):
-        return False
-
-
-class _Bar:
-    def __init__(self, err, enabled, total):
-        self.bar = None
-        if enabled:
-            from tqdm import tqdm
-
-            self.bar = tqdm(total=total, file=err, unit="rollout", leave=False)
-
-    def __call__(self, done, total):
-        if self.bar is not None:
-            self.bar.n = done
-            self.bar.refresh()
-
-    def close(self):
-        if self.bar is not None:
-            self.bar.close()
-
-
-def cmd_simulate(args, out, err, check_plot_target, load_task, write_plot) -> int:
-    """Handle ``pathval simulate`` (the CLI passes its plot check, loader and writer)."""
-    from .engine import require_pymunk
-    from .montecarlo import simulate
-
+def run(args, out, err, ctx) -> int:
+    """Handle ``pathval simulate``."""
+    ctx["task"] = args.task
     require_pymunk()
     check_plot_target(args.plot, args.task)
     task = load_task(args.task)
     if args.index is not None and args.index >= 10 ** 12:
         raise InputError(f"--index: expected an index below 10**12, got {args.index}")
     total = 1 if args.index is not None else args.rollouts
-    bar = _Bar(err, (args.progress or _isatty(err)) and not args.quiet and total >= 20, total)
+    bar = ProgressBar(err, progress_wanted(args, err) and total >= BAR_MIN_ROLLOUTS, total,
+                      "rollout")
     try:
         rep = simulate(task, args.rollouts, seed=args.seed, dt=args.dt, index=args.index,
                        step_check=args.step_check, verify=not args.no_verify, progress=bar)
     finally:
         bar.close()
     if args.plot:
-        from .plot import plot_rollouts
-
         write_plot(plot_rollouts, args.plot, rep, args.plot)
     if args.format == "json":
         d = rep.as_dict()
