@@ -305,205 +305,286 @@ def rollout(task, realization: Realization, *, tolerances: Tolerances | None = N
     ``record``: record the pose at least every ``record`` engine steps."""
     pymunk = require_pymunk()
     tol = tolerances if tolerances is not None else default_tolerances(task, dt)
-    h = tol.dt
     L2 = float(task.control.b_theta / task.control.b)
-    L = math.sqrt(L2)
     cs, segs = _segments(task)
+    world = _World(pymunk, realization, cs[0], L2, tol, iterations)
+    run = _Run(world, tol, L2, record, realization.grasp)
+    if not run.starts_clear(cs[0]):
+        segs = []
+    for a, v, T in segs:
+        run.follow(a, v, T)
+        if run.failure is not None:
+            break
+    return run.finish(realization, segs, cs)
 
-    space = pymunk.Space()
-    space.iterations = iterations
-    space.collision_slop = h / 10
-    # a fixed fraction (30%) of an overlap beyond the slop is corrected per step of the
-    # base dt; per unit time, so a halved step corrects at the same rate
-    space.collision_bias = 0.7 ** (1.0 / _base_dt(tol))
-    names = {}
-    obstacle_polys = []
-    for name, verts in realization.obstacles:
-        obstacle_polys.append(list(verts))
-        for piece in triangulate(list(verts)):
-            s = pymunk.Poly(space.static_body, piece)
-            s.friction = realization.friction
+
+class _World:
+    """The pymunk scene of one realization: the static obstacles (triangulated), the
+    gripper body with the realized object's shapes, the commanded twist it is given each
+    step, and the float geometry for the clearance to the obstacles."""
+
+    def __init__(self, pymunk, realization: Realization, c0, L2: float, tol: Tolerances,
+                 iterations: int):
+        h = tol.dt
+        space = pymunk.Space()
+        space.iterations = iterations
+        space.collision_slop = h / 10
+        # a fixed fraction (30%) of an overlap beyond the slop is corrected per step of the
+        # base dt; per unit time, so a halved step corrects at the same rate
+        space.collision_bias = 0.7 ** (1.0 / _base_dt(tol))
+        self.space = space
+        self.names = {}
+        self.obstacle_polys = []
+        for name, verts in realization.obstacles:
+            self.obstacle_polys.append(list(verts))
+            for piece in triangulate(list(verts)):
+                s = pymunk.Poly(space.static_body, piece)
+                s.friction = realization.friction
+                s.elasticity = 0.0
+                space.add(s)
+                self.names[s] = name
+        body = pymunk.Body(1.0, L2)
+        body.position = (c0[0], c0[1])
+        body.angle = c0[2]
+        space.add(body)
+        self.body = body
+        body_pts = realization.body_vertices()
+        self.own = []
+        for piece in triangulate(body_pts):
+            s = pymunk.Poly(body, piece)
+            s.friction = 1.0
             s.elasticity = 0.0
             space.add(s)
-            names[s] = name
-    body = pymunk.Body(1.0, L2)
-    c0 = cs[0]
-    body.position = (c0[0], c0[1])
-    body.angle = c0[2]
-    space.add(body)
-    body_pts = realization.body_vertices()
-    own = []
-    for piece in triangulate(body_pts):
-        s = pymunk.Poly(body, piece)
-        s.friction = 1.0
-        s.elasticity = 0.0
-        space.add(s)
-        own.append(s)
-    grasp = realization.grasp
-    Pb = np.array(body_pts, float)
-    rho = float(np.sqrt((Pb ** 2).sum(1)).max())
-    if obstacle_polys:
-        A, D, DD = _edges(obstacle_polys)
-        OV = np.array([v for p in obstacle_polys for v in p], float)
-    cmd = [0.0, 0.0, 0.0]
+            self.own.append(s)
+        self.Pb = np.array(body_pts, float)
+        self.rho = float(np.sqrt((self.Pb ** 2).sum(1)).max())
+        if self.obstacle_polys:
+            self.A, self.D, self.DD = _edges(self.obstacle_polys)
+            self.OV = np.array([v for p in self.obstacle_polys for v in p], float)
+        self.cmd = [0.0, 0.0, 0.0]
+        body.velocity_func = self._velocity_func
+        self.where = {}  # obstacle name -> the last contact point found with it
 
-    def velocity_func(b, gravity, damping, step):
-        b.velocity = (cmd[0], cmd[1])
-        b.angular_velocity = cmd[2]
+    def _velocity_func(self, b, gravity, damping, step):
+        b.velocity = (self.cmd[0], self.cmd[1])
+        b.angular_velocity = self.cmd[2]
 
-    body.velocity_func = velocity_func
+    def command(self, v) -> None:
+        """Command the twist ``v`` from now on."""
+        self.cmd[:] = v
+        self.body.velocity = (v[0], v[1])
+        self.body.angular_velocity = v[2]
 
-    rows, events = [], []
-    state = {"touching": set(), "max_pen": 0.0, "max_dev": 0.0, "steps": 0, "free": 0,
-             "slow": 0.0, "contact_time": 0.0}
-    failure = [None, None]
-
-    def pose():
+    def pose(self):
+        body = self.body
         return (float(body.position.x), float(body.position.y), float(body.angle))
 
-    def deviation(nominal):
-        # actual object pose (c_m ∘ δ) against the nominal pose (nominal ∘ δ would be the
-        # same up to the offset; the nominal path is the object's, so compare with it)
-        act = _compose(pose(), grasp)
-        return math.sqrt((act[0] - nominal[0]) ** 2 + (act[1] - nominal[1]) ** 2
-                         + L2 * (act[2] - nominal[2]) ** 2)
+    def move_to(self, p) -> None:
+        """Place the body at pose ``p`` (a kinematic advance)."""
+        self.body.position = (p[0], p[1])
+        self.body.angle = p[2]
+        self.space.reindex_shapes_for_body(self.body)
 
-    def clearance() -> float:
-        if not obstacle_polys:
+    def clearance(self) -> float:
+        """The distance between the object and the obstacles (inf without obstacles)."""
+        if not self.obstacle_polys:
             return math.inf
-        p = pose()
+        p = self.pose()
+        Pb = self.Pb
         co, si = math.cos(p[2]), math.sin(p[2])
         W = np.column_stack((p[0] + co * Pb[:, 0] - si * Pb[:, 1], p[1] + si * Pb[:, 0] + co * Pb[:, 1]))
         Wd = np.roll(W, -1, axis=0) - W
-        d1 = _point_segment_min(W, A, D, DD)
-        d2 = _point_segment_min(OV, W, Wd, np.maximum((Wd * Wd).sum(1), 1e-300))
+        d1 = _point_segment_min(W, self.A, self.D, self.DD)
+        d2 = _point_segment_min(self.OV, W, Wd, np.maximum((Wd * Wd).sum(1), 1e-300))
         return min(d1, d2)
 
-    where = {}
-
-    def contacts():
+    def contacts(self) -> dict:
+        """Obstacle name -> the deepest penetration of its contacts with the body now."""
         found = {}
+        body = self.body
 
         def visit(arb):
             other = arb.shapes[1] if arb.shapes[0].body is body else arb.shapes[0]
-            name = names.get(other)
+            name = self.names.get(other)
             pts = arb.contact_point_set.points
             depth = max((-p.distance for p in pts), default=0.0)
             found[name] = max(found.get(name, 0.0), depth)
             if pts:
-                where[name] = (float(pts[0].point_a.x), float(pts[0].point_a.y))
+                self.where[name] = (float(pts[0].point_a.x), float(pts[0].point_a.y))
         body.each_arbiter(visit)
         return found
 
-    t = 0.0
-    rows.append((t,) + pose())
-    dev0 = deviation(c0)
-    state["max_dev"] = dev0
-    # the start: the object may already overlap an obstacle (the free-flight advance
-    # below relies on a start that does not)
-    start = {}
-    for s in own:
-        for q in space.shape_query(s):
-            if q.shape is not None and q.shape in names:
-                depth = max((-p.distance for p in q.contact_point_set.points), default=0.0)
-                start[names[q.shape]] = max(start.get(names[q.shape], 0.0), depth)
-    state["touching"] = set(start)
-    state["max_pen"] = max(start.values(), default=0.0)
-    if state["max_pen"] > tol.penetration:
-        name = max(start, key=start.get)
-        events.append(Event("penetration", 0.0, pose(), name, state["max_pen"]))
-        failure[:] = ["penetration", f"penetration: the object starts {state['max_pen']:.3g} "
-                      f"deep in '{name}' (tolerance {tol.penetration:.3g})"]
-        segs = []
-    since_record = 0
-    margin = 2 * h
-    for a, v, T in segs:
-        cmd[:] = v
-        body.velocity = (v[0], v[1])
-        body.angular_velocity = v[2]
-        speed_bound = math.hypot(v[0], v[1]) + abs(v[2]) * rho
-        vnorm = math.sqrt(v[0] ** 2 + v[1] ** 2 + L2 * v[2] ** 2)
+    def overlaps(self) -> dict:
+        """Obstacle name -> the depth of the body's overlap with it (before any step)."""
+        start = {}
+        for s in self.own:
+            for q in self.space.shape_query(s):
+                if q.shape is not None and q.shape in self.names:
+                    depth = max((-p.distance for p in q.contact_point_set.points), default=0.0)
+                    start[self.names[q.shape]] = max(start.get(self.names[q.shape], 0.0), depth)
+        return start
+
+
+class _Run:
+    """The state of one rollout in a :class:`_World`: the time ``t``, the recorded rows,
+    the events, the obstacles touching, the deepest penetration, the largest deviation,
+    the counters and the first failure (``failure``, ``reason``)."""
+
+    def __init__(self, world: _World, tol: Tolerances, L2: float, record: int, grasp):
+        self.world, self.tol, self.L2, self.record, self.grasp = world, tol, L2, record, grasp
+        self.h = tol.dt
+        self.margin = 2 * self.h
+        self.rows, self.events = [], []
+        self.touching = set()
+        self.max_pen = 0.0
+        self.max_dev = 0.0
+        self.dev0 = 0.0
+        self.steps = 0
+        self.free = 0
+        self.slow = 0.0
+        self.contact_time = 0.0
+        self.failure = None
+        self.reason = None
+        self.since_record = 0
+        self.t = 0.0
+
+    def fail(self, kind: str, reason: str) -> None:
+        self.failure, self.reason = kind, reason
+
+    def deviation(self, nominal) -> float:
+        # actual object pose (c_m ∘ δ) against the nominal pose (nominal ∘ δ would be the
+        # same up to the offset; the nominal path is the object's, so compare with it)
+        act = _compose(self.world.pose(), self.grasp)
+        return math.sqrt((act[0] - nominal[0]) ** 2 + (act[1] - nominal[1]) ** 2
+                         + self.L2 * (act[2] - nominal[2]) ** 2)
+
+    def starts_clear(self, c0) -> bool:
+        """Record the start; False (a penetration failure) when the object already overlaps
+        an obstacle deeper than the tolerance (the free-flight advance relies on a start
+        that does not)."""
+        w, tol = self.world, self.tol
+        self.rows.append((self.t,) + w.pose())
+        self.dev0 = self.deviation(c0)
+        self.max_dev = self.dev0
+        start = w.overlaps()
+        self.touching = set(start)
+        self.max_pen = max(start.values(), default=0.0)
+        if self.max_pen > tol.penetration:
+            name = max(start, key=start.get)
+            self.events.append(Event("penetration", 0.0, w.pose(), name, self.max_pen))
+            self.fail("penetration", f"penetration: the object starts {self.max_pen:.3g} "
+                      f"deep in '{name}' (tolerance {tol.penetration:.3g})")
+            return False
+        return True
+
+    def follow(self, a, v, T) -> None:
+        """One segment of the path: the twist ``v`` commanded for time ``T`` from the
+        nominal pose ``a``; kinematic advances while the object is clear of every
+        obstacle, engine steps otherwise, until the segment ends or the rollout fails."""
+        w = self.world
+        w.command(v)
+        speed_bound = math.hypot(v[0], v[1]) + abs(v[2]) * w.rho
+        vnorm = math.sqrt(v[0] ** 2 + v[1] ** 2 + self.L2 * v[2] ** 2)
         s = 0.0
         check_in = 0
-        while T - s > 1e-12 * max(1.0, T) and failure[0] is None:
-            nominal = (a[0] + v[0] * s, a[1] + v[1] * s, a[2] + v[2] * s)
-            if not state["touching"] and check_in <= 0:
-                d = clearance()
-                if d > 2 * margin and speed_bound > 0:
-                    tau = min(T - s, (d - margin) / speed_bound)
-                    p = pose()
-                    body.position = (p[0] + v[0] * tau, p[1] + v[1] * tau)
-                    body.angle = p[2] + v[2] * tau
-                    space.reindex_shapes_for_body(body)
-                    s += tau
-                    t += tau
-                    state["free"] += 1
-                    nominal = (a[0] + v[0] * s, a[1] + v[1] * s, a[2] + v[2] * s)
-                    state["max_dev"] = max(state["max_dev"], deviation(nominal))
-                    rows.append((t,) + pose())
+        while T - s > 1e-12 * max(1.0, T) and self.failure is None:
+            if not self.touching and check_in <= 0:
+                d = w.clearance()
+                if d > 2 * self.margin and speed_bound > 0:
+                    s = self._fly(a, v, s, min(T - s, (d - self.margin) / speed_bound))
                     continue
-                check_in = max(1, int((d - 0.0) / max(speed_bound * h, 1e-300)) // 2)
+                check_in = max(1, int((d - 0.0) / max(speed_bound * self.h, 1e-300)) // 2)
             check_in -= 1
-            tau = min(h, T - s)
-            before = pose()
-            space.step(tau)
-            state["steps"] += 1
-            s += tau
-            t += tau
-            nominal = (a[0] + v[0] * s, a[1] + v[1] * s, a[2] + v[2] * s)
-            after = pose()
-            found = contacts()
-            if found:
-                state["contact_time"] += tau
-            now = set(found)
-            for name in sorted(now - state["touching"]):
-                events.append(Event("contact", t, after, name, point=where.get(name)))
-            for name in sorted(state["touching"] - now):
-                events.append(Event("separation", t, after, name))
-            state["touching"] = now
-            if now:
+            s = self._step(a, v, s, min(self.h, T - s), vnorm, speed_bound)
+            if self.touching:
                 check_in = 0
-            depth = max(found.values(), default=0.0)
-            state["max_pen"] = max(state["max_pen"], depth)
-            if depth > tol.penetration:
-                name = max(found, key=found.get)
-                events.append(Event("penetration", t, after, name, depth, where.get(name)))
-                failure[:] = ["penetration", f"penetration: depth {depth:.3g} into '{name}' "
-                              f"exceeds the tolerance {tol.penetration:.3g} at t = {t:.4g}"]
-            dev = deviation(nominal)
-            state["max_dev"] = max(state["max_dev"], dev)
-            moved = math.sqrt((after[0] - before[0]) ** 2 + (after[1] - before[1]) ** 2
-                              + L2 * (after[2] - before[2]) ** 2)
-            ratio = moved / (vnorm * tau) if vnorm * tau > 0 else 1.0
-            if ratio < tol.jam_speed:
-                state["slow"] += speed_bound * tau
-                if state["slow"] >= tol.jam_distance and failure[0] is None:
-                    events.append(Event("jam", t, after, next(iter(sorted(now)), None), ratio))
-                    failure[:] = ["jam", f"jam: the object moved at {ratio:.2g} of the "
-                                  f"commanded speed over {state['slow']:.3g} of commanded "
-                                  f"motion, at t = {t:.4g} near {after_str(after)}"]
-            else:
-                state["slow"] = 0.0
-            since_record += 1
-            if since_record >= record or len(events) and events[-1].time == t:
-                rows.append((t,) + after)
-                since_record = 0
-        if failure[0] is not None:
-            break
-    if rows[-1][0] != t:
-        rows.append((t,) + pose())
-    end = cs[-1]
-    if failure[0] is None:
-        nominal_now = end
-    else:
-        nominal_now = _nominal_at(segs, t, cs)
-    final_dev = deviation(nominal_now)
-    if failure[0] is None and final_dev > tol.goal:
-        failure[:] = ["goal missed", f"goal missed: the object ends {final_dev:.3g} from the "
-                      f"nominal goal, more than the goal tolerance {tol.goal:.3g}"]
-    return Rollout(failure[0] is None, failure[1], realization, tol, np.array(rows, float),
-                   tuple(events), state["max_dev"], final_dev, state["max_pen"],
-                   state["steps"], state["free"], state["contact_time"], failure[0], dev0)
+
+    def _fly(self, a, v, s, tau) -> float:
+        """Advance kinematically by ``tau`` (exactly the damping law without contact);
+        the new segment time."""
+        w = self.world
+        p = w.pose()
+        w.move_to((p[0] + v[0] * tau, p[1] + v[1] * tau, p[2] + v[2] * tau))
+        s += tau
+        self.t += tau
+        self.free += 1
+        nominal = (a[0] + v[0] * s, a[1] + v[1] * s, a[2] + v[2] * s)
+        self.max_dev = max(self.max_dev, self.deviation(nominal))
+        self.rows.append((self.t,) + w.pose())
+        return s
+
+    def _step(self, a, v, s, tau, vnorm, speed_bound) -> float:
+        """One engine step of ``tau``: contacts, penetration, deviation, jam, recording;
+        the new segment time."""
+        w, tol = self.world, self.tol
+        before = w.pose()
+        w.space.step(tau)
+        self.steps += 1
+        s += tau
+        self.t += tau
+        t = self.t
+        nominal = (a[0] + v[0] * s, a[1] + v[1] * s, a[2] + v[2] * s)
+        after = w.pose()
+        found = w.contacts()
+        if found:
+            self.contact_time += tau
+        self._contact_events(set(found), after)
+        depth = max(found.values(), default=0.0)
+        self.max_pen = max(self.max_pen, depth)
+        if depth > tol.penetration:
+            name = max(found, key=found.get)
+            self.events.append(Event("penetration", t, after, name, depth, w.where.get(name)))
+            self.fail("penetration", f"penetration: depth {depth:.3g} into '{name}' "
+                      f"exceeds the tolerance {tol.penetration:.3g} at t = {t:.4g}")
+        self.max_dev = max(self.max_dev, self.deviation(nominal))
+        moved = math.sqrt((after[0] - before[0]) ** 2 + (after[1] - before[1]) ** 2
+                          + self.L2 * (after[2] - before[2]) ** 2)
+        self._jam_check(moved / (vnorm * tau) if vnorm * tau > 0 else 1.0, speed_bound, tau,
+                        after)
+        self.since_record += 1
+        if self.since_record >= self.record or len(self.events) and self.events[-1].time == t:
+            self.rows.append((t,) + after)
+            self.since_record = 0
+        return s
+
+    def _contact_events(self, now: set, after) -> None:
+        """The contacts made and lost in the last step."""
+        for name in sorted(now - self.touching):
+            self.events.append(Event("contact", self.t, after, name,
+                                     point=self.world.where.get(name)))
+        for name in sorted(self.touching - now):
+            self.events.append(Event("separation", self.t, after, name))
+        self.touching = now
+
+    def _jam_check(self, ratio, speed_bound, tau, after) -> None:
+        """A jam: the speed ratio below ``jam_speed`` over ``jam_distance`` of commanded
+        motion."""
+        tol = self.tol
+        if ratio < tol.jam_speed:
+            self.slow += speed_bound * tau
+            if self.slow >= tol.jam_distance and self.failure is None:
+                self.events.append(Event("jam", self.t, after,
+                                         next(iter(sorted(self.touching)), None), ratio))
+                self.fail("jam", f"jam: the object moved at {ratio:.2g} of the "
+                          f"commanded speed over {self.slow:.3g} of commanded "
+                          f"motion, at t = {self.t:.4g} near {after_str(after)}")
+        else:
+            self.slow = 0.0
+
+    def finish(self, realization: Realization, segs, cs) -> Rollout:
+        """The last row, the final deviation (the goal test) and the :class:`Rollout`."""
+        t = self.t
+        if self.rows[-1][0] != t:
+            self.rows.append((t,) + self.world.pose())
+        nominal_now = cs[-1] if self.failure is None else _nominal_at(segs, t, cs)
+        final_dev = self.deviation(nominal_now)
+        if self.failure is None and final_dev > self.tol.goal:
+            self.fail("goal missed", f"goal missed: the object ends {final_dev:.3g} from the "
+                      f"nominal goal, more than the goal tolerance {self.tol.goal:.3g}")
+        return Rollout(self.failure is None, self.reason, realization, self.tol,
+                       np.array(self.rows, float), tuple(self.events), self.max_dev,
+                       final_dev, self.max_pen, self.steps, self.free, self.contact_time,
+                       self.failure, self.dev0)
 
 
 def _base_dt(tol) -> float:
