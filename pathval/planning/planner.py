@@ -135,6 +135,42 @@ def plan(task, goal, *, start=None, planner: str = DEFAULT_PLANNER, time_limit: 
     is found in time, ``certified`` is False and ``task``/``blocking`` describe the best
     path found (the start tree's branch nearest the goal, then straight to the goal)."""
     ob, og, ou = require_ompl()
+    goal, start = _checked_ends(task, goal, start, planner, time_limit)
+    fstart, fgoal = tuple(float(v) for v in start), tuple(float(v) for v in goal)
+    x0, x1, y0, y1 = _bounds(task, start, goal, bounds)
+    th0 = min(fstart[2], fgoal[2]) - float(theta_range)
+    th1 = max(fstart[2], fgoal[2]) + float(theta_range)
+    reach = object_reach(task)
+    step = task.path.step
+
+    ou.setLogLevel(ou.LOG_NONE)
+    ou.RNG.setSeed(int(seed) + 1)  # OMPL refuses seed 0
+    valid = _Validity(task, start, goal)
+
+    t0 = time.perf_counter()
+    colliding = [name for name, c in (("start", start), ("goal", goal)) if not valid.state_ok(c)]
+    if colliding:
+        raw, tree, solved = None, ((), ()), False
+    else:
+        raw, tree, solved = _run(ob, og, planner, (x0, x1, y0, y1, th0, th1), reach, fstart,
+                                 fgoal, valid.ompl_state_ok, valid.ompl_motion_ok,
+                                 time_limit, simplify)
+    cleaned = _without_repeats([valid.exact(s) for s in raw] if raw else [start, goal])
+    planned = task.replace(path=PathSpec(tuple(Pose(*c) for c in cleaned), step),
+                           name=f"{task.name}-planned")
+    report = evaluate_path(planned)
+    certified = bool(solved) and report.feasible and report.path_class in _MOTION_OK
+    elapsed = time.perf_counter() - t0
+    blocking = [] if certified else _blocking(report)
+    msg = _message(certified, colliding, solved, time_limit, len(cleaned), report, blocking)
+    c = valid.counters
+    return PlanResult(certified, planned, report, planner, elapsed, c["motions"],
+                      c["valid"], c["states"], len(raw or ()), tree, blocking, msg)
+
+
+def _checked_ends(task, goal, start, planner, time_limit):
+    """The exact goal and start (default: the task's first configuration), after checking
+    the planner, the time limit and that the floats of OMPL can hold them."""
     if planner not in PLANNERS:
         raise InputError(f"--planner: expected one of {', '.join(PLANNERS)}, got {planner!r}")
     if not (isinstance(time_limit, (int, float)) and math.isfinite(time_limit) and time_limit > 0):
@@ -146,85 +182,84 @@ def plan(task, goal, *, start=None, planner: str = DEFAULT_PLANNER, time_limit: 
         if any(abs(v) > 10 ** 9 for v in c):
             raise InputError(f"{name}: pathval plan computes in floats: expected coordinates "
                              f"within 1e9 in magnitude, got {tuple(str(v) for v in c)}")
-    fstart, fgoal = tuple(float(v) for v in start), tuple(float(v) for v in goal)
-    x0, x1, y0, y1 = _bounds(task, start, goal, bounds)
-    th0 = min(fstart[2], fgoal[2]) - float(theta_range)
-    th1 = max(fstart[2], fgoal[2]) + float(theta_range)
-    reach = object_reach(task)
-    step = task.path.step
+    return goal, start
 
-    ou.setLogLevel(ou.LOG_NONE)
-    ou.RNG.setSeed(int(seed) + 1)  # OMPL refuses seed 0
 
-    def exact(state_floats):
-        if state_floats == fstart:
-            return start
-        if state_floats == fgoal:
-            return goal
+def _floats(s):
+    """An OMPL SE(2) state as ``(x, y, θ)`` floats."""
+    return (s[0][0], s[0][1], s[1][0])
+
+
+class _Validity:
+    """pathval as OMPL's state and motion validator (module docstring): a state is valid
+    unless certainly colliding; a motion when its path is certified free or compliant.
+    Both cached; ``counters`` counts the states and motions checked and the valid
+    motions."""
+
+    def __init__(self, task, start, goal):
+        self.task, self.start, self.goal = task, start, goal
+        self.fstart = tuple(float(v) for v in start)
+        self.fgoal = tuple(float(v) for v in goal)
+        self.counters = {"states": 0, "motions": 0, "valid": 0}
+        self.state_cache: dict = {}
+        self.motion_cache: dict = {}
+
+    def exact(self, state_floats):
+        """The exact configuration of a state: the start or goal itself, else the
+        canonical rationals of its floats."""
+        if state_floats == self.fstart:
+            return self.start
+        if state_floats == self.fgoal:
+            return self.goal
         return tuple(canonical(v) for v in state_floats)
 
-    counters = {"states": 0, "motions": 0, "valid": 0}
-    state_cache: dict = {}
-    motion_cache: dict = {}
+    def state_ok(self, c) -> bool:
+        if c not in self.state_cache:
+            self.counters["states"] += 1
+            ident = identify_samples(self.task, [c])[0]
+            self.state_cache[c] = ident.collision != "colliding"
+        return self.state_cache[c]
 
-    def state_ok(c) -> bool:
-        if c not in state_cache:
-            counters["states"] += 1
-            ident = identify_samples(task, [c])[0]
-            state_cache[c] = ident.collision != "colliding"
-        return state_cache[c]
-
-    def motion_ok(a, b) -> bool:
+    def motion_ok(self, a, b) -> bool:
         key = (a, b)
-        if key not in motion_cache:
-            counters["motions"] += 1
+        if key not in self.motion_cache:
+            self.counters["motions"] += 1
             ok = False
-            if a != b and state_ok(a) and state_ok(b):
-                sub = task.replace(path=PathSpec((Pose(*a), Pose(*b)), step))
+            if a != b and self.state_ok(a) and self.state_ok(b):
+                sub = self.task.replace(path=PathSpec((Pose(*a), Pose(*b)), self.task.path.step))
                 rep = evaluate_path(sub, stop_at_first_ambiguous=True)
                 ok = rep.feasible and rep.path_class in _MOTION_OK
-            motion_cache[key] = ok
-            counters["valid"] += ok
-        return motion_cache[key]
+            self.motion_cache[key] = ok
+            self.counters["valid"] += ok
+        return self.motion_cache[key]
 
-    def floats(s):
-        return (s[0][0], s[0][1], s[1][0])
+    def ompl_state_ok(self, s) -> bool:
+        return self.state_ok(self.exact(_floats(s)))
 
-    t0 = time.perf_counter()
-    colliding = [name for name, c in (("start", start), ("goal", goal)) if not state_ok(c)]
-    if colliding:
-        raw, tree, solved = None, ((), ()), False
-    else:
-        raw, tree, solved = _run(ob, og, planner, (x0, x1, y0, y1, th0, th1), reach, fstart,
-                                 fgoal, lambda s: state_ok(exact(floats(s))),
-                                 lambda s1, s2: motion_ok(exact(floats(s1)), exact(floats(s2))),
-                                 floats, time_limit, simplify)
-    path = [exact(s) for s in raw] if raw else [start, goal]
-    # drop repeated states (a shortcut may leave two equal consecutive ones)
+    def ompl_motion_ok(self, s1, s2) -> bool:
+        return self.motion_ok(self.exact(_floats(s1)), self.exact(_floats(s2)))
+
+
+def _without_repeats(path):
+    """``path`` without repeated consecutive states (a shortcut may leave two equal ones)."""
     cleaned = [path[0]]
     for c in path[1:]:
         if c != cleaned[-1]:
             cleaned.append(c)
-    planned = task.replace(path=PathSpec(tuple(Pose(*c) for c in cleaned), step),
-                           name=f"{task.name}-planned")
-    report = evaluate_path(planned)
-    certified = bool(solved) and report.feasible and report.path_class in _MOTION_OK
-    elapsed = time.perf_counter() - t0
-    blocking = [] if certified else _blocking(report)
+    return cleaned
+
+
+def _message(certified, colliding, solved, time_limit, n, report, blocking) -> str:
     if certified:
-        msg = (f"certified path found: {len(cleaned)} configurations, verified "
-               f"{report.path_class}")
-    elif colliding:
-        msg = (f"no certified path: the {' and the '.join(colliding)} "
-               f"{'is' if len(colliding) == 1 else 'are'} certainly colliding")
-    elif solved:
-        msg = ("the planner's path did not verify free or compliant as a whole (a defect: "
-               "every motion of it was certified)")
-    else:
-        msg = (f"no certified path found in {time_limit:g} s; the best path found reaches "
-               f"toward the goal and is blocked at {len(blocking)} pieces or samples")
-    return PlanResult(certified, planned, report, planner, elapsed, counters["motions"],
-                      counters["valid"], counters["states"], len(raw or ()), tree, blocking, msg)
+        return f"certified path found: {n} configurations, verified {report.path_class}"
+    if colliding:
+        return (f"no certified path: the {' and the '.join(colliding)} "
+                f"{'is' if len(colliding) == 1 else 'are'} certainly colliding")
+    if solved:
+        return ("the planner's path did not verify free or compliant as a whole (a defect: "
+                "every motion of it was certified)")
+    return (f"no certified path found in {time_limit:g} s; the best path found reaches "
+            f"toward the goal and is blocked at {len(blocking)} pieces or samples")
 
 
 def _blocking(report) -> list:
@@ -242,8 +277,8 @@ def _blocking(report) -> list:
     return out
 
 
-def _run(ob, og, planner, box, reach, fstart, fgoal, is_valid, check_motion, floats,
-         time_limit, simplify):
+def _run(ob, og, planner, box, reach, fstart, fgoal, is_valid, check_motion, time_limit,
+         simplify):
     """Build the OMPL problem, solve, simplify; every OMPL object stays local (the
     bindings report leaked instances at exit otherwise). Returns ``(states, tree,
     solved)``: the path as float triples (None when not solved: then the best branch),
@@ -291,11 +326,11 @@ def _run(ob, og, planner, box, reach, fstart, fgoal, is_valid, check_motion, flo
         path = pdef.getSolutionPath()
         if simplify:
             og.PathSimplifier(si).simplifyMax(path)
-        states = [floats(path.getState(i)) for i in range(path.getStateCount())]
+        states = [_floats(path.getState(i)) for i in range(path.getStateCount())]
     data = ob.PlannerData(si)
     pl.getPlannerData(data)
     n = data.numVertices()
-    verts = [floats(data.getVertex(i).getState()) for i in range(n)]
+    verts = [_floats(data.getVertex(i).getState()) for i in range(n)]
     edges = [(i, j) for i in range(n) for j in data.getEdges(i)]
     if not solved:
         states = _best_branch(data, verts, edges, fgoal, reach)
