@@ -113,10 +113,6 @@ def _index_of(r, contact) -> str:
 
 
 
-def _index_of(r, contact) -> str:
-    return next((str(i) for i, cr in enumerate(r.contacts) if cr.contact == contact), "?")
-
-
 def run(args, out, err, ctx) -> int:
     """Handle ``pathval explain``."""
     c = parse_triple(args.at, "--at", "X,Y,THETA")

@@ -13,7 +13,7 @@ from exactgeo.errors import InvalidNumberError
 from flint import fmpq
 
 from ..parallel import SerialRunner
-from .probes import probe, shortest_decimal_between
+from .probes import Probe, probe, shortest_decimal_between
 from .results import MarginReport, MarginResult
 from .scaling import FRICTION, SOURCES, MarginError, has_source
 from .search import DEFAULT_MAX_SCALE, DEFAULT_PRECISION, DEFAULT_PROBES_PER_ROUND, search_scales

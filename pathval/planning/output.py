@@ -11,9 +11,7 @@ from __future__ import annotations
 from ..errors import InputError
 from ..interface import files
 
-__all__ = ["check_output_target", "write_planned_task", "OUTPUT_SUFFIXES"]
-
-OUTPUT_SUFFIXES = files.TASK_SUFFIXES
+__all__ = ["check_output_target", "write_planned_task"]
 
 
 def check_output_target(target, task_path, option: str = "-o") -> None:

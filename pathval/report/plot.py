@@ -173,7 +173,7 @@ def _figsize(points, width=8.5):
     return (width, min(10.0, max(4.0, width * h / w + 1.3)))
 
 
-def _draw_obstacles(ax, task, highlight=None, label=True):
+def _draw_obstacles(ax, task, highlight=None):
     from matplotlib.patches import Polygon
 
     for ob in task.obstacles:

@@ -79,7 +79,7 @@ def check_float_task(task, command: str) -> None:
         yield task.path.step
         yield from (task.control.b, task.control.b_theta, task.control.mu_lo, task.control.mu_hi)
     for x in numbers():
-        if abs(x) > FLOAT_TASK_MAGNITUDE or (x != 0 and abs(x) < Q(f"1e-9")):
+        if abs(x) > FLOAT_TASK_MAGNITUDE or (x != 0 and abs(x) < Q("1e-9")):
             raise InputError(f"{task.source or 'task'}: pathval {command} computes in floats: "
                              f"every number of the task must lie within 1e-9..1e9 in magnitude "
                              f"(or be 0), got {format_number(x)}")
