@@ -21,7 +21,8 @@ from hypothesis import strategies as st
 
 from exactgeo import Q
 from pathval.cli import main
-from pathval.errors import TaskError
+from pathval.errors import InputError, TaskError
+from pathval.interface.failures import classify_failure
 from pathval.margin import (
     FRICTION,
     SOURCES,
@@ -31,6 +32,7 @@ from pathval.margin import (
     scale_task,
     search_scales,
     shortest_decimal_between,
+    write_scaled_task,
 )
 from pathval.report.path_report import evaluate_path
 from pathval.task.loader import load_task, task_from_toml_string, task_to_dict
@@ -336,6 +338,17 @@ def test_cli_margin_refuses_to_overwrite_the_task(tmp_path, capsys):
     code, _, err = run(capsys, "margin", task, "--jobs", "1", "--write-scaled", link)
     assert code == 2 and "refusing" in err
     assert _digest(task) == before
+
+
+def test_a_scaled_task_that_cannot_be_written_is_bad_input(tmp_path):
+    """A --write-scaled file the system refuses (here: a name too long) is the user's to fix:
+    a one-line InputError naming the option, exit code 2 by the one bad-input rule
+    (pathval.interface.failures); it was an internal failure (exit 3) before issue 22."""
+    target = tmp_path / ("x" * 300 + ".toml")
+    with pytest.raises(InputError) as e:
+        write_scaled_task(load_task(COMPLIANT), SOURCES, fmpq(1), target)
+    assert str(e.value).startswith("--write-scaled: cannot write ")
+    assert classify_failure(e.value) == 2
 
 
 @pytest.mark.parametrize("argv, what", [

@@ -19,7 +19,10 @@ import pytest
 
 from exactgeo import Q
 from pathval.cli import main
+from pathval.errors import InputError
+from pathval.interface.failures import classify_failure
 from pathval.planning import plan
+from pathval.planning.output import write_planned_task
 from pathval.report.path_report import evaluate_path
 from pathval.task.loader import load_task
 
@@ -104,3 +107,11 @@ def test_a_goal_inside_an_obstacle_is_refused_honestly(capsys):
     code, out, err = run(capsys, "plan", COMPLIANT, "--goal=-20,-10,0", "--format", "json")
     d = json.loads(out)
     assert code == 1 and not d["certified"] and "goal is certainly colliding" in d["message"]
+
+
+def test_a_planned_task_that_cannot_be_written_is_bad_input(tmp_path):
+    """-o to a file the system refuses (a name too long): one InputError line naming -o,
+    exit code 2 (pathval.interface.files.write_task_file), not an internal failure."""
+    with pytest.raises(InputError) as e:
+        write_planned_task(load_task(COMPLIANT), tmp_path / ("x" * 300 + ".toml"))
+    assert str(e.value).startswith("-o: cannot write ") and classify_failure(e.value) == 2
