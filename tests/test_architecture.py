@@ -170,6 +170,22 @@ def test_the_interface_layer_never_imports_the_command_line():
             f"{name} imports pathval.cli"
 
 
+#: The helpers of pathval.interface that the interface-level packages (planning, simulation,
+#: margin, batch) use: they import only the stages, the foundation and each other, never a
+#: command module, the parser or an interface-level package (that keeps the layer acyclic).
+INTERFACE_HELPERS = ["exits", "failures", "options", "progress", "files"]
+
+
+def test_the_interface_helpers_sit_below_the_commands():
+    helpers = {f"pathval.interface.{h}" for h in INTERFACE_HELPERS}
+    for name, is_pkg, tree in _modules():
+        if name not in helpers:
+            continue
+        for t in _targets(name, is_pkg, tree, top_only=False):
+            if _layer(t) == 2 + len(STAGES):
+                assert t in helpers, f"{name} imports {t}, above the interface's helpers"
+
+
 def test_the_stages_are_sub_packages():
     for stage in STAGES:
         assert (ROOT / "pathval" / stage / "__init__.py").is_file(), f"pathval/{stage}/ missing"
