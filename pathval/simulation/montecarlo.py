@@ -201,23 +201,28 @@ def simulate(task, rollouts: int = 100, *, seed: int = 0, dt: float | None = Non
             progress(k + 1, len(indices))
     rep.time_rollouts = time.perf_counter() - t0
     if step_check > 0:
-        # the rollouts with the most contact first (free flight trivially agrees), then
-        # the failed ones (up to 20)
-        ranked = [(i, r) for _, _, i, r in sorted(longest, key=lambda x: (-x[0], x[2]))]
-        chosen = {i for i, _ in ranked}
-        check = ranked + [x for x in failed if x[0] not in chosen]
-        agree, worst = 0, 0.0
-        disagree = []
-        for i, r in check:
-            r2 = rollout(task, r.realization, tolerances=tol.halved())
-            same = r2.failure == r.failure
-            agree += same
-            if not same:
-                disagree.append({"index": i, "dt": r.failure or "success",
-                                 "dt/2": r2.failure or "success"})
-            worst = max(worst, _metric_difference(r.final_configuration,
-                                                  r2.final_configuration, L2))
-        rep.step_check = {"dt": tol.dt / 2, "checked": len(check), "agree": agree,
-                          "with_contact": sum(r.contact_time > 0 for _, r in check),
-                          "max_final_difference": worst, "disagreements": disagree}
+        rep.step_check = _step_check(task, tol, longest, failed, L2)
     return rep
+
+
+def _step_check(task, tol, longest, failed, L2) -> dict:
+    """The quasi-static check: the rollouts with the most contact first (free flight
+    trivially agrees), then the failed ones (up to 20), re-run with half the step; how
+    many agree on the outcome, and the largest difference of the final configurations."""
+    ranked = [(i, r) for _, _, i, r in sorted(longest, key=lambda x: (-x[0], x[2]))]
+    chosen = {i for i, _ in ranked}
+    check = ranked + [x for x in failed if x[0] not in chosen]
+    agree, worst = 0, 0.0
+    disagree = []
+    for i, r in check:
+        r2 = rollout(task, r.realization, tolerances=tol.halved())
+        same = r2.failure == r.failure
+        agree += same
+        if not same:
+            disagree.append({"index": i, "dt": r.failure or "success",
+                             "dt/2": r2.failure or "success"})
+        worst = max(worst, _metric_difference(r.final_configuration,
+                                              r2.final_configuration, L2))
+    return {"dt": tol.dt / 2, "checked": len(check), "agree": agree,
+            "with_contact": sum(r.contact_time > 0 for _, r in check),
+            "max_final_difference": worst, "disagreements": disagree}
