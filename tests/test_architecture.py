@@ -30,7 +30,7 @@ INTERFACE = ['interface', 'planning', 'simulation', 'margin', 'batch', 'parallel
 #: figure, a rollout, a progress bar, a plan or a cluster is made), never pathval's own
 #: modules; and two kernel modules another change owns (numpy imported lazily in
 #: exactgeo.numbers; exactgeo.hulls).
-OPTIONAL = {"pathval.report.plot", "exactgeo.hulls", "exactgeo.numbers",
+OPTIONAL = {"pathval.report.plot", "pathval.report.contact_plot", "exactgeo.hulls", "exactgeo.numbers",
             "pathval.simulation.engine", "pathval.simulation.montecarlo",
             "pathval.simulation.plot", "pathval.planning.planner", "pathval.planning.plot",
             "pathval.margin.plot", "pathval.interface.progress", "pathval.parallel"}
@@ -39,7 +39,7 @@ OPTIONAL = {"pathval.report.plot", "exactgeo.hulls", "exactgeo.numbers",
 #: ``pathval explain --plot`` draws a placeholder when the dual-plane module cannot be
 #: imported (tests/pathval/test_cli.py::test_explain_plot_without_dualplane); not a cycle
 #: (motion is below report).
-GUARDED_IMPORTS = {("pathval.report.plot", "pathval.motion.dualplane")}
+GUARDED_IMPORTS = {("pathval.report.contact_plot", "pathval.motion.dualplane")}
 
 #: Modules allowed over 600 lines, with the reason.
 LONG_MODULES: dict = {}

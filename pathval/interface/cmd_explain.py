@@ -15,7 +15,7 @@ from exactgeo.numbers import format_number
 from ..evaluation.evaluate import evaluate_configuration
 from ..report.path_report import (FEASIBLE_CONFIGURATION_CLASSES, configuration_as_dict,
                                   format_tuple)
-from ..report.plot import plot_explain
+from ..report.contact_plot import plot_explain
 from ..task.loader import CORRECTIVE_CHOICES, load_task
 from .exits import UsageError, feasibility_code
 from .files import check_plot_target, write_plot

@@ -2,7 +2,8 @@
 
 Holds the JSON and text forms of a path evaluation (:class:`PathReport`, ``evaluate_path``:
 :func:`pathval.evaluation.run.evaluate_path` with its report) and of each configuration
-(``path_report``), and the matplotlib figures (``plot``, optional dependency). Formatting
+(``path_report``), and the matplotlib figures (``plot``: the path and the drawing tools;
+``contact_plot``: one contact; matplotlib is an optional dependency). Formatting
 only: the evaluation and the choice of arithmetic are :mod:`pathval.evaluation.run`'s.
 
 May use: every stage below (:mod:`pathval.evaluation`, :mod:`pathval.motion`,
@@ -10,7 +11,7 @@ May use: every stage below (:mod:`pathval.evaluation`, :mod:`pathval.motion`,
 :mod:`pathval.limits`, :mod:`exactgeo`. Used by the interface layer.
 """
 
-from . import path_report, plot
+from . import path_report, plot, contact_plot
 from .path_report import (
     PathReport,
     evaluate_path,
@@ -30,9 +31,8 @@ from .plot import (
     object_outline,
     nominal_contact_frame,
     plot_path,
-    plot_contact_world,
-    plot_explain,
 )
+from .contact_plot import plot_contact_world, plot_explain
 
 __all__ = [
     "PathReport",

@@ -335,7 +335,8 @@ def test_explain_plot_without_dualplane(tmp_path, capsys, monkeypatch):
     code, out, err = run(capsys, "explain", GUARDED, "--at", "0,5,0", "--velocity", "0,-0.1,0",
                          "--plot", png)
     assert code == 0 and png.read_bytes()[:8] == PNG_MAGIC
-    from pathval.report.plot import _dual_panel, require_matplotlib
+    from pathval.report.contact_plot import dual_panel
+    from pathval.report.plot import require_matplotlib
     from pathval.contacts.enclosures import BasicContact
 
     plt = require_matplotlib()
@@ -344,7 +345,7 @@ def test_explain_plot_without_dualplane(tmp_path, capsys, monkeypatch):
         from exactgeo import Q
         from pathval import load_task
 
-        note = _dual_panel(ax, load_task(GUARDED), (Q(0), Q(5), Q(0)),
+        note = dual_panel(ax, load_task(GUARDED), (Q(0), Q(5), Q(0)),
                            BasicContact("vertex-edge", 0, "floor", 2), (Q(0), Q(-1), Q(0)))
     finally:
         plt.close(fig)
