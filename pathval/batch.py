@@ -26,30 +26,22 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Sequence
 
-from .interface.exits import (EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_NOT_FEASIBLE, EXIT_OK,
-                              feasibility_code, worst_exit_code)
+from .interface.exits import EXIT_BAD_INPUT, EXIT_INTERNAL, feasibility_code, worst_exit_code
 from .interface.failures import BAD_INPUT_ERRORS
+from .interface.files import TASK_SUFFIXES  # picked up from a directory argument
 from .report.path_report import evaluate_path
 from .task.loader import load_task
 
 __all__ = [
-    "EXIT_OK",
-    "EXIT_NOT_FEASIBLE",
-    "EXIT_BAD_INPUT",
-    "EXIT_INTERNAL",
     "TASK_SUFFIXES",
     "TaskArgument",
     "BatchResult",
     "expand_task_arguments",
     "is_batch",
-    "worst_exit_code",
     "single_task_report",
     "verify_many",
     "without_timing",
 ]
-
-#: Suffixes picked up from a directory argument.
-TASK_SUFFIXES = (".toml", ".json")
 
 
 @dataclass(frozen=True)

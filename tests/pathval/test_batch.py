@@ -25,9 +25,9 @@ from pathval.batch import (
     is_batch,
     verify_many,
     without_timing,
-    worst_exit_code,
 )
 from pathval.cli import main
+from pathval.interface.exits import worst_exit_code
 from pathval.margin import margin
 from pathval.parallel import ClusterError, SerialRunner, open_runner, separate_loopback_cluster
 from pathval.task.loader import load_task
