@@ -33,7 +33,6 @@ from .report.path_report import evaluate_path
 from .task.loader import load_task
 
 __all__ = [
-    "TASK_SUFFIXES",
     "TaskArgument",
     "BatchResult",
     "expand_task_arguments",
