@@ -1,14 +1,17 @@
 """Reports: the path report, its JSON and text forms, and the figures.
 
-Holds ``evaluate_path`` and :class:`PathReport` with the JSON of each configuration
-(``path_report``) and the matplotlib figures (``plot``, optional dependency).
+Holds the JSON and text forms of a path evaluation (:class:`PathReport`, ``evaluate_path``:
+:func:`pathval.evaluation.run.evaluate_path` with its report) and of each configuration
+(``path_report``), and the matplotlib figures (``plot``: the path and the drawing tools;
+``contact_plot``: one contact; matplotlib is an optional dependency). Formatting
+only: the evaluation and the choice of arithmetic are :mod:`pathval.evaluation.run`'s.
 
 May use: every stage below (:mod:`pathval.evaluation`, :mod:`pathval.motion`,
 :mod:`pathval.contacts`, :mod:`pathval.task`), :mod:`pathval.errors`,
-:mod:`pathval.limits`, :mod:`exactgeo`. Used only by the command line.
+:mod:`pathval.limits`, :mod:`exactgeo`. Used by the interface layer.
 """
 
-from . import path_report, plot
+from . import path_report, plot, contact_plot
 from .path_report import (
     PathReport,
     evaluate_path,
@@ -19,7 +22,7 @@ from .path_report import (
     format_tuple,
     FEASIBLE_PATH_CLASSES,
     FEASIBLE_CONFIGURATION_CLASSES,
-    fits_float_path,
+    exact_text,
 )
 from .plot import (
     PlotUnavailable,
@@ -28,9 +31,8 @@ from .plot import (
     object_outline,
     nominal_contact_frame,
     plot_path,
-    plot_contact_world,
-    plot_explain,
 )
+from .contact_plot import plot_contact_world, plot_explain
 
 __all__ = [
     "PathReport",
@@ -42,7 +44,7 @@ __all__ = [
     "format_tuple",
     "FEASIBLE_PATH_CLASSES",
     "FEASIBLE_CONFIGURATION_CLASSES",
-    "fits_float_path",
+    "exact_text",
     "PlotUnavailable",
     "CLASS_COLORS",
     "require_matplotlib",
