@@ -38,8 +38,8 @@ OPTIONAL = {"pathval.report.plot", "pathval.report.contact_plot", "exactgeo.hull
 #: The one import of pathval's own code inside a function, with the reason: the figure of
 #: ``pathval explain --plot`` draws a placeholder when the dual-plane module cannot be
 #: imported (tests/pathval/test_cli.py::test_explain_plot_without_dualplane); not a cycle
-#: (motion is below report).
-GUARDED_IMPORTS = {("pathval.report.contact_plot", "pathval.motion.dualplane")}
+#: (the two modules are siblings in report).
+GUARDED_IMPORTS = {("pathval.report.contact_plot", "pathval.report.dualplane_plot")}
 
 #: Modules allowed over 600 lines, with the reason.
 LONG_MODULES: dict = {}

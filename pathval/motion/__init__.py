@@ -4,7 +4,8 @@ Holds the motion region with bisection (``regions``), the certified joint motion
 several contacts (``joint``), the proof that a witness contact
 occurs (``witness``), the Error-Corrective margin of §3.3 (``corrective``) with the test of
 constrained motion (``constrained``) and the exact
-dual-plane construction of §4 with its figure (``decomposition``, ``dualplane``).
+dual-plane construction of §4 (``decomposition``, ``dualplane``; its figure is in
+:mod:`pathval.report.dualplane_plot`).
 
 May use: :mod:`pathval.contacts`, :mod:`pathval.task`, :mod:`pathval.errors`,
 :mod:`pathval.limits`, :mod:`exactgeo`.
@@ -63,7 +64,6 @@ from .dualplane import (
     partition,
     region_by_dual_plane,
     classify_dual_point,
-    plot_dual_plane,
 )
 
 __all__ = [
@@ -112,5 +112,4 @@ __all__ = [
     "partition",
     "region_by_dual_plane",
     "classify_dual_point",
-    "plot_dual_plane",
 ]

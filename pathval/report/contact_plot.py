@@ -6,7 +6,7 @@ tools of :mod:`pathval.report.plot`.
 * :func:`plot_contact_world` -- on a given axes: obstacle, object outline at a
   configuration, contact point, friction cone (two rays), commanded velocity arrow.
 * :func:`plot_joint_dual` -- the contacts acting together in the dual plane.
-* :func:`plot_explain` -- a file with the world view and, when :mod:`pathval.motion.dualplane`
+* :func:`plot_explain` -- a file with the world view and, when :mod:`pathval.report.dualplane_plot`
   provides ``plot_dual_plane``, the dual-plane view (a placeholder panel otherwise).
 """
 
@@ -87,16 +87,16 @@ def plot_contact_world(ax, task, c, contact, v, *, mu=None):
 
 
 def dual_panel(ax, task, c, contact, v):
-    """The dual-plane panel from :mod:`pathval.motion.dualplane` when it exists, or a
+    """The dual-plane panel from :mod:`pathval.report.dualplane_plot` when it exists, or a
     placeholder text; returns a short note saying which was drawn."""
     try:
-        from ..motion.dualplane import plot_dual_plane  # written by another helper; optional
+        from .dualplane_plot import plot_dual_plane  # optional (matplotlib)
     except ImportError:
         plot_dual_plane = None
     if plot_dual_plane is None or contact is None:
         ax.set_axis_off()
         why = ("no compatible contact" if contact is None
-               else "the dual-plane view is not available (pathval.motion.dualplane is missing)")
+               else "the dual-plane view is not available (pathval.report.dualplane_plot is missing)")
         ax.text(0.5, 0.5, why, ha="center", va="center", wrap=True, fontsize=10,
                 transform=ax.transAxes)
         ax.set_title("dual plane", fontsize=9)
@@ -183,7 +183,7 @@ def plot_joint_dual(ax, task, c, contacts, v, *, note=None):
 
 def plot_explain(task, c, contact, v, filename, *, title=None, joint=None) -> str:
     """Two panels written to ``filename``: :func:`plot_contact_world` and the dual plane
-    (or a placeholder when :mod:`pathval.motion.dualplane` is unavailable or has no answer);
+    (or a placeholder when :mod:`pathval.report.dualplane_plot` is unavailable or has no answer);
     only the world view when ``contact`` is None. ``joint``: ``(contacts, note)`` of
     contacts acting together adds a third panel (:func:`plot_joint_dual`). Returns
     ``filename``."""

@@ -328,9 +328,9 @@ def test_explain_plot(tmp_path, capsys):
 
 
 def test_explain_plot_without_dualplane(tmp_path, capsys, monkeypatch):
-    """When pathval.motion.dualplane cannot be imported the second panel is a placeholder and the
+    """When pathval.report.dualplane_plot cannot be imported the second panel is a placeholder and the
     plot is still written (fails if the import is not lazy or not guarded)."""
-    monkeypatch.setitem(sys.modules, "pathval.motion.dualplane", None)
+    monkeypatch.setitem(sys.modules, "pathval.report.dualplane_plot", None)
     png = tmp_path / "p.png"
     code, out, err = run(capsys, "explain", GUARDED, "--at", "0,5,0", "--velocity", "0,-0.1,0",
                          "--plot", png)

@@ -266,7 +266,7 @@ def test_plot_dual_plane(tmp_path):
 
     from pathval import load_task
     from pathval.contacts.enclosures import BasicContact
-    from pathval.motion.dualplane import plot_dual_plane
+    from pathval.report.dualplane_plot import plot_dual_plane
 
     task = load_task(Path(__file__).parent / "data" / "peg_in_hole.toml")
     ct = BasicContact("vertex-edge", 0, "left", 2)
