@@ -6,6 +6,8 @@ certified orient2d stages of :mod:`exactgeo.predicates`); other input runs in ``
 
 from __future__ import annotations
 
+from itertools import chain as _chained
+
 import numpy as np
 
 from ..errors import DegenerateError, InvalidNumberError, InvalidShapeError
@@ -28,7 +30,11 @@ _TWO53 = 2**53
 
 #: Above this many points left after the box, they are also tested against the edges of
 #: the candidates' polygon (one vectorised exact orient2d pass per edge).
-_EDGE_FILTER_MIN = 4096
+_EDGE_FILTER_MIN = 1024
+
+#: At most this many refinement rounds of the fan filter (each adds up to one candidate
+#: per edge of the candidates' polygon).
+_FAN_ROUNDS = 4
 
 
 def convex_hull(points) -> list[tuple[fmpq, fmpq]]:
@@ -124,7 +130,9 @@ def _float_list(seq):
     if not seq:
         return None
     try:
-        types = {type(c) for p in seq for c in p}
+        if set(map(len, seq)) != {2}:
+            return None  # the exact path raises the precise error
+        types = set(map(type, _chained.from_iterable(seq)))
     except TypeError:
         return None
     if not types <= {float, int, np.float64}:
@@ -132,10 +140,10 @@ def _float_list(seq):
     if int in types and not all(-_TWO53 <= c <= _TWO53 for p in seq for c in p if type(c) is int):
         return None
     try:
-        X = np.array(seq, dtype=np.float64)
+        X = np.fromiter(_chained.from_iterable(seq), dtype=np.float64, count=2 * len(seq)).reshape(-1, 2)
     except (ValueError, TypeError):
         return None
-    if X.ndim != 2 or X.shape[1] != 2 or not np.isfinite(X).all():
+    if not np.isfinite(X).all():
         return None  # the exact path raises the precise error
     return X
 
@@ -271,6 +279,86 @@ def _interior_box(V):
     return None
 
 
+def _inner_centre(V):
+    """A float point strictly inside the convex polygon V (CCW, strictly convex),
+    certified with exact orient2d against every edge, or None."""
+    with np.errstate(all="ignore"):
+        c = np.array([[float(np.mean(V[:, 0])), float(np.mean(V[:, 1]))]])
+    if not np.isfinite(c).all():
+        return None
+    if (_orient2d_float_points(V, np.roll(V, -1, axis=0), c) > 0).all():
+        return c
+    return None
+
+
+def _inside_fan(V, c, P) -> np.ndarray:
+    """Which rows of P (m, 2) are certainly strictly inside the convex polygon V (CCW,
+    strictly convex), given c strictly inside V. Exact.
+
+    The fan of cones ``K_i = {c + a (v_i - c) + b (v_{i+1} - c) : a, b >= 0}`` covers the
+    plane; a point of ``K_i`` strictly left of the edge ``v_i v_{i+1}`` lies in the
+    triangle ``c v_i v_{i+1}`` off that edge, so strictly inside V (the other two sides
+    are chords from an interior point). Each point is given a cone by a float angle (a
+    guess: a wrong guess only fails the test below), then three exact orient2d signs
+    decide: ``orient(c, v_i, p) >= 0``, ``orient(c, v_{i+1}, p) <= 0`` and
+    ``orient(v_i, v_{i+1}, p) > 0``.
+    """
+    k = len(V)
+    with np.errstate(all="ignore"):
+        av = np.arctan2(V[:, 1] - c[0, 1], V[:, 0] - c[0, 0])
+        ap = np.arctan2(P[:, 1] - c[0, 1], P[:, 0] - c[0, 0])
+    order = np.argsort(av)
+    i = order[(np.searchsorted(av[order], ap, side="right") - 1) % k]
+    A = V.take(i, axis=0)
+    B = V.take((i + 1) % k, axis=0)
+    inside = _orient2d_float_points(A, B, P) > 0
+    with np.errstate(all="ignore"):  # a float guess of the edge's orientation value
+        D = (B[:, 0] - A[:, 0]) * (P[:, 1] - A[:, 1]) - (B[:, 1] - A[:, 1]) * (P[:, 0] - A[:, 0])
+    sel = np.flatnonzero(inside)
+    if len(sel):
+        Ps, As, Bs = P.take(sel, axis=0), A.take(sel, axis=0), B.take(sel, axis=0)
+        ok = (_orient2d_float_points(c, As, Ps) >= 0) & (_orient2d_float_points(c, Bs, Ps) <= 0)
+        inside[sel[~ok]] = False
+    return inside, i, D
+
+
+def _fan_filter(X, cand, V, keep) -> np.ndarray:
+    """The rows of ``keep`` left after discarding points certainly strictly inside the
+    hull of the candidates (``V``, their exact hull), refined quickhull-style: each round
+    adds, per edge of V, the point farthest beyond it (a float guess; any choice is sound,
+    the candidates being input points whose hull is computed exactly), then discards by
+    the fan test (:func:`_inside_fan`). The candidates are always kept (they lie on V's
+    boundary, where the test would only cost exact stages). Points strictly inside the
+    hull of some input points are not hull vertices, so discarding them is exact."""
+    is_cand = np.zeros(len(X), dtype=bool)
+    is_cand[cand] = True
+    for _ in range(_FAN_ROUNDS):
+        if V is None or len(keep) <= _EDGE_FILTER_MIN:
+            break
+        c = _inner_centre(V)
+        if c is None:
+            break
+        rest = keep[~is_cand[keep]]
+        inside, i, D = _inside_fan(V, c, X.take(rest, axis=0))
+        out = ~inside
+        rest, i, D = rest[out], i[out], D[out]
+        is_kept = is_cand.copy()
+        is_kept[rest] = True
+        keep = np.flatnonzero(is_kept)
+        if len(rest) == 0 or 4 * len(rest) > 3 * len(out):
+            break  # nothing left, or most points are near the hull (a circle): stop
+        order = np.lexsort((D, i))  # per cone, the most negative D first
+        i_s = i[order]
+        first = order[np.flatnonzero(np.concatenate(([True], i_s[1:] != i_s[:-1])))]
+        new = rest[first[D[first] < 0]]
+        if len(new) == 0:
+            break
+        is_cand[new] = True
+        cand = np.flatnonzero(is_cand)
+        V = _candidate_polygon(X, cand)
+    return keep
+
+
 def _hull_indices_float(X) -> np.ndarray:
     """Exact hull vertex indices of a finite float64 array (n, 2) (see convex_hull)."""
     n = len(X)
@@ -296,15 +384,7 @@ def _hull_indices_float(X) -> np.ndarray:
         # candidates, so not vertices; exact comparisons of floats
         inside = (x >= box[0]) & (x <= box[2]) & (y >= box[1]) & (y <= box[3])
         keep = np.flatnonzero(~inside)
-    if V is not None and len(keep) > _EDGE_FILTER_MIN:
-        # then the polygon itself: strictly left of every edge (exact signs) = interior
-        Xk = X.take(keep, axis=0)  # one gather; every edge test then reads it in order
-        inside = np.ones(len(keep), dtype=bool)
-        k = len(V)
-        for i in range(k):
-            j = (i + 1) % k
-            inside &= _orient2d_float_points(V[i : i + 1], V[j : j + 1], Xk) > 0
-        keep = keep[~inside]
+    keep = _fan_filter(X, cand, V, keep)
     seq = _sorted_unique(X, keep)
     if len(seq) == 1:
         return seq
