@@ -291,7 +291,7 @@ def _inner_centre(V):
     return None
 
 
-def _inside_fan(V, c, P) -> np.ndarray:
+def _inside_fan(V, c, P, i=None) -> np.ndarray:
     """Which rows of P (m, 2) are certainly strictly inside the convex polygon V (CCW,
     strictly convex), given c strictly inside V. Exact.
 
@@ -299,16 +299,18 @@ def _inside_fan(V, c, P) -> np.ndarray:
     plane; a point of ``K_i`` strictly left of the edge ``v_i v_{i+1}`` lies in the
     triangle ``c v_i v_{i+1}`` off that edge, so strictly inside V (the other two sides
     are chords from an interior point). Each point is given a cone by a float angle (a
-    guess: a wrong guess only fails the test below), then three exact orient2d signs
+    guess, or the cones ``i`` given: a wrong guess only fails the test below), then three
+    exact orient2d signs
     decide: ``orient(c, v_i, p) >= 0``, ``orient(c, v_{i+1}, p) <= 0`` and
     ``orient(v_i, v_{i+1}, p) > 0``.
     """
     k = len(V)
-    with np.errstate(all="ignore"):
-        av = np.arctan2(V[:, 1] - c[0, 1], V[:, 0] - c[0, 0])
-        ap = np.arctan2(P[:, 1] - c[0, 1], P[:, 0] - c[0, 0])
-    order = np.argsort(av)
-    i = order[(np.searchsorted(av[order], ap, side="right") - 1) % k]
+    if i is None:
+        with np.errstate(all="ignore"):
+            av = np.arctan2(V[:, 1] - c[0, 1], V[:, 0] - c[0, 0])
+            ap = np.arctan2(P[:, 1] - c[0, 1], P[:, 0] - c[0, 0])
+        order = np.argsort(av)
+        i = order[(np.searchsorted(av[order], ap, side="right") - 1) % k]
     A = V.take(i, axis=0)
     B = V.take((i + 1) % k, axis=0)
     inside = _orient2d_float_points(A, B, P) > 0

@@ -24,7 +24,7 @@ from hypothesis import strategies as st
 from exactgeo import expansions as ex
 from exactgeo import predicates as pr
 from exactgeo.predicates import adaptive
-from exactgeo.errors import InvalidNumberError
+from exactgeo.errors import InvalidNumberError, InvalidShapeError
 from exactgeo.hulls import convex_hull, convex_hull_indices
 from exactgeo.hulls.planar import _hull_indices_exact
 from exactgeo.numbers import Q
@@ -361,3 +361,153 @@ def test_float_filter_disabled_hull_is_the_same():
     with float_filter_disabled():
         slow = convex_hull(X)
     assert slow == convex_hull(X) == oracle_hull(X)
+
+
+# ----------------------------------------------------------------------------- fan filter
+def _q_orient(a, b, c):
+    a, b, c = [(Q(float(x)), Q(float(y))) for x, y in (a, b, c)]
+    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+
+
+def _ulp_walk(A, B, rng, m):
+    """m points on the segments A->B of the rows (rounded), each moved by a few ulps."""
+    t = rng.random((m, 1))
+    i = rng.integers(0, len(A), m)
+    P = A[i] + t * (B[i] - A[i])
+    k = rng.integers(-4, 5, (m, 2)).astype(float)
+    return P + k * np.spacing(np.abs(P) + 1e-300)
+
+
+def _fan_sets(seed):
+    """Sets on which the fan filter runs (more than _EDGE_FILTER_MIN points left after the
+    box), with points within a few ulps of the first candidates' polygon edges and of the
+    fan's rays (where its three orient2d signs are nearest 0), at several scales."""
+    from exactgeo.hulls import planar
+
+    rng = np.random.default_rng(seed)
+    n = 6000
+    th = rng.random(n) * 2 * np.pi
+    r = np.sqrt(rng.random(n))
+    g = np.arange(70.0)
+    gx, gy = np.meshgrid(g, g)
+    grid = np.column_stack([gx.ravel(), gy.ravel()])
+    sets = {
+        "square": rng.random((n, 2)),
+        "disc": np.column_stack([r * np.cos(th), r * np.sin(th)]),
+        "circle": np.column_stack([np.cos(th), np.sin(th)]),
+        "grid + duplicates": np.vstack([grid, grid[rng.integers(0, len(grid), 2000)]]),
+        "disc x 1e300": np.column_stack([r * np.cos(th), r * np.sin(th)]) * 1e300,
+        "disc x 1e-300": np.column_stack([r * np.cos(th), r * np.sin(th)]) * 1e-300,
+    }
+    for name in ("square", "disc"):
+        X = sets[name]
+        x, y = X[:, 0], X[:, 1]
+        ext = [x.argmin(), x.argmax(), y.argmin(), y.argmax(), (x + y).argmin(), (x + y).argmax(),
+               (x - y).argmin(), (x - y).argmax()]
+        V = planar._candidate_polygon(X, np.unique(ext))
+        c = planar._inner_centre(V)
+        edge = _ulp_walk(V, np.roll(V, -1, axis=0), rng, 3000)
+        ray = _ulp_walk(np.repeat(c, len(V), axis=0), V, rng, 3000)
+        sets[name + " + ulps off edges and rays"] = np.vstack([X, edge, ray, V, V])  # V twice: duplicates
+    return sets
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_fan_filtered_hull_equals_exact_oracle(seed, monkeypatch):
+    """convex_hull / convex_hull_indices (box, fan filter rounds, vector chain) equal the
+    fmpq monotone chain on squares, discs, circles (every point on the hull), grids with
+    duplicates, discs at 1e300 and 1e-300, and sets with points within a few ulps of the
+    candidates' polygon edges and of the fan's rays, in two input orders. Fails when the
+    fan discards a hull vertex or a point equal to one (an uncertified orient2d sign, a
+    wrong cone, a centre not strictly inside), or when a duplicate's first occurrence is
+    not the index reported. The filter's size threshold is set to 0 so that the fan runs
+    on every set (checked by counting its calls)."""
+    from exactgeo.hulls import planar
+
+    calls = []
+    fan = planar._inside_fan
+    monkeypatch.setattr(planar, "_EDGE_FILTER_MIN", 0)
+    monkeypatch.setattr(planar, "_inside_fan", lambda V, c, P: calls.append(len(P)) or fan(V, c, P))
+    rng = np.random.default_rng(100 + seed)
+    for name, X in _fan_sets(seed).items():
+        calls.clear()
+        want = oracle_hull(X)
+        for Y in (X, X[rng.permutation(len(X))]):
+            assert convex_hull(Y) == want, name
+            idx = convex_hull_indices(Y)
+            assert [(Q(float(a)), Q(float(b))) for a, b in Y[idx].tolist()] == want, name
+            # first occurrence among duplicates
+            first = {}
+            for j, p in enumerate(map(tuple, Y.tolist())):
+                first.setdefault(p, j)
+            assert [first[tuple(p)] for p in Y[idx].tolist()] == idx.tolist(), name
+        assert calls, name
+
+
+def test_inside_fan_is_sound_near_edges_and_rays():
+    """_inside_fan says "inside" only for points strictly inside the polygon (exact fmpq
+    test against every edge), on points within a few ulps of its edges, its vertices and
+    the fan's rays (also beyond the vertices), with its own cone guesses and with random
+    (wrong) cones, and says it for most points well inside. Fails on an uncertified sign,
+    a wrong cone trusted (a missing or sign-flipped cone test), or a cone test that lets a
+    boundary point through."""
+    from exactgeo.hulls import planar
+
+    rng = np.random.default_rng(5)
+    for scale in (1.0, 1e300, 1e-300, 1e-310):
+        X = rng.random((40, 2)) * scale
+        V = planar._candidate_polygon(X, np.arange(len(X)))
+        c = planar._inner_centre(V)
+        assert c is not None
+        k = len(V)
+        P = np.vstack([
+            _ulp_walk(V, np.roll(V, -1, axis=0), rng, 1500),
+            _ulp_walk(np.repeat(c, k, axis=0), V, rng, 1500),
+            _ulp_walk(V, V + 0.05 * (V - c), rng, 1500),
+            V, c, rng.random((500, 2)) * scale,
+        ])
+        inside, _, _ = planar._inside_fan(V, c, P)
+        wrong, _, _ = planar._inside_fan(V, c, P, rng.integers(0, k, len(P)))  # adversarial cones
+        for p, ins, ins_w in zip(P.tolist(), inside.tolist(), wrong.tolist()):
+            strict = all(_q_orient(V[i], V[(i + 1) % k], p) > 0 for i in range(k))
+            assert not (ins or ins_w) or strict, (scale, p)
+        deep = P[-500:]
+        deep_in = [all(_q_orient(V[i], V[(i + 1) % k], p) > 0 for i in range(k)) for p in deep.tolist()]
+        assert inside[-500:].sum() >= 0.9 * sum(deep_in)
+
+
+def test_float_list_malformed_points_take_the_exact_path():
+    """Lists with a point of the wrong length or an iterator point are not flattened into
+    a float array but go to the exact path, which raises (fails if a wrong-length point is
+    silently re-paired: 2 + 3 + 1 coordinates flatten to three pairs)."""
+    with pytest.raises(InvalidShapeError):
+        convex_hull([(0.0, 0.0), (1.0, 2.0, 3.0), (4.0,)])
+    with pytest.raises(InvalidShapeError):
+        convex_hull([iter(p) for p in [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0)]])
+
+
+def test_inner_centre_is_strictly_inside_or_none_on_thin_polygons():
+    """_inner_centre gives a point strictly inside (exact fmpq test against every edge) or
+    None, on thin near-degenerate polygons (a few ulps wide over a length of 24) where the
+    rounded mean of the vertices is sometimes on or outside the boundary. Fails if the
+    centre is returned without its exact check (the fan's cones would then not cover the
+    polygon from inside)."""
+    from exactgeo.hulls import planar
+
+    rng = np.random.default_rng(0)
+    ulp = 2.0**-53
+    nones = 0
+    for _ in range(300):
+        k = rng.integers(2, 6)
+        P = np.column_stack([0.5 + rng.integers(0, k, 6) * ulp, 0.5 + rng.integers(0, k, 6) * ulp])
+        P = np.vstack([P, [[12.0, 12.0], [24.0, 24.0], [24.0, 24.0 + rng.integers(1, 4) * 2.0**-48]]])
+        V = planar._candidate_polygon(P, np.arange(len(P)))
+        if V is None:
+            continue
+        c = planar._inner_centre(V)
+        if c is None:
+            nones += 1
+            continue
+        n = len(V)
+        assert all(_q_orient(V[i], V[(i + 1) % n], c[0]) > 0 for i in range(n))
+    assert nones > 0  # the check is exercised: some rounded means are not inside
