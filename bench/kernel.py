@@ -1,6 +1,6 @@
 """Benchmark of the exact kernel against plain numpy and compiled libraries, side by side.
 
-Run ``python bench/kernel.py [--n N] [--repeats R] [--grid K] [--quick]``. Not a test: it
+Run ``python bench/kernel.py [--n N] [--repeats R] [--grid K] [--hull-n M] [--quick]``. Not a test: it
 prints timings (best of R interleaved repeats, in one process) and ratios, and checks
 every exact answer against an independent exact oracle (Python integers / fmpq).
 Optional competitors (the ``bench`` extra: scipy, shapely, cgal, shewchuk) are skipped
@@ -14,9 +14,11 @@ with a note when not installed. CGAL is GPL: used here only, never by the librar
    ``shewchuk`` C extension) called once per row, vs CGAL's Epick ``orientation`` on
    pre-built ``Point_2`` objects; wrong signs of each against the exact oracle.
 3. Scalar orient2d per call on floats: exactgeo vs shewchuk vs CGAL (building points).
-4. convex_hull of n points (square, disc, circle, grid): exactgeo (indices and the fmpq
-   vertex list) vs scipy's qhull, shapely, CGAL (pre-built points and including building
-   them); every exactgeo hull checked against the fmpq monotone chain.
+4. convex_hull of M points (default 10^5; square, disc, circle, grid): exactgeo (indices
+   and the fmpq vertex list) vs scipy's qhull, shapely, CGAL (pre-built points and
+   including building them), and the ratio exactgeo / qhull (goal <= 2); for the square
+   also both on a list of tuples (each converts it); every exactgeo hull checked against
+   the fmpq monotone chain.
 5. Degenerate hull sets (collinear, duplicates, near-collinear at 1e300, subnormal grid):
    exactgeo against the exact oracle; what qhull, shapely and CGAL return.
 """
@@ -301,6 +303,11 @@ def section_hulls(n, repeats, check):
             fns["exactgeo convex_hull (fmpq list)"] = lambda: convex_hull(X)
         if ConvexHull is not None:
             fns["scipy ConvexHull (qhull)"] = lambda: ConvexHull(X).vertices
+        if name == "square":  # the same points as a list of (x, y) tuples, for both
+            rows_t = [tuple(p) for p in X.tolist()]
+            fns["exactgeo indices, list of tuples"] = lambda: convex_hull_indices(rows_t)
+            if ConvexHull is not None:
+                fns["qhull, list of tuples"] = lambda: ConvexHull(rows_t).vertices
         if shapely is not None:
             fns["shapely convex_hull"] = lambda: shapely.convex_hull(shapely.multipoints(X))
         if Point_2 is not None:
@@ -331,7 +338,12 @@ def section_hulls(n, repeats, check):
             counts.append(f"CGAL {len(cgal_prebuilt())}")
         print(f"     vertices: exactgeo {hv}, " + ", ".join(counts))
         if ConvexHull is not None:
-            res[f"hull_{name}_vs_qhull"] = te / t["scipy ConvexHull (qhull)"]
+            res[f"hull_{name}_vs_qhull"] = r = te / t["scipy ConvexHull (qhull)"]
+            print(f"     exactgeo convex_hull_indices / qhull: {r:6.2f}   (goal <= 2)")
+            if name == "square":
+                res["hull_square_list_vs_qhull_list"] = r = (
+                    t["exactgeo indices, list of tuples"] / t["qhull, list of tuples"])
+                print(f"     same, both on a list of tuples     : {r:6.2f}")
         if Point_2 is not None:
             res[f"hull_{name}_vs_cgal_build"] = t["CGAL convex_hull_2 + building"] / te
         if check and name != "circle":
@@ -391,6 +403,7 @@ def main(argv=None):
     ap.add_argument("--n", type=int, default=10**6, help="number of random triples / hull points")
     ap.add_argument("--repeats", type=int, default=5, help="interleaved repeats (best taken)")
     ap.add_argument("--grid", type=int, default=1000, help="side of the Kettner grid")
+    ap.add_argument("--hull-n", type=int, default=10**5, help="number of hull points (section 4)")
     ap.add_argument("--quick", action="store_true", help="skip the hull oracle checks on large sets")
     args = ap.parse_args(argv)
     missing = [nm for nm, mod in (("shewchuk", shewchuk), ("cgal", Point_2), ("scipy", ConvexHull), ("shapely", shapely)) if mod is None]
@@ -399,7 +412,7 @@ def main(argv=None):
     res.update(section_random(args.n, args.repeats))
     res.update(section_grid(args.grid, max(1, args.repeats // 2)))
     res.update(section_scalar(100000))
-    res.update(section_hulls(args.n, max(1, args.repeats // 2), not args.quick))
+    res.update(section_hulls(args.hull_n, args.repeats, not args.quick))
     bad = section_degenerate()
     print("\n== summary (ratios > 1 mean exactgeo is faster, except the first and the qhull ones)")
     for k, v in res.items():
