@@ -1,7 +1,7 @@
 """Exact hulls: planar convex hulls and signed hulls (cones of rays in R^3).
 
 * :func:`convex_hull` / :func:`convex_hull_indices`: Andrew's monotone chain with exact
-  orientation tests; float input is filtered (Akl-Toussaint box discarding, vectorised
+  orientation tests; float input is filtered (Akl-Toussaint box and fan discarding, vectorised
   chain rounds, the certified orient2d stages), other input runs in ``fmpq``.
 * :class:`SignedCone` (alias :data:`WrenchCone`): the cone ``{sum lambda_i v_i,
   lambda_i >= 0}`` of non-zero homogeneous 3-vectors (signed points or wrenches), held

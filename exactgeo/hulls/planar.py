@@ -1,7 +1,9 @@
 """Planar convex hulls: Andrew's monotone chain with exact orientation tests. Exact.
 
-Float input is filtered (Akl-Toussaint box discarding, vectorised chain rounds, the
-certified orient2d stages of :mod:`exactgeo.predicates`); other input runs in ``fmpq``.
+Float input is filtered (Akl-Toussaint discarding by a box and then by a fan of cones
+over the candidates' polygon, refined quickhull-style, vectorised chain rounds, all
+decided by the certified orient2d stages of :mod:`exactgeo.predicates`); other input runs
+in ``fmpq``.
 """
 
 from __future__ import annotations
@@ -28,8 +30,9 @@ _MAX_ROUNDS = 48
 
 _TWO53 = 2**53
 
-#: Above this many points left after the box, they are also tested against the edges of
-#: the candidates' polygon (one vectorised exact orient2d pass per edge).
+#: Above this many points left after the box, they are also tested against the candidates'
+#: polygon by the fan filter (:func:`_fan_filter`: three vectorised exact orient2d signs per
+#: point and round).
 _EDGE_FILTER_MIN = 1024
 
 #: At most this many refinement rounds of the fan filter (each adds up to one candidate
@@ -49,7 +52,9 @@ def convex_hull(points) -> list[tuple[fmpq, fmpq]]:
 
     Input whose coordinates are all binary64 values (a float array, or floats and ints
     up to 2^53) takes the filtered path (:func:`convex_hull_indices`): Akl-Toussaint
-    discarding and a vectorised monotone chain decided by the exact
+    discarding (a box, then a fan of cones from a point inside the extreme points'
+    polygon; only points certainly strictly inside it are dropped) and a vectorised
+    monotone chain, all decided by the exact
     :func:`~exactgeo.predicates.orient2d` stages; other input (rationals, decimal
     strings, large ints) the exact ``fmpq`` monotone chain. Both are exact.
     """
@@ -291,18 +296,19 @@ def _inner_centre(V):
     return None
 
 
-def _inside_fan(V, c, P, i=None) -> np.ndarray:
+def _inside_fan(V, c, P, i=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Which rows of P (m, 2) are certainly strictly inside the convex polygon V (CCW,
-    strictly convex), given c strictly inside V. Exact.
+    strictly convex), given c strictly inside V. Exact. Returns ``(inside, i, D)``: also
+    each row's cone i and a float value D of ``orient(v_i, v_{i+1}, p)`` (not certified:
+    only to pick new candidates).
 
     The fan of cones ``K_i = {c + a (v_i - c) + b (v_{i+1} - c) : a, b >= 0}`` covers the
     plane; a point of ``K_i`` strictly left of the edge ``v_i v_{i+1}`` lies in the
     triangle ``c v_i v_{i+1}`` off that edge, so strictly inside V (the other two sides
     are chords from an interior point). Each point is given a cone by a float angle (a
     guess, or the cones ``i`` given: a wrong guess only fails the test below), then three
-    exact orient2d signs
-    decide: ``orient(c, v_i, p) >= 0``, ``orient(c, v_{i+1}, p) <= 0`` and
-    ``orient(v_i, v_{i+1}, p) > 0``.
+    exact orient2d signs decide: ``orient(c, v_i, p) >= 0``, ``orient(c, v_{i+1}, p) <= 0``
+    and ``orient(v_i, v_{i+1}, p) > 0`` (the last two only where the first holds).
     """
     k = len(V)
     if i is None:
