@@ -39,6 +39,9 @@ _EDGE_FILTER_MIN = 1024
 #: per edge of the candidates' polygon).
 _FAN_ROUNDS = 4
 
+#: Size of the probe that decides whether a fan round is worth running (see _fan_filter).
+_FAN_PROBE = 512
+
 
 def convex_hull(points) -> list[tuple[fmpq, fmpq]]:
     """The strictly convex hull of a finite set of affine points. Exact.
@@ -335,7 +338,9 @@ def _fan_filter(X, cand, V, keep) -> np.ndarray:
     hull of the candidates (``V``, their exact hull), refined quickhull-style: each round
     adds, per edge of V, the point farthest beyond it (a float guess; any choice is sound,
     the candidates being input points whose hull is computed exactly), then discards by
-    the fan test (:func:`_inside_fan`). The candidates are always kept (they lie on V's
+    the fan test (:func:`_inside_fan`); a round whose probe of evenly spaced points is
+    mostly not inside is skipped (the choice only changes the work, never the hull). The
+    candidates are always kept (they lie on V's
     boundary, where the test would only cost exact stages). Points strictly inside the
     hull of some input points are not hull vertices, so discarding them is exact."""
     is_cand = np.zeros(len(X), dtype=bool)
@@ -347,6 +352,12 @@ def _fan_filter(X, cand, V, keep) -> np.ndarray:
         if c is None:
             break
         rest = keep[~is_cand[keep]]
+        if len(rest) > 8 * _FAN_PROBE:
+            # a probe of evenly spaced rows first: when few of them are inside (points
+            # near the hull: a circle, an annulus), the full test would discard little
+            probe = rest[:: len(rest) // _FAN_PROBE]
+            if 4 * np.count_nonzero(_inside_fan(V, c, X.take(probe, axis=0))[0]) < len(probe):
+                break
         inside, i, D = _inside_fan(V, c, X.take(rest, axis=0))
         out = ~inside
         rest, i, D = rest[out], i[out], D[out]
