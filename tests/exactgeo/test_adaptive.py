@@ -421,13 +421,14 @@ def test_fan_filtered_hull_equals_exact_oracle(seed, monkeypatch):
     fan discards a hull vertex or a point equal to one (an uncertified orient2d sign, a
     wrong cone, a centre not strictly inside), or when a duplicate's first occurrence is
     not the index reported. The filter's size threshold is set to 0 so that the fan runs
-    on every set (checked by counting its calls)."""
+    on every set (checked by counting its calls; on the ulps sets a full round, not only
+    its probe)."""
     from exactgeo.hulls import planar
 
     calls = []
     fan = planar._inside_fan
     monkeypatch.setattr(planar, "_EDGE_FILTER_MIN", 0)
-    monkeypatch.setattr(planar, "_inside_fan", lambda V, c, P: calls.append(len(P)) or fan(V, c, P))
+    monkeypatch.setattr(planar, "_inside_fan", lambda V, c, P, i=None: calls.append(len(P)) or fan(V, c, P, i))
     rng = np.random.default_rng(100 + seed)
     for name, X in _fan_sets(seed).items():
         calls.clear()
@@ -442,6 +443,8 @@ def test_fan_filtered_hull_equals_exact_oracle(seed, monkeypatch):
                 first.setdefault(p, j)
             assert [first[tuple(p)] for p in Y[idx].tolist()] == idx.tolist(), name
         assert calls, name
+        if "ulps" in name:  # a full round ran, not only the probe
+            assert max(calls) > planar._FAN_PROBE, (name, calls)
 
 
 def test_inside_fan_is_sound_near_edges_and_rays():
