@@ -373,7 +373,7 @@ def contract(D, constraint):
         if c is None:
             out.append(x)
             continue
-        c = as_interval(c)
+        c = Interval(*c) if isinstance(c, tuple) else as_interval(c)
         if c.hi < x.lo or x.hi < c.lo:
             return EMPTY
         out.append(x.intersection(c))
