@@ -122,6 +122,9 @@ A = a_priori_enclosure([0], 1, fd)
 claim("1d the code does not return E = {0}: its box has 0 inside and its tube holds −t",
       A.closed and rat(A.box[0].lo) < 0 < rat(A.box[0].hi)
       and all(in_box([-tv], A.tube) for tv in (0, R(1, 2), 1)))
+Ftouch = autonomous(lambda E: (Interval(0, E[0].hi),))
+claim("1d the code refuses the non-strict inclusion: F(E) = [0, E.hi] from {0}, h = 1, whose "
+      "tube always reaches E.hi, is not closed", not a_priori_enclosure([0], 1, Ftouch).closed)
 # (e) a two-mode switch: y > 0: v = (1, −1); y < 0: v = (3, 1); sliding on y = 0
 al = sp.symbols("alpha")
 va, vb = sp.Matrix([1, -1]), sp.Matrix([3, 1])

@@ -241,3 +241,13 @@ def test_certainly_moving():
     assert certainly_moving(Interval(-1, 0)) is Truth.FALSE
     assert certainly_moving(dot((1, 0, 0), as_box([(Q(1, 2), 1), (-5, 5), (0, 0)]))) is Truth.TRUE
     assert box_within(as_box([(0, 1)]), as_box([(0, 1)]))
+
+
+def test_a_tube_touching_the_box_is_not_closed():
+    """The theorem needs D0 + [0, h]·F(E) inside the *interior* of E: with F(E) = [0, E.hi]
+    from D0 = {0}, h = 1, the tube always reaches E's upper bound exactly, so no candidate
+    is accepted. Fails if the verification is the non-strict inclusion (which the
+    counterexample of the module docstring shows unsound without regularity of F)."""
+    F = autonomous(lambda E: (Interval(0, E[0].hi),))
+    A = a_priori_enclosure([0], 1, F)
+    assert not A.closed and A.iterations == 8
