@@ -26,6 +26,10 @@ Claims:
  2. ``D1 = D0 + h·F(E)`` encloses δ(h) (the mean-value inclusion of 1a at t = h); checked on
     the code's ``step_end`` / ``step`` against exact solutions: a nilpotent linear system
     (polynomial flow, exact) and δ̇ = −kδ (exp, compared exactly by sympy).
+ 2'. The mean-value end enclosure (``mean_value_end``, one smooth mode with Jacobian J):
+    φ(x) − φ(c) = ∫₀¹ Dφ(c + s(x − c)) ds·(x − c), Dφ solving the variational equation
+    d/dt Dφ = J(φ) Dφ, Dφ(0) = 1 (symbolic on δ̇ = δ², φ = x/(1 − tx)); on the code, the
+    exact rational flow lies in every end, and for δ̇ = −(3/2)δ the end is narrower.
  3. The linear contraction is exact for one linear constraint: the range of a·δ over a box
     is Σ a_i D_i = [min, max] of a·v over the 2ⁿ vertices, and the code's ``contract`` gives,
     per coordinate, the exact min/max over the polytope D ∩ {lo <= a·δ <= hi} (its vertices
@@ -50,7 +54,7 @@ from exactgeo import Interval  # noqa: E402
 from exactgeo.signs import Truth  # noqa: E402
 from pathval.motion.validated import (  # noqa: E402  (the code's functions)
     EMPTY, LinearConstraint, a_priori_enclosure, as_box, autonomous, certainly_moving,
-    contract, dot, step, step_end,
+    contract, dot, mean_value_end, step, step_end,
 )
 
 R = sp.Rational
@@ -217,6 +221,33 @@ claim("2 the mean-value inclusion at t = h is the integral identity δ(h) − δ
       zero(sp.integrate(sp.diff(sp.Function("d")(t), t), (t, 0, h_)).doit()
            - (sp.Function("d")(h_) - sp.Function("d")(0))))
 
+
+# ------------------------------------------------------ 2'. the mean-value end enclosure
+x, cc, sv, tt = sp.symbols("x c s t", real=True)
+phi = lambda z: z / (1 - tt * z)  # noqa: E731  (flow of δ̇ = δ² at time t)
+Dphi = lambda z: sp.diff(phi(sp.Symbol("z")), sp.Symbol("z")).subs(sp.Symbol("z"), z)  # noqa
+claim("2' φ = x/(1 − tx) solves δ̇ = δ², φ(0) = x", zero(sp.diff(phi(x), tt) - phi(x)**2)
+      and zero(phi(x).subs(tt, 0) - x))
+claim("2' Dφ solves the variational equation d/dt Dφ = 2φ·Dφ (J = 2δ), Dφ = 1 at t = 0",
+      zero(sp.diff(Dphi(x), tt) - 2 * phi(x) * Dphi(x)) and zero(Dphi(x).subs(tt, 0) - 1))
+claim("2' φ(x) − φ(c) = ∫₀¹ Dφ(c + s(x − c)) ds · (x − c)",
+      zero(sp.integrate(Dphi(cc + sv * (x - cc)), (sv, 0, 1)) * (x - cc) - (phi(x) - phi(cc))))
+ok_mv, D = True, as_box([(1, "11/10")])
+for i in range(8):
+    A = a_priori_enclosure(D, fmpq(1, 16), Fsq, t0=fmpq(i, 16))
+    D = mean_value_end(D, fmpq(1, 16), Fsq, lambda E, T: [[2 * E[0]]], A)
+    ok_mv &= D is not None and all(in_box([x0 / (1 - R(i + 1, 16) * x0)], D)
+                                   for x0 in (R(1), R(21, 20), R(11, 10)))
+claim("2' mean_value_end holds the exact flow of δ̇ = δ² at 8 piece ends (x0 ∈ {1, 21/20, 11/10})",
+      ok_mv)
+Dk = as_box([(1, "11/10")])
+Ak = a_priori_enclosure(Dk, fmpq(1, 32), Fk)
+mk = mean_value_end(Dk, fmpq(1, 32), Fk, lambda E, T: [[-fq(k)]], Ak)
+first = step_end(Dk, fmpq(1, 32), Ak.velocity)
+claim("2' δ̇ = −(3/2)δ, h = 1/32: the mean-value end is narrower than D0, the first-order end "
+      "wider", mk[0].width < Dk[0].width < first[0].width
+      and all(bool(sp.Le(srange(mk[0])[0], x0 * sp.exp(-k / 32)))
+              and bool(sp.Le(x0 * sp.exp(-k / 32), srange(mk[0])[1])) for x0 in (1, R(11, 10))))
 
 # ------------------------------------------------------------- 3. the linear contraction
 def vertices_of_slab(D, a, lo, hi):

@@ -7,28 +7,23 @@ continuity: the dynamics may switch between contact modes) is assumed. Everythin
 rational interval arithmetic (:class:`exactgeo.Interval`); a box is a tuple of intervals,
 one per coordinate (``(x, y, θ)`` for the tube, any dimension here).
 
-**The enclosure property of F** (the one hypothesis, checked nowhere, the caller's proof):
-for every time ``t`` in ``T`` and every state ``δ`` in the *interior* of the box ``E``, every
-velocity a solution may have at ``(t, δ)`` lies in the box ``F(E, T)``. For a switched
-system with Filippov solutions (a contact mode switch), ``δ̇(t) ∈ K[f](δ(t))``, the Filippov
-set ``K[f](δ) = ∩_{ε>0} ∩_{|N|=0} cl conv f(B(δ, ε) ∖ N)``; for ``δ`` in the interior of
-``E`` the small balls lie in ``E``, so ``K[f](δ) ⊆ cl conv f(E)``, and the property holds as
-soon as ``F(E, T)`` contains ``f(t, δ)`` for every (or almost every) ``δ`` in ``E``: a box is
-closed and convex, so it then contains the closed convex hull too. (An enclosure that is a
-*union* of per-mode boxes would have to be replaced by its hull: the sliding velocity on a
-switching surface is a convex combination of the modes' velocities.)
+**The enclosure property of F** (the one hypothesis, the caller's proof): for every time
+``t ∈ T`` and every state ``δ`` in the *interior* of the box ``E``, every velocity a solution
+may have at ``(t, δ)`` lies in the box ``F(E, T)``. For Filippov solutions of a switched field
+``f`` (contact modes), ``δ̇ ∈ K[f](δ) = ∩_{ε>0} ∩_{|N|=0} cl conv f(B(δ, ε) ∖ N)``, and for δ in
+int E the small balls lie in E, so ``K[f](δ) ⊆ cl conv f(E)``: the property holds as soon as
+the box ``F(E, T)`` contains the velocity of every mode possible in E (a box is closed and
+convex, so it holds the sliding velocities, convex combinations of the modes'; a *union* of
+per-mode boxes would have to be replaced by its hull).
 
-**Theorem** (a priori enclosure; ``proofs/validated_step.py``): if
-``D0 + [0, h]·F(E, T) ⊆ int E`` (strict, coordinate-wise) with ``T = [t0, t0 + h]``, then
-every absolutely continuous ``δ`` on ``[t0, t0 + h]`` with ``δ(t0) ∈ D0`` and ``δ̇`` admissible
-almost everywhere satisfies ``δ(t) ∈ δ(t0) + (t − t0)·F(E, T) ⊆ E`` for every ``t`` there.
-Proof: ``δ(t0) ∈ D0 ⊆ int E``. Let ``τ`` be the supremum of the times up to which ``δ`` stays
-in ``int E``. Before ``τ`` the velocity lies in the closed convex box ``F(E, T)``, so
-``δ(τ) − δ(t0) = ∫ δ̇ ∈ (τ − t0)·F(E, T)`` (the mean of a function valued in a closed convex
-set lies in it), hence ``δ(τ) ∈ int E``; if ``τ < t0 + h``, continuity keeps ``δ`` in
-``int E`` a little longer, contradicting the choice of ``τ``. (Strictness is needed without
-regularity of the velocity map: ``f = 0`` on ``x ≥ 0``, ``−1`` on ``x < 0`` has the
-Carathéodory solution ``−t`` out of ``E = D0 = {0}``, although ``D0 + [0, h]·F(E) ⊆ E``.)
+**Theorem** (a priori enclosure; proved in ``proofs/validated_step.py``): if
+``D0 + [0, h]·F(E, T) ⊆ int E`` (strict) with ``T = [t0, t0 + h]``, every absolutely
+continuous ``δ`` with ``δ(t0) ∈ D0`` and ``δ̇`` admissible a.e. has
+``δ(t) ∈ δ(t0) + (t − t0)·F(E, T) ⊆ E`` on T. Proof: up to the first exit τ from int E the
+velocity lies in the closed convex box F(E, T), so ``δ(τ) − δ(t0) = ∫ δ̇ ∈ (τ − t0)·F(E, T)``
+and ``δ(τ) ∈ int E``; by continuity τ cannot be < t0 + h. Strictness is needed without
+regularity of F: ``f = 0`` on ``x ≥ 0``, ``−1`` on ``x < 0`` has the Carathéodory solution
+``−t`` out of ``E = D0 = {0}``, although ``D0 + [0, h]·F(E) ⊆ E``.
 
 May use: :mod:`exactgeo`, :mod:`pathval.errors`.
 """
@@ -44,13 +39,15 @@ from exactgeo.intervals import Interval, as_interval
 from exactgeo.numbers import Q, fmpq
 from exactgeo.signs import Truth
 
+from ..errors import CertificationError
+
 __all__ = [
-    "as_box", "box_add", "box_scale", "box_hull", "box_within", "box_in_interior",
+    "as_box", "box_add", "box_scale", "box_within", "box_in_interior",
     "widen", "autonomous", "APriori", "NotClosed", "a_priori_enclosure", "step_end",
+    "mean_value_end",
     "Piece", "Step", "step", "EMPTY", "Empty", "LinearConstraint", "contract",
     "dot", "certainly_moving", "DEFAULT_INFLATE", "DEFAULT_MAX_ITER", "DEFAULT_MAX_DEPTH",
-    "DEFAULT_BITS",
-]
+    "DEFAULT_BITS"]
 
 #: Relative and absolute widening of a candidate a priori box per side: ``rel·width + abs``.
 DEFAULT_INFLATE = (fmpq(1, 16), fmpq(1, 2**40))
@@ -66,8 +63,7 @@ DEFAULT_BITS = 64
 def as_box(x) -> tuple:
     """A box (tuple of :class:`Interval`) from intervals, numbers or ``(lo, hi)`` pairs, or
     from a 1-D :class:`~exactgeo.ExactIntervalArray` / :class:`~exactgeo.CertifiedFloats`
-    array (float bounds are exact numbers, so the box is the same set). Returns None when
-    some entry is unbounded (an infinite float bound, an exact entry marked not ok)."""
+    array (float bounds are exact numbers: the same set). None if an entry is unbounded."""
     if hasattr(x, "lo") and hasattr(x, "hi") and isinstance(x.lo, np.ndarray):
         if x.lo.ndim != 1:
             raise InvalidShapeError(f"expected a 1-D interval array, got shape {x.lo.shape}")
@@ -98,11 +94,6 @@ def box_scale(s, b) -> tuple:
     return tuple(s * x for x in b)
 
 
-def box_hull(a, b) -> tuple:
-    _same_dim(a, b)
-    return tuple(x.hull(y) for x, y in zip(a, b))
-
-
 def box_within(a, b) -> bool:
     """Exact: ``a ⊆ b``."""
     _same_dim(a, b)
@@ -118,13 +109,9 @@ def box_in_interior(a, b) -> bool:
 def widen(b, rel, abs_, bits=None) -> tuple:
     """Each coordinate widened by ``rel·width + abs_`` on both sides, then (``bits``) rounded
     outward to short dyadic bounds. Contains ``b``; strictly when ``abs_ > 0``."""
-    rel, abs_ = Q(rel), Q(abs_)
-    out = []
-    for x in b:
-        e = rel * x.width + abs_
-        iv = Interval(x.lo - e, x.hi + e)
-        out.append(iv.rounded(bits) if bits else iv)
-    return tuple(out)
+    e = [Q(rel) * x.width + Q(abs_) for x in b]
+    out = (Interval(x.lo - ex, x.hi + ex) for x, ex in zip(b, e))
+    return tuple(iv.rounded(bits) if bits else iv for iv in out)
 
 
 def autonomous(f):
@@ -135,9 +122,7 @@ def autonomous(f):
 # ------------------------------------------------------------------- the a priori step
 @dataclass(frozen=True)
 class APriori:
-    """A closed a priori enclosure over ``times = [t0, t0 + h]``.
-
-    ``box`` is E with ``D0 + [0, h]·velocity ⊆ int E`` (verified exactly), ``velocity`` is
+    """A closed a priori enclosure over ``times = [t0, t0 + h]``: ``box`` is E with ``D0 + [0, h]·velocity ⊆ int E`` (verified exactly), ``velocity`` is
     ``F(E, times)``, ``tube`` is ``D0 + [0, h]·velocity ⊆ E``: every solution from ``D0``
     stays in ``tube`` on the whole interval (module docstring, the theorem)."""
 
@@ -185,16 +170,15 @@ def a_priori_enclosure(D0, h, F, *, t0=0, inflate=DEFAULT_INFLATE,
     ``inflate = (rel, abs)`` and rounded outward to ``bits`` (None: exact); the first ``E_k``
     with ``D0 + [0, h]·F(E_k) ⊆ int E_k`` (exact comparison) is returned as :class:`APriori`.
 
-    Guarantee: for an :class:`APriori` ``A``, every absolutely continuous solution with
-    ``δ(t0) ∈ D0`` satisfies ``δ(t) ∈ δ(t0) + (t − t0)·A.velocity ⊆ A.tube ⊆ A.box`` for every
-    ``t ∈ [t0, t0 + h]``. A :class:`NotClosed` claims nothing; it is never a guess.
-    ``F`` raising :class:`~exactgeo.errors.SingularEnclosureError` counts as not closed.
+    Guarantee: for an :class:`APriori` ``A``, every solution with ``δ(t0) ∈ D0`` has
+    ``δ(t) ∈ δ(t0) + (t − t0)·A.velocity ⊆ A.tube ⊆ A.box`` on ``[t0, t0 + h]``. A
+    :class:`NotClosed` claims nothing (never a guess); so does ``F`` raising
+    :class:`~exactgeo.errors.SingularEnclosureError`.
     """
     D0 = as_box(D0)
-    h, t0 = Q(h), Q(t0)
+    h, t0, (rel, abs_) = Q(h), Q(t0), inflate
     if h <= 0:
         raise ValueError(f"the step must be positive, got {h}")
-    rel, abs_ = inflate
     if Q(abs_) <= 0 or Q(rel) < 0:
         raise ValueError("inflate = (rel >= 0, abs > 0): a strict enclosure needs abs > 0")
     times, span, n = Interval(t0, t0 + h), Interval(0, h), len(D0)
@@ -209,7 +193,7 @@ def a_priori_enclosure(D0, h, F, *, t0=0, inflate=DEFAULT_INFLATE,
         tube = box_add(D0, box_scale(span, v))
         if box_in_interior(tube, E):
             return APriori(times, E, v, tube, k)
-        E = widen(box_hull(tube, E), rel, abs_, bits)
+        E = widen(tuple(x.hull(y) for x, y in zip(tube, E)), rel, abs_, bits)
     return NotClosed(times, f"D0 + [0, h]·F(E) not inside E after {max_iter} candidates",
                      E, max_iter)
 
@@ -219,6 +203,37 @@ def step_end(D0, h, FE) -> tuple:
     for ``FE = A.velocity`` of a closed :class:`APriori`), then ``δ(t0 + h) ∈ D1``; more
     generally ``δ(t0 + s) ∈ D0 + s·FE`` for ``0 <= s <= h`` (the mean-value inclusion)."""
     return box_add(as_box(D0), box_scale(Q(h), as_box(FE)))
+
+
+def mean_value_end(D0, h, F, J, A, **kw):
+    """A tighter end enclosure for one smooth mode, or None (then use :func:`step_end`).
+
+    Hypotheses (and F's enclosure property): on the piece the motion is an ODE
+    ``δ̇ = f(t, δ)``, ``f`` continuous and C¹ in ``δ`` on a neighbourhood of ``A.box`` (one
+    contact mode, no switch inside E), and ``J(E, T)`` is an interval matrix (rows) holding
+    ``∂f/∂δ`` over ``T × E``; ``A`` is the closed :class:`APriori` of ``D0`` on this piece.
+    Form: ``φ(c) + Y·(D0 − c)``, ``c`` the centre of D0, ``φ(c)`` a step's end from ``c``,
+    ``Y ∋ ∂φ/∂δ0`` by the step on ``Ẏ = J Y``, ``Y(0) = I`` (J over A.box: every trajectory
+    from D0 stays there). Guarantee: ``φ(x) − φ(c) = ∫₀¹ Dφ(c + s(x − c)) ds·(x − c)``, the
+    mean of Dφ lies in the convex box Y, so the result (∩ ``step_end``) holds δ(t0 + h)."""
+    D0, h, t0 = as_box(D0), Q(h), A.times.lo
+    n, c = len(D0), tuple(Interval(x.mid) for x in D0)
+    Ac = a_priori_enclosure(c, h, F, t0=t0, **kw)
+    Jm = [as_box(row) for row in J(A.box, A.times)]
+    eye = tuple(Interval(int(i == j)) for i in range(n) for j in range(n))
+    fy = lambda Y, T: tuple(sum((Jm[i][m] * Y[m * n + k] for m in range(n)), Interval(0))  # noqa
+                            for i in range(n) for k in range(n))  # J·Y, Y flat by rows
+    AY = a_priori_enclosure(eye, h, fy, t0=t0, **kw)
+    if not (Ac.closed and AY.closed):
+        return None
+    Y = step_end(eye, h, AY.velocity)
+    d = tuple(x - m for x, m in zip(D0, c))
+    mv = tuple(e + sum((Y[i * n + k] * d[k] for k in range(n)), Interval(0))
+               for i, e in enumerate(step_end(c, h, Ac.velocity)))
+    out = contract(step_end(D0, h, A.velocity), mv)
+    if out is EMPTY:  # both hold δ(t0 + h): disjoint only if a hypothesis or the code is wrong
+        raise CertificationError("mean-value and first-order end enclosures are disjoint")
+    return out
 
 
 @dataclass(frozen=True)
@@ -248,17 +263,17 @@ class Step:
         return self.failure is None
 
     @property
-    def end(self):
-        """The enclosure at the end of the last piece (``None`` without pieces)."""
+    def end(self):  # the enclosure at the end of the last piece (None without pieces)
         return self.pieces[-1].end if self.pieces else None
 
 
 def step(D0, h, F, *, t0=0, inflate=DEFAULT_INFLATE, max_iter=DEFAULT_MAX_ITER,
-         max_depth=DEFAULT_MAX_DEPTH, bits=DEFAULT_BITS, end_bits=None) -> Step:
+         max_depth=DEFAULT_MAX_DEPTH, bits=DEFAULT_BITS, end_bits=None, J=None) -> Step:
     """Validated steps from ``D0`` over ``[t0, t0 + h]``, halving the step where the a priori
     enclosure does not close (at most ``max_depth`` times: pieces at least ``h/2^max_depth``)
     and doubling it back after a success when the time is aligned. Each piece starts from the
-    previous piece's end ``D1 = D0 + h_k·F(E_k)`` (rounded outward to ``end_bits`` if given).
+    previous piece's end ``D1 = D0 + h_k·F(E_k)`` (rounded outward to ``end_bits`` if given),
+    or with ``J`` (one smooth mode, :func:`mean_value_end`'s hypotheses) the tighter form.
 
     Guarantee: every solution of ``δ̇ ∈ F`` with ``δ(t0) ∈ D0`` (enclosure property) lies, at
     every time of each piece, in that piece's ``tube`` and at its end in its ``end``.
@@ -272,7 +287,8 @@ def step(D0, h, F, *, t0=0, inflate=DEFAULT_INFLATE, max_iter=DEFAULT_MAX_ITER,
                 return Step(pieces, A)
             cur, depth = cur / 2, depth + 1
             continue
-        D1 = step_end(D, cur, A.velocity)
+        kw = dict(inflate=inflate, max_iter=max_iter, bits=bits)
+        D1 = (J and mean_value_end(D, cur, F, J, A, **kw)) or step_end(D, cur, A.velocity)
         if end_bits:
             D1 = tuple(x.rounded(end_bits) for x in D1)
         pieces.append(Piece(A.times, D, A.box, A.tube, A.velocity, D1))
@@ -285,15 +301,7 @@ def step(D0, h, F, *, t0=0, inflate=DEFAULT_INFLATE, max_iter=DEFAULT_MAX_ITER,
 
 # ----------------------------------------------------------------------- contraction
 class Empty:
-    """The type of :data:`EMPTY` (a falsy singleton): a contraction proved that no point of
-    the box satisfies the constraint."""
-
-    _one = None
-
-    def __new__(cls):
-        if cls._one is None:
-            cls._one = super().__new__(cls)
-        return cls._one
+    """The type of :data:`EMPTY` (falsy): no point of the box satisfies the constraint."""
 
     def __bool__(self):
         return False
@@ -316,8 +324,8 @@ class LinearConstraint:
     def __post_init__(self):
         object.__setattr__(self, "a", tuple(Q(c) for c in self.a))
         for name in ("lo", "hi"):
-            if getattr(self, name) is not None:
-                object.__setattr__(self, name, Q(getattr(self, name)))
+            v = getattr(self, name)
+            object.__setattr__(self, name, None if v is None else Q(v))
 
 
 def dot(a, box) -> Interval:
@@ -337,13 +345,11 @@ def contract(D, constraint):
     constraint in which each coordinate occurs once this is exact: coordinate ``i`` of the
     result is the exact range of ``δ_i`` over the polytope ``D ∩ {a·δ ∈ [lo, hi]}``.
 
-    Sound either way: no point of ``D`` satisfying the constraint is lost. Emptiness is
-    *returned*, never raised: :data:`EMPTY` is an exact proof that no point of ``D``
-    satisfies the constraint. What it means is the caller's: for "can this contact occur
-    in D?" it is a certificate that it cannot; for "every realization is in contact" (the
-    tube's contraction by a certain contact) it contradicts the caller's own proofs — the
-    realizations exist — and must be treated as a defect (CertificationError), never as a
-    box to carry on with.
+    Sound: no point of ``D`` satisfying the constraint is lost. Emptiness is *returned*,
+    never raised: :data:`EMPTY` is an exact proof that no point of ``D`` satisfies it. For
+    "can this contact occur in D?" that certifies it cannot; after "every realization is in
+    contact" (the tube's contraction by a certain contact) it contradicts the caller's own
+    proofs (the realizations exist): a defect (CertificationError), never a box to go on.
     """
     D = as_box(D)
     if isinstance(constraint, LinearConstraint):
@@ -382,18 +388,12 @@ def contract(D, constraint):
 
 # ------------------------------------------------------------------------------- jam
 def certainly_moving(V) -> Truth:
-    """The jam predicate on ``V``, an enclosure of ``u·q̇_A`` (the actual velocity along the
-    commanded direction ``u``, ``u·(v_c + B⁻¹w)``) over every realization and every time of a
-    piece.
+    """The jam predicate on ``V``, an enclosure of ``u·q̇_A = u·(v_c + B⁻¹w)`` (the actual
+    velocity along the commanded direction ``u``) over every realization and time of a piece.
 
-    TRUE iff ``V.lo > 0``: then every realization moves along ``u`` at speed at least
-    ``V.lo`` throughout, so it advances by at least ``V.lo·h`` over a piece of length ``h``
-    and cannot jam there. FALSE iff ``V.hi <= 0``: no realization advances (every one is
-    jammed or backs off). UNDETERMINED otherwise (a jam is possible: guarded if identified,
-    ambiguous if not)."""
+    TRUE iff ``V.lo > 0``: every realization moves along ``u`` at speed >= ``V.lo``
+    throughout, so it advances by >= ``V.lo·h`` over a piece of length ``h``: no jam there.
+    FALSE iff ``V.hi <= 0``: no realization advances (jammed or backing off). UNDETERMINED
+    otherwise: a jam is possible (guarded if identified, ambiguous if not)."""
     V = as_interval(V)
-    if V.lo > 0:
-        return Truth.TRUE
-    if V.hi <= 0:
-        return Truth.FALSE
-    return Truth.UNDETERMINED
+    return Truth.TRUE if V.lo > 0 else Truth.FALSE if V.hi <= 0 else Truth.UNDETERMINED

@@ -15,7 +15,7 @@ from exactgeo.signs import Truth
 from pathval.motion.validated import (
     DEFAULT_BITS, DEFAULT_INFLATE, EMPTY, LinearConstraint, a_priori_enclosure, as_box,
     autonomous, box_add, box_in_interior, box_scale, box_within, certainly_moving, contract,
-    dot, step, step_end, widen,
+    dot, mean_value_end, step, step_end, widen,
 )
 
 Q = fmpq
@@ -251,3 +251,42 @@ def test_a_tube_touching_the_box_is_not_closed():
     F = autonomous(lambda E: (Interval(0, E[0].hi),))
     A = a_priori_enclosure([0], 1, F)
     assert not A.closed and A.iterations == 8
+
+
+def test_mean_value_end_contracts_and_encloses():
+    """With the Jacobian (one smooth mode) the end enclosure φ(c) + Y·(D0 − c) follows a
+    contracting flow: δ̇ = −(3/2)δ over 64 pieces of 1/32 ends narrower than it started
+    (the first-order D0 + h·F(E) only widens) and holds x0·e^{−3t/2}; δ̇ = δ² (J = 2δ)
+    holds the exact rational flow x0/(1 − t·x0) at every piece end; the rotation holds its
+    exact flow. Fails if Y misses ∂φ/∂δ0 (a wrong variational system, J taken over D0
+    instead of E), the centre step is wrong, or the intersection with step_end drops it."""
+    k = Q(3, 2)
+    F = autonomous(lambda E: tuple(-k * x for x in E))
+    D0 = as_box([(1, Q(11, 10))])
+    D, ctx.prec = D0, 128
+    for i in range(64):
+        S = step(D, Q(1, 32), F, t0=Q(i, 32), J=lambda E, T: [[-k]], end_bits=64)
+        assert S.complete and len(S.pieces) == 1
+        D = S.end
+    assert D[0].width < D0[0].width / 5
+    for x0 in (Q(1), Q(21, 20), Q(11, 10)):
+        assert _inside([arb(x0) * arb(-3).exp()], D)
+    Fsq = autonomous(lambda E: (E[0].square(),))
+    D = as_box([(1, Q(11, 10))])
+    for i in range(8):
+        A = a_priori_enclosure(D, Q(1, 16), Fsq, t0=Q(i, 16))
+        mv = mean_value_end(D, Q(1, 16), Fsq, lambda E, T: [[2 * E[0]]], A)
+        assert mv is not None and box_within(mv, step_end(D, Q(1, 16), A.velocity))
+        D = mv
+        t = Q(i + 1, 16)
+        for x0 in (Q(1), Q(21, 20), Q(11, 10)):
+            assert D[0].contains(x0 / (1 - t * x0))
+    w = Q(2)
+    Fr = autonomous(lambda E: (-w * E[1], w * E[0]))
+    Dr = as_box([(1, Q(101, 100)), (0, Q(1, 100))])
+    S = step(Dr, Q(1, 2), Fr, J=lambda E, T: [[0, -w], [w, 0]], end_bits=64)
+    assert S.complete
+    for x0 in _samples(Dr):
+        for p in S.pieces:
+            c, s = arb(w * p.times.hi).cos(), arb(w * p.times.hi).sin()
+            assert _inside([c * x0[0] - s * x0[1], s * x0[0] + c * x0[1]], p.end)
