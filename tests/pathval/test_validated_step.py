@@ -283,10 +283,40 @@ def test_mean_value_end_contracts_and_encloses():
             assert D[0].contains(x0 / (1 - t * x0))
     w = Q(2)
     Fr = autonomous(lambda E: (-w * E[1], w * E[0]))
-    Dr = as_box([(1, Q(101, 100)), (0, Q(1, 100))])
+    Dr = as_box([(1, Q(102, 100)), (0, Q(1, 100))])  # unequal widths: coordinates not swapped
     S = step(Dr, Q(1, 2), Fr, J=lambda E, T: [[0, -w], [w, 0]], end_bits=64)
     assert S.complete
     for x0 in _samples(Dr):
         for p in S.pieces:
             c, s = arb(w * p.times.hi).cos(), arb(w * p.times.hi).sin()
             assert _inside([c * x0[0] - s * x0[1], s * x0[0] + c * x0[1]], p.end)
+
+
+def test_mean_value_end_needs_the_a_priori_jacobian():
+    """δ̇ = −kδ from D0 = [−1, 1] (centre 0, so φ(c) = 0 exactly): the end must hold
+    ±e^{−kh}, which exceeds 1 − kh — the value of Y without its own a priori enclosure
+    (Y = I + h·J instead of I + h·J·Y_E). And J is evaluated over the a priori box E,
+    not over D0 (trajectories from D0 leave D0). Fails on either shortcut."""
+    k, h = Q(3, 2), Q(1, 4)
+    F = autonomous(lambda E: tuple(-k * x for x in E))
+    seen = []
+    J = lambda E, T: seen.append(E) or [[-k]]  # noqa: E731
+    D0 = as_box([(-1, 1)])
+    A = a_priori_enclosure(D0, h, F)
+    mv = mean_value_end(D0, h, F, J, A)
+    ctx.prec = 128
+    assert _inside([arb(-k * h).exp()], mv) and _inside([-arb(-k * h).exp()], mv)
+    assert mv[0].width < step_end(D0, h, A.velocity)[0].width
+    assert seen and all(E == A.box for E in seen)
+
+
+def test_free_space_carries_the_box_unchanged():
+    """F = 0 (free space: the deviation is carried unchanged): the end of a step is exactly
+    D0, first-order and mean-value (J = 0) alike, on a box of unequal widths. Fails if the
+    end widens a motionless box or the mean-value form mixes up coordinates."""
+    D0 = as_box([(0, 1), (Q(-1, 3), 2), (0, 0)])
+    F = autonomous(lambda E: (Interval(0),) * 3)
+    A = a_priori_enclosure(D0, 5, F)
+    assert step_end(D0, 5, A.velocity) == D0
+    assert mean_value_end(D0, 5, F, lambda E, T: [[0] * 3] * 3, A) == D0
+    assert step(D0, 5, F).end == D0 and step(D0, 5, F, J=lambda E, T: [[0] * 3] * 3).end == D0
