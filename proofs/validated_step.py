@@ -104,14 +104,13 @@ claim("1a the time-weighted mean of l + s_i(u − l) is l + s̄(u − l), s̄ = 
       zero(mean - (l + sbar * (u - l))))
 claim("1a s̄ ∈ [0, 1]: 1 − s̄ = Σ τ_i (1 − s_i) / Σ τ_i (non-negative terms)",
       zero((1 - sbar) - sum(ti * (1 - si) for ti, si in zip(tau, s)) / sum(tau)))
-# (b) D0 + t·V ⊆ D0 + [0, h]·V for 0 <= t <= h (coordinate: t·[a, b] ⊆ [min(0, ha), max(0, hb)])
-a_, b_, t_, h_ = sp.symbols("a b t h", real=True)
-ok_b = True
-for av, bv, tv, hv in itertools.product([-2, 0, R(1, 3)], [0, R(1, 2), 3], [0, R(1, 4), 1], [1]):
-    if av <= bv and tv <= hv:
-        lo, hi = min(tv * av, tv * bv), max(tv * av, tv * bv)
-        ok_b &= min(0, hv * av) <= lo and hi <= max(0, hv * bv)
-claim("1b t·V ⊆ [0, h]·V for t in [0, h] (the tube holds every intermediate time)", ok_b)
+# (b) D0 + t·V ⊆ D0 + [0, h]·V for 0 <= t <= h, coordinate by coordinate: with V = [a, b],
+#     t·a >= min(0, h·a) and t·b <= max(0, h·b). Write t = h − q (q >= 0); for a = −p <= 0:
+#     t·a − h·a = p·q >= 0; for a >= 0: t·a >= 0. Symmetrically for b.
+p_, q_, h_ = sp.symbols("p q h", nonnegative=True)
+claim("1b a <= 0: t·a − h·a = p·q >= 0 (a = −p, t = h − q); b >= 0: h·b − t·b = b·q >= 0",
+      zero((h_ - q_) * (-p_) - h_ * (-p_) - p_ * q_)
+      and zero(h_ * p_ - (h_ - q_) * p_ - p_ * q_))
 # (c) first exit: δ(τ) is at distance >= μ (the margin of the strict inclusion) from ∂E,
 #     so by continuity δ stays in int E on [τ, τ + η): checked below that μ > 0 for every
 #     box the code returns (claim 1c after the examples).
@@ -146,8 +145,7 @@ def two_mode(E):
         modes.append((1, -1))
     if E[1].lo < 0:
         modes.append((3, 1))
-    if E[1].lo <= 0 <= E[1].hi:
-        modes.append((2, 0))  # on the surface (redundant: inside the hull anyway)
+    # no sliding velocity listed: the box hull of the modes holds it (claim 1e)
     return tuple(Interval.hull_of(*[mv[i] for mv in modes]) for i in range(2))
 
 
@@ -180,8 +178,8 @@ for h in (R(1, 8), R(1, 4), R(1, 2), R(1), R(4), R(16)):
             ok_sol &= in_box(two_mode_solution(x0, y0, t1), p.end)
 claim("1f the code's a priori boxes satisfy D0 + [0, h]·F(E) ⊆ int E (sympy recomputation)",
       ok_inc)
-claim(f"1c the margin of the strict inclusion is positive for all {len(margins)} boxes "
-      f"(min {min(margins)})", margins and min(margins) > 0)
+claim(f"1c (on 1f's boxes) the strict inclusion's margin is positive for all {len(margins)} "
+      f"boxes (min {min(margins)})", margins and min(margins) > 0)
 claim(f"1f the exact sliding solutions stay in every tube and end ({checked} breakpoints)",
       ok_sol and checked > 50)
 Fsq = autonomous(lambda E: (E[0].square(),))
