@@ -320,3 +320,23 @@ def test_free_space_carries_the_box_unchanged():
     assert step_end(D0, 5, A.velocity) == D0
     assert mean_value_end(D0, 5, F, lambda E, T: [[0] * 3] * 3, A) == D0
     assert step(D0, 5, F).end == D0 and step(D0, 5, F, J=lambda E, T: [[0] * 3] * 3).end == D0
+
+
+def test_time_dependent_velocity_uses_the_piece_times():
+    """δ̇ = t (F(E, T) = T, as the tube's F depends on the nominal path over the piece), from
+    t0 = 1: δ(t) = δ0 + (t² − 1)/2 lies in every tube and end; the halving keeps absolute
+    times. Fails if F is given the wrong time interval (relative instead of absolute, the
+    whole step instead of the piece) or t0 is dropped."""
+    F = lambda E, T: (T,)  # noqa: E731
+    D0 = as_box([(0, Q(1, 10))])
+    S = step(D0, 2, F, t0=1, max_depth=4)
+    assert S.complete and S.pieces[0].times.lo == 1 and S.pieces[-1].times.hi == 3
+    for x0 in (Q(0), Q(1, 10)):
+        for p in S.pieces:
+            for j in range(5):
+                t = p.times.lo + p.times.width * j / 4
+                assert p.tube[0].contains(x0 + (t * t - 1) / 2)
+            assert p.end[0].contains(x0 + (p.times.hi ** 2 - 1) / 2)
+    seen = []
+    step(D0, 2, lambda E, T: seen.append(T) or (Interval(1),), t0=1)
+    assert seen and all(T == Interval(1, 3) for T in seen)
