@@ -23,7 +23,7 @@ import sympy as sp
 from _check import claim, finish, zero
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent))
-from pathval.contacts.forces import slide_forces, stick_forces  # noqa: E402
+from pathval.contacts.reactions import slide_forces, stick_forces  # noqa: E402
 from pathval.contacts.mechanics import contact_forms  # noqa: E402
 
 dx, dy, nx, ny, vx, vy, w, mu = sp.symbols("d_x d_y nu_x nu_y v_x v_y omega mu", real=True)

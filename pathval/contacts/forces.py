@@ -16,7 +16,7 @@ cannot occur together in any realization (:func:`co_occurrence_excluded`, a line
 combination of their C-face equations ``N·Δ = −φ(c) + ρ``).
 
 May use: :mod:`exactgeo`, :mod:`pathval.contacts.features`, :mod:`pathval.contacts.mechanics`,
-:mod:`pathval.contacts.planar`.
+:mod:`pathval.contacts.planar`, :mod:`pathval.contacts.reactions`.
 """
 
 from __future__ import annotations
@@ -28,10 +28,11 @@ from exactgeo.floatintervals import TRUTH_FALSE, TRUTH_TRUE
 
 from .features import ContactGeometry
 from .mechanics import MODE_NONE, contact_forms, modes_and_labels
+from .reactions import normal_pairing, reaction_forces, wrench
 from .planar import inverse, rotate, rotation
 
 __all__ = ["force_domain", "force_domain_generators", "force_compatible", "box_meets_cone",
-           "stick_forces", "slide_forces", "reaction_enclosures", "forces_separated", "co_occurrence_excluded"]
+           "reaction_enclosures", "forces_separated", "co_occurrence_excluded"]
 
 
 def force_domain_generators(task, geom: ContactGeometry):
@@ -114,54 +115,19 @@ def force_compatible(task, geom: ContactGeometry, measured) -> bool:
 
 
 # ------------------------------------------------------------------ distinguishability
-_STICK, _SLIDE_POS, _SLIDE_NEG = 1, 2, 3
-
-
-def _sq(x):
-    return x.square() if hasattr(x, "square") else x * x
-
-
-def stick_forces(P, Qv, nx, ny, N3, T3, b, inv_L2):
-    """``(f_n, f_t)`` of the stick solve (``N·v = T·v = 0``): ``f_n = b P / det``,
-    ``f_t = −b Q / det``, ``det = |ν|² (|ν|² + (N₃² + T₃²) b / b_θ)`` (= ``a γ − β²``).
-    Any arithmetic, sympy too (``proofs/distinguishable.py`` derives it)."""
-    nn = _sq(nx) + _sq(ny)
-    det = nn * (nn + (_sq(N3) + _sq(T3)) * inv_L2)
-    return b * P / det, -(b * Qv) / det
-
-
-def slide_forces(n_c, a, beta, mu, sigma, b):
-    """``(f_n, f_t)`` of sliding σ = ±1 (``N·v = 0`` with ``w = f_n (N − σμT)``):
-    ``f_n = −b n_c / (a − σμβ)``, ``f_t = −σ μ f_n``. Any arithmetic, sympy too."""
-    den = a - mu * beta * sigma
-    fn = -(b * n_c) / den
-    return fn, -(fn * mu) * sigma
-
-
 def reaction_enclosures(td, G, v):
     """The sensed force domain of each item under its command ``v = (v_x, v_y, ω)``
     (world axes): an enclosure ``(w_x, w_y, τ)`` (τ about the reference point, world axes)
     of the reaction wrench of the one-contact damping solution (break ``w = 0``; stick
-    and slide: :func:`stick_forces`, :func:`slide_forces`; ``w = f_n N + f_t T``) over
+    and slide: :func:`pathval.contacts.reactions.reaction_forces`; ``w = f_n N + f_t T``) over
     every realization of the items' enclosures ``G`` (``need="motion"``), and ``known``:
     bool, the mode is certain over the whole box (else the enclosure means nothing).
     The same solution as the error-corrective margin's, here in world axes; certified in
     ``td``'s arithmetic."""
-    cls = td.cls
     f = contact_forms((G.dx, G.dy), (G.nux, G.nuy), v, td.b, td.bt, td.inv_L2)
-    mu, b = G.mu, td.b
-    _, mode, _, _, _ = modes_and_labels(f, mu)
-    K = mode.shape[0]
-    fn, ft = cls.zeros(K), cls.zeros(K)
-    st = np.flatnonzero(mode == _STICK)
-    if st.size:
-        fn[st], ft[st] = stick_forces(f.P[st], f.Q[st], f.N[0][st], f.N[1][st], f.N[2][st],
-                                      f.T[2][st], b, td.inv_L2)
-    for code, sigma in ((_SLIDE_POS, 1), (_SLIDE_NEG, -1)):
-        sl = np.flatnonzero(mode == code)
-        if sl.size:
-            fn[sl], ft[sl] = slide_forces(f.n_c[sl], f.a[sl], f.beta[sl], mu[sl], sigma, b)
-    w = tuple((fn * f.N[i] + ft * f.T[i]).rounded(80) for i in range(3))
+    _, mode, _, _, _ = modes_and_labels(f, G.mu)
+    fn, ft = reaction_forces(td.cls, f, mode, G.mu, td.b, td.inv_L2)
+    w = tuple(x.rounded(80) for x in wrench(fn, ft, f.N, f.T))
     known = (mode != MODE_NONE) & w[0].finite & w[1].finite & w[2].finite
     return w, known
 
@@ -247,8 +213,7 @@ def co_occurrence_excluded(td, G, poses, params, obs, a, b, far=False):
     ex, ey = ux + (cm1 * ax_ + so * ay_), uy + (cm1 * ay_ - so * ax_)
     m = (G.drx * G.nry - G.dry * G.nrx).rounded(80)  # d × ν (rotation invariant)
     own = ((G.nrx * ex + G.nry * ey) - m * obs_rot).rounded(80)
-    cu = G.curv
-    I = -G.gap_c + (-cu).hull(cu)
+    I = normal_pairing(G.gap_c, G.curv)
     nwx, nwy = G.nux, G.nuy
     mx, my = _mid(nwx), _mid(nwy)
     size = np.sqrt(mx * mx + my * my)

@@ -43,23 +43,29 @@ __all__ = [
     "SLIDE_POS",
     "SLIDE_NEG",
     "MODE_NONE",
+    "MODE_BREAK",
+    "MODE_STICK",
+    "MODE_SLIDE_POS",
+    "MODE_SLIDE_NEG",
     "MODES",
     "REGION_NAMES",
     "Region",
     "ContactForms",
+    "contact_wrenches",
+    "dot3",
     "contact_forms",
     "decisions",
     "modes_and_labels",
     "mode_validity",
     "well_posed",
     "region_label",
-    "label_of_mode",
 ]
 
 BREAK, STICK, SLIDE_POS, SLIDE_NEG = "break", "stick", "slide+", "slide-"
 #: The mode codes of :func:`modes_and_labels` (index into MODES); MODE_NONE: not certain.
 MODES = (BREAK, STICK, SLIDE_POS, SLIDE_NEG)
 MODE_NONE = -1
+MODE_BREAK, MODE_STICK, MODE_SLIDE_POS, MODE_SLIDE_NEG = range(len(MODES))
 
 class Region(enum.IntEnum):
     """The paper's motion regions (equal to their numbers, −1 undetermined)."""
@@ -104,16 +110,25 @@ class ContactForms:
     T: tuple
 
 
+def contact_wrenches(dx, dy, nx, ny):
+    """``(N, T)``: ``N = (ν, d × ν)``, ``T = (t̂, d × t̂)``, ``t̂ = (ν_y, −ν_x)``, for
+    ``d = (dx, dy)`` and the (possibly unnormalized) normal ``ν = (nx, ny)``; not rounded.
+    The one place the wrenches are formed (the contact forms, the joint motion)."""
+    return (nx, ny, dx * ny - dy * nx), (ny, -nx, -(dx * nx) - dy * ny)
+
+
+def dot3(a, b):
+    """``a·b`` of two 3-vectors (wrench and twist, wrench and configuration difference)."""
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
 def contact_forms(d, nu, v, b, b_theta, inv_L2=None) -> ContactForms:
     """Compute the quantities of the module docstring from ``d = p − r``, the (possibly
     unnormalized) contact normal ``nu`` on the object, the commanded velocity
     ``v = (v_x, v_y, ω)`` and the damping ``b``, ``b_θ`` (``inv_L2`` = b / b_θ, computed
     when not given). Exact for exact input, an enclosure for interval input."""
     dx, dy = d
-    nx, ny = nu
-    tx, ty = ny, -nx
-    N3 = dx * ny - dy * nx
-    T3 = dx * ty - dy * tx
+    (nx, ny, N3), (tx, ty, T3) = contact_wrenches(dx, dy, *nu)
     if inv_L2 is None:
         inv_L2 = b / b_theta  # 1 / L², L² = b_θ / b
     nn = nx * nx + ny * ny
@@ -192,17 +207,6 @@ def modes_and_labels(f: ContactForms, mu):
                               lab_tab[np.maximum(mode, 0), (rt == TRUTH_TRUE).astype(np.int64)],
                               -1)).astype(np.int8)
     return label, mode, wp, V, q
-
-
-def label_of_mode(mode: str, r_nonneg: bool) -> int:
-    """The paper's region number of a mode and the sign of the torque about p."""
-    if mode == BREAK:
-        return 0
-    if mode == STICK:
-        return 6 if r_nonneg else 5
-    if mode == SLIDE_POS:
-        return 2 if r_nonneg else 1
-    return 3 if r_nonneg else 4
 
 
 # --------------------------------------------------------------------------- scalar forms

@@ -37,16 +37,19 @@ from .canonical import canonical_task
 from .planar import cross, rotate, rotation, with_tolerance
 
 __all__ = ["SceneData", "scene_data", "clear_cache", "BisectionTree", "Samples", "Item",
-           "item_arrays", "next_level", "level_batch", "LevelData", "convexity_code", "box_bounds", "params_of"]
+           "item_arrays", "convexity_code", "box_bounds", "params_of"]
 
 
 class BisectionTree:
     """The bisection tree of one root ParameterBox: node 1 is the root, the halves of
     node k are 2k and 2k+1 (:meth:`ParameterBox.split` order). Node bounds are kept in
-    the scalars of one arithmetic."""
+    the scalars of one arithmetic. ``split``: the halving rule of another kind of box
+    (a function of a box returning its two halves or None; default
+    :meth:`ParameterBox.split`), for instance the shared sub-boxes of the joint motion."""
 
-    def __init__(self, root: ParameterBox, cls):
+    def __init__(self, root, cls, split=None):
         self.cls = cls
+        self._split = split
         self.boxes = {1: root}
         self._bounds: dict = {}
         self._kids: dict = {}
@@ -72,7 +75,8 @@ class BisectionTree:
     def children(self, node):
         if node in self._kids:
             return self._kids[node]
-        halves = self.boxes[node].split()
+        box = self.boxes[node]
+        halves = box.split() if self._split is None else self._split(box)
         if halves is None:
             self._kids[node] = None
             return None
@@ -462,11 +466,13 @@ class Samples:
 
 
 class Item:
-    """One (sample, basic contact) of a bisection: the state of the level-by-level loops
-    of :mod:`pathval.motion.regions` and :mod:`pathval.motion.corrective`."""
+    """One (sample, basic contact) of a bisection: the state of the refinement driver
+    (:func:`pathval.contacts.refinement.refine`) in :mod:`pathval.motion.regions` and
+    :mod:`pathval.motion.corrective`. ``undecided``: the nodes the budget left undecided
+    (empty: none), with their batch data in ``leaves``."""
 
     __slots__ = ("smp", "kind", "f_obj", "obs", "g", "level", "labels", "undecided",
-                 "evaluated", "ill", "total", "saw_t", "saw_f", "und", "result", "corr", "tree",
+                 "evaluated", "ill", "total", "saw_t", "saw_f", "result", "corr", "tree",
                  "leaves")
 
     def __init__(self, smp, kind, f_obj, obs, g, tree=None):
@@ -478,7 +484,7 @@ class Item:
         self.evaluated = 0
         self.ill = False
         self.total = None
-        self.saw_t = self.saw_f = self.und = False
+        self.saw_t = self.saw_f = False
         self.result = None
         self.corr = None
         self.leaves: list = []  # (LevelData, index) of each undecided box
@@ -496,65 +502,3 @@ def item_arrays(items):
             np.array([it.f_obj for it in items], dtype=np.int64),
             np.array([it.obs for it in items], dtype=np.int64),
             np.array([it.g for it in items], dtype=np.int64))
-
-
-def next_level(td: SceneData, it: Item, pending, budget):
-    """The refinement step of the level-by-level loops: the halves of every pending box,
-    or None when a box cannot be split or the next level does not fit the budget (a level
-    is refined only when all of it fits, so answers do not depend on box order)."""
-    tree = it.tree_in(td)
-    kids = [tree.children(nd) for nd in pending]
-    if any(k is None for k in kids) or it.evaluated + 2 * len(pending) > budget:
-        return None
-    return [h for pair in kids for h in pair]
-
-
-class LevelData:
-    """The data of one batched evaluation (enclosures, forms, ...), kept for the
-    escalation test of the boxes left undecided; ``cache`` holds what that test derives."""
-
-    __slots__ = ("data", "cache")
-
-    def __init__(self, data):
-        self.data = data
-        self.cache: dict = {}
-
-
-def level_batch(td, active, memo, budget, evaluate):
-    """Evaluate what the current levels of ``active`` items need and store it in
-    ``memo[(id(item), node)]`` (``evaluate(items, nodes)`` returns one record per pair).
-
-    In a float arithmetic, once past the roots, the nodes an item could still reach
-    within its budget are evaluated too, in the same batch (speculatively: the
-    level-by-level decisions then read ``memo`` and are exactly those of one batch per
-    level, with fewer batched calls). The exact arithmetic evaluates only what is
-    needed."""
-    flat, nodes = [], []
-    for it in active:
-        todo = [nd for nd in it.level if (id(it), nd) not in memo]
-        if not todo:
-            continue
-        if not td.cls.exact and it.level != [1]:
-            todo = _reachable(td, it, budget)
-            todo = [nd for nd in todo if (id(it), nd) not in memo]
-        flat.extend([it] * len(todo))
-        nodes.extend(todo)
-    if flat:
-        for it, nd, rec in zip(flat, nodes, evaluate(flat, nodes)):
-            memo[(id(it), nd)] = rec
-
-
-def _reachable(td, it, budget):
-    """Every node the level-by-level loop could visit from the item's current level if no
-    box were decided (the budget rule of :func:`next_level`)."""
-    tree = it.tree_in(td)
-    out = list(it.level)
-    level, evaluated = list(it.level), it.evaluated
-    while True:
-        evaluated += len(level)
-        kids = [tree.children(nd) for nd in level]
-        if any(k is None for k in kids) or evaluated + 2 * len(level) > budget:
-            return out
-        level = [h for pair in kids for h in pair]
-        out.extend(level)
-

@@ -45,7 +45,7 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from exactgeo import CertifiedFloats, ExactIntervals, NearestFloats, Q, Truth
+from exactgeo import CertifiedFloats, ExactIntervals, NearestFloats, Truth
 from flint import fmpq
 
 from ..contacts.collision import COLLIDING as ST_COLLIDING
@@ -387,7 +387,7 @@ def _evaluate_block(td, ch, certified, stats, motion_budget, corrective_budget, 
     stats.corrective_items += len(citems)
     corrective_batch(td, ch, citems, corrective_budget, T)
     if filtered and escalate:
-        cand = [it for it in citems if it.und and not (it.saw_t and it.saw_f)]
+        cand = [it for it in citems if it.undecided and not (it.saw_t and it.saw_f)]
         stats.exact_corrective += _escalate(
             td, ch, cand, thin_corrective,
             lambda t, c, its: corrective_batch(t, c, its, corrective_budget, T))

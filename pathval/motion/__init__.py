@@ -14,7 +14,6 @@ from . import regions, witness, constrained, corrective, decomposition, dualplan
 from .regions import (
     MotionRegion,
     motion_region,
-    region_of_geometry,
     witnessed_region,
     witness_reason,
     undecided_reason,
@@ -69,7 +68,6 @@ from .dualplane import (
 __all__ = [
     "MotionRegion",
     "motion_region",
-    "region_of_geometry",
     "witnessed_region",
     "witness_reason",
     "undecided_reason",

@@ -20,7 +20,7 @@ the edge's line extended), moving with the nominal compliant velocity
     b · d/dt |Δ'|²_M = 2 Δ'·D                          (T = 0, continuous)
     (b/T)(|Δ' + T B⁻¹D|²_M − |Δ'|²_M) = 2 Δ'·D + T DᵀB⁻¹D   (T = 1, one step)
 
-i.e. :func:`pathval.motion.corrective.margin_formula` of ``(Δ'·D, DᵀB⁻¹D)``.
+i.e. :func:`pathval.contacts.reactions.margin_formula` of ``(Δ'·D, DᵀB⁻¹D)``.
 
 The difference ``D`` is computed in :class:`Differences` arithmetic: every quantity is
 carried as (value at ``c_P``, difference ``c_A − c_P``), so that the enclosure of ``D``
@@ -46,7 +46,7 @@ physics rollout shows it). A face flush on a wall, two vertices on one edge, doe
 Written once over interval arrays (any arithmetic of :mod:`exactgeo.arithmetics`).
 
 May use: :mod:`exactgeo`, :mod:`pathval.contacts.features`, :mod:`pathval.contacts.mechanics`,
-:mod:`pathval.contacts.planar`.
+:mod:`pathval.contacts.reactions`, :mod:`pathval.contacts.planar`.
 """
 
 from __future__ import annotations
@@ -54,14 +54,11 @@ from __future__ import annotations
 import numpy as np
 
 from ..contacts.features import VERTEX_EDGE, realized_as_nominal
-from ..contacts.mechanics import BREAK, MODES, SLIDE_NEG, SLIDE_POS, STICK, ContactForms, \
-    contact_forms, modes_and_labels
+from ..contacts.mechanics import BREAK, ContactForms, contact_forms, dot3, modes_and_labels
+from ..contacts.reactions import margin_formula, mode_reactions, quadratic_term, wrench
 from ..contacts.planar import inverse, rotate, rotation
 
 __all__ = ["Differences", "reference_shift", "constrained_margins", "rigid_vertex_edge_set"]
-
-_STICK, _SP, _SM = MODES.index(STICK), MODES.index(SLIDE_POS), MODES.index(SLIDE_NEG)
-
 
 def _add(a, b):
     if a is None:
@@ -159,32 +156,7 @@ def reference_shift(gap, nu):
     return (-(k * nx)).rounded(80), (-(k * ny)).rounded(80)
 
 
-def _reaction(f, mode, mu, b, inv_L2, cls, K):
-    """The reaction ``w = f_n N + f_t T`` (as Differences) of each item in its mode (the
-    formulas of :func:`pathval.motion.corrective.margins`)."""
-    out = [None, None, None]
-    parts = []
-    st = np.flatnonzero(mode == _STICK)
-    if st.size:
-        N = [x[st] for x in f.N]
-        T = [x[st] for x in f.T]
-        nn = N[0].square() + N[1].square()
-        det = nn * (nn + (N[2].square() + T[2].square()) * inv_L2)
-        fn = (f.P[st] * b) / det
-        ft = -((f.Q[st] * b) / det)
-        parts.append((st, fn, ft, N, T))
-    for code, sigma in ((_SP, 1), (_SM, -1)):
-        sl = np.flatnonzero(mode == code)
-        if sl.size:
-            m = Differences.lift(mu[sl])
-            den = f.a[sl] - (m * f.beta[sl])._scale(sigma)
-            fn = -((f.n_c[sl] * b) / den)
-            ft = (-(fn * m))._scale(sigma)
-            parts.append((sl, fn, ft, [x[sl] for x in f.N], [x[sl] for x in f.T]))
-    return parts
-
-
-def constrained_margins(td, G, v_rel, mode_A, act, kinds, rigid, T, formula):
+def constrained_margins(td, G, v_rel, mode_A, act, kinds, rigid, T):
     """Enclosures of the constrained margin ``E' = 2 Δ'·D + T DᵀB⁻¹D`` of the active items
     ``act`` (indices into the batch of ``G``, their certain mode at ``c_A`` in ``mode_A``):
     ``(margin, has, scale, still)``. ``kinds``: 0 vertex-edge, 1 edge-vertex (per active
@@ -197,7 +169,8 @@ def constrained_margins(td, G, v_rel, mode_A, act, kinds, rigid, T, formula):
     deviation then grows (``docs/model.md``, proofs/constrained_corrective.py claim 8), so
     :func:`pathval.motion.corrective.margins` uses ``E'`` only where ``has & still``.
     ``scale``: magnitudes of the terms (floats) for the escalation's thin test, or None.
-    ``formula``: :func:`pathval.motion.corrective.margin_formula`. Certified."""
+    The reaction in each mode and the margin's terms are those of the one-contact test
+    (:mod:`pathval.contacts.reactions`), here in :class:`Differences`. Certified."""
     cls = td.cls
     n = act.size
     margin = cls.zeros(n)
@@ -241,14 +214,14 @@ def constrained_margins(td, G, v_rel, mode_A, act, kinds, rigid, T, formula):
     same = (mode_P == mA) & (mA > 0)
     has[:] = same
     mode = np.where(same, mA, -1)
-    for idx, fn, ft, N, Tt in _reaction(f, mode, mu, td.b, td.inv_L2, cls, n):
-        turn = (fn * N[2]) + (ft * Tt[2])  # the rotation component of w_R (times b_θ)
+    for idx, fn, ft in mode_reactions(f, mode, mu, td.b, td.inv_L2):
+        w_R = wrench(fn, ft, [x[idx] for x in f.N], [x[idx] for x in f.T])
+        turn = w_R[2]  # the rotation component of w_R (times b_θ)
         still[idx] = _certainly_zero(turn.p) & _certainly_zero(turn.actual())
-        Dw = [((fn * N[i]) + (ft * Tt[i])).d for i in range(3)]
-        Dw = [cls.zeros(idx.size) if x is None else x.rounded(80) for x in Dw]
-        pairing = ddx[idx] * Dw[0] + ddy[idx] * Dw[1] + dth[idx] * Dw[2]
-        quad = (Dw[0].square() + Dw[1].square()) / td.b + Dw[2].square() / td.bt
-        margin[idx] = formula(pairing, quad, T).rounded(80)
+        Dw = [cls.zeros(idx.size) if x.d is None else x.d.rounded(80) for x in w_R]
+        pairing = dot3((ddx[idx], ddy[idx], dth[idx]), Dw)
+        quad = quadratic_term(Dw, td.b, td.bt)
+        margin[idx] = margin_formula(pairing, quad, T).rounded(80)
         if scale is not None:
             scale[idx] = 2.0 * (ddx[idx].mag() * Dw[0].mag() + ddy[idx].mag() * Dw[1].mag()
                                 + dth[idx].mag() * Dw[2].mag()) + quad.mag()

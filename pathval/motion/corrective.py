@@ -44,30 +44,24 @@ import numpy as np
 
 from exactgeo import ExactIntervals, Interval, Q, Truth
 from exactgeo.floatintervals import TRUTH_FALSE, TRUTH_TRUE
-from flint import fmpq
 
-from ..contacts.enclosures import BasicContact, ParameterBox, enclosures_at, parameter_box
-from ..contacts.mechanics import (
-    MODES,
-    STICK,
-    SLIDE_POS,
-    SLIDE_NEG,
-    contact_forms,
-    modes_and_labels,
+from ..contacts.enclosures import BasicContact, ParameterBox, enclosures_at
+from ..contacts.mechanics import contact_forms, dot3, modes_and_labels
+from ..contacts.reactions import (
+    margin_formula,
+    normal_pairing,
+    quadratic_term,
+    reaction_forces,
+    stick_determinant,
+    wrench,
 )
 from ..contacts.planar import inverse, rotate
 from .constrained import constrained_margins
-from ..contacts.scene import (
-    BisectionTree,
-    Item,
-    LevelData,
-    Samples,
-    level_batch,
-    next_level,
-    scene_data,
-)
+from ..contacts.refinement import LevelData, refine
+from ..contacts.scene import BisectionTree, Item, Samples, scene_data
 
-__all__ = ["CORRECTIVE_METHODS", "CorrectiveResult", "error_corrective", "corrective_verdict", "corrective_batch",
+__all__ = ["CORRECTIVE_METHODS", "CorrectiveResult", "VerdictReasons", "ONE_CONTACT", "JOINT_CONTACT",
+           "error_corrective", "corrective_verdict", "corrective_batch",
            "margin_formula", "margins", "margins_at", "stick_determinant",
            "DEFAULT_CORRECTIVE_BUDGET"]
 
@@ -78,9 +72,6 @@ DEFAULT_CORRECTIVE_BUDGET = 16
 #: motion as constrained by the contact does not grow, or that passes the paper's test;
 #: "paper" is the paper's test alone (docs/model.md, "Error-corrective test").
 CORRECTIVE_METHODS = ("constrained", "paper")
-
-_STICK, _SP, _SM = MODES.index(STICK), MODES.index(SLIDE_POS), MODES.index(SLIDE_NEG)
-
 
 @dataclass(frozen=True)
 class CorrectiveResult:
@@ -93,38 +84,6 @@ class CorrectiveResult:
 
     def as_json(self):
         return None if self.value is Truth.UNDETERMINED else bool(self.value)
-
-
-def stick_determinant(f, b, b_theta):
-    """The Gram determinant ``a γ − β²`` of the stick solve, in the form
-    ``|ν|² (|ν|² + (N₃² + T₃²) b / b_θ)`` (the same polynomial: the ``N₃² T₃²`` terms
-    cancel), whose enclosure is > 0 whenever that of ``|ν|²`` is;
-    ``a γ − β²`` evaluated as written can contain 0 near the ill-posed border through the
-    dependency of its terms. Works on exact numbers, on :class:`~exactgeo.Interval` and on
-    interval arrays (any arithmetic)."""
-    return _stick_det(f.N[0], f.N[1], f.N[2], f.T[2], b / b_theta)
-
-
-def _sq(x):
-    return x.square() if hasattr(x, "square") else x * x
-
-
-def _stick_det(nx, ny, N3, T3, inv_L2):
-    nn = _sq(nx) + _sq(ny)
-    return nn * (nn + (_sq(N3) + _sq(T3)) * inv_L2)
-
-
-def margin_formula(pairing, quad, T):
-    """The error-corrective margin from ``pairing = Δ·w_R`` and ``quad = w_Rᵀ B⁻¹ w_R``:
-    ``E = 2·pairing + T·quad`` (any arithmetic, sympy too). ``T = 1``: the paper's
-    one-step test (``(b/T)(|Δ + T B⁻¹w|²_M − |Δ|²_M)``); ``T = 0``: the continuous
-    condition ``b·d/dt |Δ|²_M`` along the motion. ``proofs/continuous_corrective.py``
-    derives both from this function."""
-    if T == 0:
-        return pairing * 2
-    if T == 1:
-        return pairing * 2 + quad
-    return pairing * 2 + quad * (Q(T) if isinstance(T, (int, fmpq)) else T)
 
 
 def margins(td, G, v, T=1, method="paper", kinds=None, rigid=None):
@@ -154,33 +113,19 @@ def margins(td, G, v, T=1, method="paper", kinds=None, rigid=None):
     mu, b, bt = G.mu, td.b, td.bt
     _, mode, _, _, q = modes_and_labels(f, mu)
     K = mode.shape[0]
-    margin, fn, ft = cls.zeros(K), cls.zeros(K), cls.zeros(K)
-    st = np.flatnonzero(mode == _STICK)
-    if st.size:
-        # a divisor entry whose enclosure contains 0 gives an unbounded quotient in both
-        # arithmetics (never an exception): that box stays undecided, never certain
-        det = _stick_det(f.N[0][st], f.N[1][st], f.N[2][st], f.T[2][st], td.inv_L2)
-        fn[st] = b * f.P[st] / det
-        ft[st] = -(b * f.Q[st]) / det
-    for code, sigma in ((_SP, 1), (_SM, -1)):
-        sl = np.flatnonzero(mode == code)
-        if sl.size:
-            den = f.a[sl] - (mu[sl] * f.beta[sl])._scale(sigma)
-            fni = -(b * f.n_c[sl]) / den
-            fn[sl] = fni
-            ft[sl] = (-(fni * mu[sl]))._scale(sigma)
+    margin = cls.zeros(K)
+    fn, ft = reaction_forces(cls, f, mode, mu, b, td.inv_L2)
     act = np.flatnonzero(mode > 0)
     scale = None
     if act.size:
         fa, fta = fn[act].rounded(80), ft[act].rounded(80)
         Nn = [x[act] for x in f.N]
         Tt = [x[act] for x in f.T]
-        wv = [(fa * Nn[i] + fta * Tt[i]).rounded(80) for i in range(3)]
-        cu = G.curv[act]
-        n_delta = -G.gap_c[act] + (-cu).hull(cu)  # curv >= 0: [-K, K]
-        t_delta = Tt[0] * G.dtx[act] + Tt[1] * G.dty[act] + Tt[2] * G.dth[act]
+        wv = [x.rounded(80) for x in wrench(fa, fta, Nn, Tt)]
+        n_delta = normal_pairing(G.gap_c[act], G.curv[act])
+        t_delta = dot3(Tt, (G.dtx[act], G.dty[act], G.dth[act]))
         pairing = fa * n_delta + fta * t_delta
-        quad = (wv[0].square() + wv[1].square()) / b + wv[2].square() / bt
+        quad = quadratic_term(wv, b, bt)
         margin[act] = margin_formula(pairing, quad, T).rounded(80)
         if not cls.exact:
             scale = 2.0 * (fa.mag() * n_delta.mag() + fta.mag() * t_delta.mag()) + quad.mag()
@@ -190,7 +135,7 @@ def margins(td, G, v, T=1, method="paper", kinds=None, rigid=None):
     if method == "constrained" and act.size:
         paper = margin[act]
         con, has_c, sc, still = constrained_margins(td, G, (vrx, vry, w), mode, act,
-                                                    kinds[act], rigid[act], T, margin_formula)
+                                                    kinds[act], rigid[act], T)
         has_c = has_c & still  # E' certifies only a motion that does not turn
         pc, cc = paper.is_positive(), con.is_positive()
         # an enclosure of min(E, E') (E' only where the reference's mode is certain):
@@ -220,66 +165,53 @@ def _hull_total(it, iv):
 
 
 def _levels(td, ch, items, budget, T, method):
-    """The level-by-level bisection (as in :mod:`pathval.motion.regions`), batched over all
-    items: a box is decided when E <= 0 or E > 0 is certain there."""
+    """The refinement (:func:`pathval.contacts.refinement.refine`), batched over all
+    items: a box is decided when E <= 0 or E > 0 is certain there (or discarded where the
+    contact cannot occur), and an item is known once both have been seen."""
 
     def evaluate(flat, nodes):
         bounds = [it.tree_in(td).bounds(nd) for it, nd in zip(flat, nodes)]
         comp, margin, has, data, G = margins_at(td, ch, flat, bounds, T, method)
         pos = margin.is_positive()
         t_ok = has & (pos == TRUTH_FALSE)  # E <= 0
-        f_ok = has & (pos == 1)  # E > 0
+        f_ok = has & (pos == TRUTH_TRUE)  # E > 0
         batch = LevelData((margin, data, G))
         return [(comp[k] != TRUTH_FALSE, bool(t_ok[k]), bool(f_ok[k]), bool(has[k]),
                  margin.interval_at(k) if has[k] else None, batch, k)
                 for k in range(len(flat))]
 
-    memo: dict = {}
-    active = list(items)
-    while active:
-        level_batch(td, active, memo, budget, evaluate)
-        nxt = []
-        for it in active:
-            pending = []
-            for nd in it.level:
-                it.evaluated += 1
-                may, t_ok, f_ok, has, m, _, _ = memo[(id(it), nd)]
-                if may:
-                    if t_ok or f_ok:
-                        it.saw_t = it.saw_t or t_ok
-                        it.saw_f = it.saw_f or f_ok
-                        _hull_total(it, m)
-                    else:
-                        pending.append((nd, m))
-            if it.saw_t and it.saw_f:
-                it.level = []
-                continue
-            lv = next_level(td, it, [nd for nd, _ in pending], budget)
-            if pending and lv is None:
-                it.und = True
-                it.undecided = [nd for nd, _ in pending]
-                it.leaves = [memo[(id(it), nd)][5:] for nd, _ in pending]
-                for _, m in pending:
-                    _hull_total(it, m)
-                it.level = []
-                continue
-            it.level = lv or []
-            if it.level:
-                nxt.append(it)
-        active = nxt
+    def settle(it, nd, rec):
+        may, t_ok, f_ok, _, m, _, _ = rec
+        if not may:
+            return False
+        if t_ok or f_ok:
+            it.saw_t = it.saw_t or t_ok
+            it.saw_f = it.saw_f or f_ok
+            _hull_total(it, m)
+            return False
+        return True
+
+    def exhausted(it, pending):
+        for _, rec in pending:
+            _hull_total(it, rec[4])
+
+    refine(items, budget, evaluate, settle, tree_of=lambda it: it.tree_in(td),
+           stop=lambda it: it.saw_t and it.saw_f, speculate=not td.cls.exact,
+           exhausted=exhausted)
 
 
 def corrective_batch(td, ch, items, budget=DEFAULT_CORRECTIVE_BUDGET, T=1,
                      method=None) -> None:
     """The certified error-corrective answer of every item (``it.result``, a
-    :class:`CorrectiveResult`) in ``td``'s arithmetic. An item with ``it.und`` set ended
-    with undecided boxes; a filter may re-run it in a finer arithmetic. ``method``: one
+    :class:`CorrectiveResult`) in ``td``'s arithmetic. An item with ``it.undecided`` boxes
+    ended with boxes the budget left undecided; a filter may re-run it in a finer
+    arithmetic. ``method``: one
     of :data:`CORRECTIVE_METHODS`; None: the task's (``Task.corrective``)."""
     if method is None:
         method = getattr(td.task, "corrective", "paper")
     _levels(td, ch, items, budget, T, method)
     for it in items:
-        it.result = corrective_verdict(it.saw_t, it.saw_f, it.und, it.total)
+        it.result = corrective_verdict(it.saw_t, it.saw_f, bool(it.undecided), it.total)
 
 
 def error_corrective(task, c, contact: BasicContact, v, *, T=1,
@@ -304,20 +236,47 @@ def error_corrective(task, c, contact: BasicContact, v, *, T=1,
     return it.result
 
 
-def corrective_verdict(saw_true: bool, saw_false: bool, undecided: bool, total) -> CorrectiveResult:
-    """The answer from what the sub-boxes showed (shared by every backend): TRUE only when
-    every sub-box where the contact may occur proved E <= 0, FALSE only when every one
-    proved E > 0."""
+@dataclass(frozen=True)
+class VerdictReasons:
+    """The reasons :func:`corrective_verdict` gives, for one contact or for a set."""
+
+    absent: str  # TRUE: no sub-box where the contact(s) may occur
+    away: str  # FALSE
+    depends: str  # UNDETERMINED: both answers seen
+    unproven: str  # UNDETERMINED: sub-boxes left undecided
+
+
+#: The reasons of the one-contact test.
+ONE_CONTACT = VerdictReasons(
+    "the contact cannot occur here",
+    "the contact motion moves the object away from the nominal path for every contact "
+    "configuration",
+    "the answer depends on the contact configuration c_A (the paper's independence claim "
+    "fails here)",
+    "could not prove the distance does not grow for every contact configuration in the "
+    "domain")
+
+#: The reasons of the test of a joint reaction (:func:`pathval.motion.joint.joint_corrective`).
+JOINT_CONTACT = VerdictReasons(
+    "the contacts cannot act together here",
+    "the joint contact motion moves the object away from the nominal path for every contact "
+    "configuration",
+    "the answer depends on the contact configuration c_A",
+    "could not prove the distance does not grow for every contact configuration of the "
+    "joint contact")
+
+
+def corrective_verdict(saw_true: bool, saw_false: bool, undecided: bool, total,
+                       reasons: VerdictReasons = ONE_CONTACT) -> CorrectiveResult:
+    """The answer from what the sub-boxes showed (shared by every backend, one contact or
+    a joint reaction): TRUE only when every sub-box where the contact may occur proved
+    E <= 0, FALSE only when every one proved E > 0."""
     if not (saw_true or saw_false or undecided):
-        return CorrectiveResult(Truth.TRUE, "the contact cannot occur here", total)
+        return CorrectiveResult(Truth.TRUE, reasons.absent, total)
     if saw_true and not saw_false and not undecided:
         return CorrectiveResult(Truth.TRUE, None, total)
     if saw_false and not saw_true and not undecided:
-        return CorrectiveResult(Truth.FALSE, "the contact motion moves the object away from "
-                                "the nominal path for every contact configuration", total)
+        return CorrectiveResult(Truth.FALSE, reasons.away, total)
     if saw_true and saw_false:
-        return CorrectiveResult(Truth.UNDETERMINED, "the answer depends on the contact "
-                                "configuration c_A (the paper's independence claim fails here)",
-                                total)
-    return CorrectiveResult(Truth.UNDETERMINED, "could not prove the distance does not grow "
-                            "for every contact configuration in the domain", total)
+        return CorrectiveResult(Truth.UNDETERMINED, reasons.depends, total)
+    return CorrectiveResult(Truth.UNDETERMINED, reasons.unproven, total)

@@ -47,13 +47,14 @@ from exactgeo.floatintervals import (TRUTH_FALSE, TRUTH_TRUE, TRUTH_UNDETERMINED
                                      truth_or)
 
 from ..contacts.enclosures import enclosures_at, parameter_box
-from ..contacts.joint import assignment_rows
 from ..contacts.features import ParameterBox
-from ..contacts.mechanics import BREAK, MODES, SLIDE_POS, STICK
+from ..contacts.mechanics import BREAK, MODES, SLIDE_POS, STICK, contact_wrenches, dot3
 from ..contacts.planar import inverse, rotate
-from ..contacts.scene import Item, Samples, box_bounds, scene_data
+from ..contacts.reactions import margin_formula, normal_pairing, quadratic_term, wrench
+from ..contacts.refinement import joint_level_fits, level_fits, refine
+from ..contacts.scene import BisectionTree, Item, Samples, box_bounds, scene_data
 from .constrained import rigid_vertex_edge_set
-from .corrective import margin_formula
+from .corrective import JOINT_CONTACT, corrective_verdict
 
 __all__ = ["JointResult", "joint_rule", "assignment_code", "cone_membership", "joint_batch",
            "joint_corrective", "certified_joint_motion", "DEFAULT_JOINT_BUDGET", "MAX_JOINT_SET"]
@@ -62,10 +63,6 @@ __all__ = ["JointResult", "joint_rule", "assignment_code", "cone_membership", "j
 DEFAULT_JOINT_BUDGET = 16
 #: The largest set of contacts analysed jointly (4^k assignments).
 MAX_JOINT_SET = 3
-
-
-def _dot(a, b):
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
 def _det2(a, b, c, d):
@@ -88,10 +85,6 @@ def _det(G):
 
 def _nonzero(x):
     return truth_or(x.is_positive(), (-x).is_positive())
-
-
-def _wrenches(dx, dy, nx, ny):
-    return (nx, ny, dx * ny - dy * nx), (ny, -nx, -(dx * nx) - dy * ny)
 
 
 def cone_membership(gens, u):
@@ -152,12 +145,12 @@ def assignment_code(C, v, il2, mu, alpha, zero):
     ``C``: per contact ``(N, T)``; ``v``: the command; ``il2 = b/b_θ``; ``zero``: an array
     of zeros of the arithmetic (shape K)."""
     K = v[0].shape[0]
-    W, R, owners = assignment_rows(C, alpha, [mu] * len(C))
+    W, R, owners = _assignment_rows(C, alpha, mu)
     m = len(W)
     if m == 0:
         code = np.full(K, TRUTH_TRUE, dtype=np.int8)
         for N, _ in C:
-            code = truth_and(code, _dot(N, v).is_nonnegative())
+            code = truth_and(code, dot3(N, v).is_nonnegative())
         return code, np.zeros(K, dtype=bool), None, None
     forced = np.full(K, TRUTH_FALSE, dtype=np.int8)
     if m >= 3:
@@ -176,14 +169,7 @@ def assignment_code(C, v, il2, mu, alpha, zero):
         code = np.where(forced, c1, code)
     det = vdet = None
     if m <= 3:
-        MW = [(w[0], w[1], w[2] * il2) for w in W]
-        G = [[_dot(r, mw) for mw in MW] for r in R]
-        h = [_dot(r, v) for r in R]
-        det = _det(G).rounded(80)
-        Dj = []
-        for j in range(m):
-            Gj = [[(-h[r]) if c == j else G[r][c] for c in range(m)] for r in range(m)]
-            Dj.append(_det(Gj).rounded(80))
+        MW, det, Dj = _cramer(W, R, v, il2)
         vdet = tuple((det * v[c] + _sum(MW[j][c] * Dj[j] for j in range(m))).rounded(80)
                      for c in range(3))
         per_sign = []
@@ -191,7 +177,7 @@ def assignment_code(C, v, il2, mu, alpha, zero):
             ok = np.full(K, TRUTH_TRUE, dtype=np.int8)
             for i, ((N, T), md) in enumerate(zip(C, alpha)):
                 if md == BREAK:
-                    ok = truth_and(ok, _dot(N, vdet)._scale(s).is_nonnegative())
+                    ok = truth_and(ok, dot3(N, vdet)._scale(s).is_nonnegative())
                     continue
                 dn = Dj[owners.index((i, "n"))]._scale(s)
                 ok = truth_and(ok, dn.is_nonnegative())
@@ -200,13 +186,49 @@ def assignment_code(C, v, il2, mu, alpha, zero):
                     ok = truth_and(ok, (mu * dn - dt).is_nonnegative(), (mu * dn + dt).is_nonnegative())
                 else:
                     sg = s if md == SLIDE_POS else -s
-                    ok = truth_and(ok, _dot(T, vdet)._scale(sg).is_positive())
+                    ok = truth_and(ok, dot3(T, vdet)._scale(sg).is_positive())
             per_sign.append(ok)
         pos, neg = det.is_positive() == TRUTH_TRUE, (-det).is_positive() == TRUTH_TRUE
         c2 = np.where(pos, per_sign[0], np.where(neg, per_sign[1], TRUTH_UNDETERMINED))
         c2 = np.where(_slides_contradict(C, alpha), TRUTH_FALSE, c2)
         code = np.where(forced, code, c2).astype(np.int8)
     return code, forced, det, vdet
+
+
+def _assignment_rows(C, alpha, mu):
+    """The reaction generators ``W``, the constrained rows ``R`` and their owners
+    ``(contact, "n" | "t")`` of the mode assignment ``alpha``: a stick contributes N and T
+    to both, a slide its friction cone's edge ``N − σμT`` (σ = +1 for slide+) to W and N
+    to R, a break nothing (``C``: per contact ``(N, T)``; ``mu``: the friction array)."""
+    W, R, owners = [], [], []
+    for i, ((N, T), md) in enumerate(zip(C, alpha)):
+        if md == BREAK:
+            continue
+        if md == STICK:
+            W += [N, T]
+            R += [N, T]
+            owners += [(i, "n"), (i, "t")]
+        else:
+            mt = [mu * t for t in T]
+            W.append(tuple(n - x for n, x in zip(N, mt)) if md == SLIDE_POS
+                     else tuple(n + x for n, x in zip(N, mt)))
+            R.append(N)
+            owners.append((i, "n"))
+    return W, R, owners
+
+
+def _cramer(W, R, v, il2):
+    """The system ``G x = −h`` of an assignment, ``G = R M W``, ``h = R v``,
+    ``M = diag(1, 1, b/b_θ)``, solved by Cramer's rule: ``(M W, det G, [det G_j])`` (x_j
+    det G = det G_j, G_j: column j replaced by −h)."""
+    m = len(W)
+    MW = [(w[0], w[1], w[2] * il2) for w in W]
+    G = [[dot3(r, mw) for mw in MW] for r in R]
+    h = [dot3(r, v) for r in R]
+    det = _det(G).rounded(80)
+    Dj = [_det([[(-h[r]) if c == j else G[r][c] for c in range(m)] for r in range(m)]).rounded(80)
+          for j in range(m)]
+    return MW, det, Dj
 
 
 def _slides_contradict(C, alpha):
@@ -249,7 +271,7 @@ def joint_rule(contacts, v, b, b_theta, mu, il2=None):
     certain assignment ((3,) arrays; meaningless where not certain) and the (4^k, K)
     assignment codes."""
     il2 = b / b_theta if il2 is None else il2
-    C = [_wrenches(*c) for c in contacts]
+    C = [contact_wrenches(*c) for c in contacts]
     k = len(C)
     K = v[0].shape[0]
     zero = v[0] * 0
@@ -318,6 +340,8 @@ class JointResult:
 
 
 def _split(box):
+    """The halving rule of the shared sub-boxes ``(object rotation, μ)``: the rotation
+    while it is at least a hundredth of the friction interval's width, else μ."""
     ob, mu = box
     if ob.width * 100 >= mu.width and ob.width > 0:
         m = ob.mid
@@ -328,6 +352,43 @@ def _split(box):
     return None
 
 
+class _Group:
+    """One set of contacts of one sample in the refinement driver
+    (:func:`pathval.contacts.refinement.refine`): its tree of shared sub-boxes and what
+    the sub-boxes showed."""
+
+    __slots__ = ("smp", "items", "roots", "tree", "level", "evaluated", "undecided", "leaves",
+                 "answers", "jams", "vel", "saw_t", "saw_f")
+
+    def __init__(self, td, smp, items):
+        task = td.task
+        self.smp, self.items = smp, items
+        self.roots = [parameter_box(task, task.obstacle(td.contact_of(it).obstacle))
+                      for it in items]
+        self.tree = BisectionTree((self.roots[0].obj_rot, self.roots[0].mu), None, _split)
+        self.level, self.evaluated, self.undecided, self.leaves = [1], 0, [], []
+        self.answers, self.jams, self.vel = set(), set(), []
+        self.saw_t = self.saw_f = False
+
+
+def _run_groups(groups, budget, evaluate_level, settle, stop, fits, exhausted):
+    """The driver over groups: ``evaluate_level(group, boxes)`` gives one record per box
+    (one batched call per group and level: a set's k contacts share each sub-box)."""
+
+    def evaluate(flat, nodes):
+        by = {}
+        for g, nd in zip(flat, nodes):
+            by.setdefault(id(g), (g, []))[1].append(nd)
+        recs = {}
+        for g, nds in by.values():
+            for nd, rec in zip(nds, evaluate_level(g, [g.tree.box(nd) for nd in nds])):
+                recs[(id(g), nd)] = rec
+        return [recs[(id(g), nd)] for g, nd in zip(flat, nodes)]
+
+    refine(groups, budget, evaluate, settle, tree_of=lambda g: g.tree, stop=stop,
+           fits=fits, exhausted=exhausted)
+
+
 def joint_batch(td, ch, groups, budget=DEFAULT_JOINT_BUDGET, T=None):
     """The certified joint motion of each group ``(sample index, [Item, ...])`` of the
     samples ``ch``, in ``td``'s arithmetic: a list of :class:`JointResult` (module
@@ -335,7 +396,36 @@ def joint_batch(td, ch, groups, budget=DEFAULT_JOINT_BUDGET, T=None):
     assumed to occur). ``T`` (1: one step, 0: continuous; None: not run): the joint
     error-corrective test (:func:`joint_corrective`) of a certain motion that moves and is
     carried by several contacts."""
-    task = td.task
+    run = [_Group(td, smp, items) for smp, items in groups if len(items) <= MAX_JOINT_SET]
+
+    def evaluate_level(g, level):
+        k, L = len(g.items), len(level)
+        G, smps = _level_enclosures(td, ch, g.smp, g.items, g.roots, level, "motion")
+        comp = G.compatible()
+        sel = lambda x: [x[np.arange(L) * k + i] for i in range(k)]  # noqa: E731
+        dx, dy, nx, ny = (sel(getattr(G, nm)) for nm in ("dx", "dy", "nux", "nuy"))
+        vv = tuple(x[np.arange(L) * k] for x in ch.velocities(smps))
+        _, modes, jammed, vel, _ = joint_rule(
+            [(dx[i], dy[i], nx[i], ny[i]) for i in range(k)], vv, td.b, td.bt,
+            G.mu[np.arange(L) * k], td.inv_L2)
+        # some contact of the set cannot occur in the sub-box: discarded
+        return [(any(comp[j * k + i] == TRUTH_FALSE for i in range(k)), modes[j],
+                 int(jammed[j]), vel, j) for j in range(L)]
+
+    def settle(g, nd, rec):
+        excluded, modes, jam, vel, j = rec
+        if excluded:
+            return False
+        if modes is None:
+            return True
+        g.answers.add(modes)
+        g.jams.add(jam)
+        _hull_into(g.vel, [vel[c].interval_at(j) for c in range(3)])
+        return False
+
+    _run_groups(run, budget, evaluate_level, settle, lambda g: len(g.answers) > 1,
+                joint_level_fits, lambda g, pending: g.answers.add(None))
+    done = iter(run)
     out = []
     for smp, items in groups:
         contacts = tuple(td.contact_of(it) for it in items)
@@ -344,54 +434,22 @@ def joint_batch(td, ch, groups, budget=DEFAULT_JOINT_BUDGET, T=None):
                                    f"{len(items)} contacts at once: more than {MAX_JOINT_SET} "
                                    "are not analysed jointly", 0))
             continue
-        roots = [parameter_box(task, task.obstacle(c.obstacle)) for c in contacts]
-        level = [(roots[0].obj_rot, roots[0].mu)]
-        answers, jams, undecided, evaluated = set(), set(), [], 0
-        while level:
-            G, smps = _level_enclosures(td, ch, smp, items, roots, level, "motion")
-            comp = G.compatible()
-            k = len(items)
-            L = len(level)
-            sel = lambda x: [x[np.arange(L) * k + i] for i in range(k)]  # noqa: E731
-            dx, dy, nx, ny = (sel(getattr(G, nm)) for nm in ("dx", "dy", "nux", "nuy"))
-            vv = tuple(x[np.arange(L) * k] for x in ch.velocities(smps))
-            mus = G.mu[np.arange(L) * k]
-            which, modes, jammed, vel, _ = joint_rule(
-                [(dx[i], dy[i], nx[i], ny[i]) for i in range(k)], vv, td.b, td.bt, mus, td.inv_L2)
-            evaluated += L
-            pending = []
-            for j in range(L):
-                if any(comp[j * k + i] == TRUTH_FALSE for i in range(k)):
-                    continue  # some contact of the set cannot occur in this sub-box
-                if modes[j] is None:
-                    pending.append(level[j])
-                    continue
-                answers.add(modes[j])
-                jams.add(int(jammed[j]))
-                answers_vel = [vel[c].interval_at(j) for c in range(3)]
-                _hull_into(undecided, answers_vel)
-            if len(answers) > 1:
-                break
-            nxt = []
-            for bx in pending:
-                halves = _split(bx)
-                if halves is None or evaluated + len(nxt) + 2 * (len(pending)) > budget:
-                    nxt = None
-                    break
-                nxt.extend(halves)
-            if nxt is None:
-                answers.add(None)
-                break
-            level = nxt
-        r = _result(contacts, answers, jams, undecided, evaluated, ch.v_exact[smp])
-        if T is not None and r.certain and r.jammed is False and \
-                sum(m != BREAK for m in r.modes) > 1:
-            value, why = joint_corrective(td, ch, smp, items, r.modes, T, budget)
-            r = JointResult(*[getattr(r, f) for f in ("contacts", "occurs", "modes", "velocity",
-                                                       "velocity_bounds", "jammed", "reason",
-                                                       "boxes")], value, why)
-        out.append(r)
+        g = next(done)
+        out.append(_result(contacts, g.answers, g.jams, g.vel, g.evaluated, ch.v_exact[smp]))
+    if T is not None:
+        _with_corrective(td, ch, groups, out, T, budget)
     return out
+
+
+def _with_corrective(td, ch, groups, out, T, budget):
+    """Add the joint error-corrective answer to every certain result that moves and is
+    carried by several contacts (in place)."""
+    for k, ((smp, items), r) in enumerate(zip(groups, out)):
+        if r.certain and r.jammed is False and sum(m != BREAK for m in r.modes) > 1:
+            value, why = joint_corrective(td, ch, smp, items, r.modes, T, budget)
+            out[k] = JointResult(*[getattr(r, f) for f in (
+                "contacts", "occurs", "modes", "velocity", "velocity_bounds", "jammed",
+                "reason", "boxes")], value, why)
 
 
 def _hull_into(acc, ivs):
@@ -430,17 +488,17 @@ def _result(contacts, answers, jams, vel_hull, evaluated, v_c):
 
 def joint_corrective(td, ch, smp, items, modes, T, budget=DEFAULT_JOINT_BUDGET):
     """The error-corrective test of the paper (§3.3) on a joint reaction:
-    ``E = 2 Δ·w_R + T w_Rᵀ B⁻¹ w_R`` (:func:`pathval.motion.corrective.margin_formula`)
+    ``E = 2 Δ·w_R + T w_Rᵀ B⁻¹ w_R`` (:func:`pathval.contacts.reactions.margin_formula`)
     with ``w_R = Σ w_i`` the reactions of the certain modes ``modes`` (Cramer's solution
     of their assignment system, in the obstacle's frame) and ``Δ·w_i = f_n (N_i·Δ) +
     f_t (T_i·Δ)`` from each contact's enclosures of ``N_i·Δ`` and ``T_i·Δ``, as the
     one-contact test does. Run only when every contact is on the same obstacle or no
     obstacle has a placement error (one configuration error Δ for all). ``(Truth, reason)``:
-    TRUE when E <= 0 is proven in every sub-box where the set may occur; with the test of
+    TRUE when E <= 0 is proven in every sub-box where the set may occur
+    (:func:`pathval.motion.corrective.corrective_verdict`); with the test of
     constrained motion, also by :func:`pathval.motion.constrained.rigid_vertex_edge_set`."""
     task = td.task
     contacts = [td.contact_of(it) for it in items]
-    roots = [parameter_box(task, task.obstacle(c.obstacle)) for c in contacts]
     if getattr(task, "corrective", "paper") == "constrained" and \
             rigid_vertex_edge_set(task, contacts, modes):
         return Truth.TRUE, None  # the constrained test: D = 0 exactly
@@ -449,45 +507,28 @@ def joint_corrective(td, ch, smp, items, modes, T, budget=DEFAULT_JOINT_BUDGET):
                             for ob in task.obstacles):
         return Truth.UNDETERMINED, ("the error-corrective test of a joint reaction on several "
                                     "obstacles with placement errors is not implemented")
-    level = [(roots[0].obj_rot, roots[0].mu)]
-    k = len(items)
-    saw_t = saw_f = False
-    evaluated = 0
-    while level:
-        G, smps = _level_enclosures(td, ch, smp, items, roots, level, "corrective")
+    g = _Group(td, smp, items)
+
+    def evaluate_level(g, level):
+        k, L = len(items), len(level)
+        G, smps = _level_enclosures(td, ch, smp, items, g.roots, level, "corrective")
         comp = G.compatible()
-        L = len(level)
-        margin = _joint_margin(td, G, ch.velocities(smps), modes, k, L, T)
-        evaluated += L
-        pos = margin.is_positive()
-        pending = []
-        for j in range(L):
-            if any(comp[j * k + i] == TRUTH_FALSE for i in range(k)):
-                continue
-            if pos[j] == TRUTH_FALSE:
-                saw_t = True
-            elif pos[j] == TRUTH_TRUE:
-                saw_f = True
-            else:
-                pending.append(level[j])
-        if saw_t and saw_f:
-            break
-        nxt = []
-        for bx in pending:
-            halves = _split(bx)
-            if halves is None or evaluated + 2 * len(pending) > budget:
-                return Truth.UNDETERMINED, ("could not prove the distance does not grow for "
-                                            "every contact configuration of the joint contact")
-            nxt.extend(halves)
-        level = nxt
-    if saw_t and not saw_f:
-        return Truth.TRUE, None
-    if saw_f and not saw_t:
-        return Truth.FALSE, ("the joint contact motion moves the object away from the nominal "
-                             "path for every contact configuration")
-    if not (saw_t or saw_f):
-        return Truth.TRUE, "the contacts cannot act together here"
-    return Truth.UNDETERMINED, "the answer depends on the contact configuration c_A"
+        pos = _joint_margin(td, G, ch.velocities(smps), modes, k, L, T).is_positive()
+        return [(any(comp[j * k + i] == TRUTH_FALSE for i in range(k)), pos[j], None, j)
+                for j in range(L)]
+
+    def settle(g, nd, rec):
+        excluded, pos, _, _ = rec
+        if excluded:
+            return False
+        g.saw_t = g.saw_t or pos == TRUTH_FALSE
+        g.saw_f = g.saw_f or pos == TRUTH_TRUE
+        return pos == TRUTH_UNDETERMINED
+
+    _run_groups([g], budget, evaluate_level, settle, lambda g: g.saw_t and g.saw_f,
+                level_fits, None)
+    r = corrective_verdict(g.saw_t, g.saw_f, bool(g.undecided), None, JOINT_CONTACT)
+    return r.value, r.reason
 
 
 def _joint_margin(td, G, v, modes, k, L, T):
@@ -499,28 +540,34 @@ def _joint_margin(td, G, v, modes, k, L, T):
         I = idx[i]
         rot = (G.rot_obs[0][I], G.rot_obs[1][I])
         vrx, vry = rotate(inverse(rot), vx, vy)
-        C.append(_wrenches(G.drx[I], G.dry[I], G.nrx[I], G.nry[I]))
-        cu = G.curv[I]
-        N, Tt = C[-1]
-        dl.append((-G.gap_c[I] + (-cu).hull(cu),
-                   Tt[0] * G.dtx[I] + Tt[1] * G.dty[I] + Tt[2] * G.dth[I]))
+        C.append(contact_wrenches(G.drx[I], G.dry[I], G.nrx[I], G.nry[I]))
+        dl.append((normal_pairing(G.gap_c[I], G.curv[I]),
+                   dot3(C[-1][1], (G.dtx[I], G.dty[I], G.dth[I]))))
     mu = G.mu[idx[0]]
+    W, R, owners = _assignment_rows(C, modes, mu)
+    _, det, Dj = _cramer(W, R, (vrx, vry, w), td.inv_L2)
+    b = td.b
     zero = vx * 0
-    _, _, det, _ = assignment_code(C, (vrx, vry, w), td.inv_L2, mu, modes, zero)
-    # the unknowns' Cramer numerators, recomputed (assignment_code keeps only det·v)
-    fn_ft = _forces(C, (vrx, vry, w), td.inv_L2, mu, modes)
-    b, bt = td.b, td.bt
     pairing = zero
     wr = [zero, zero, zero]
     for i, (N, Tt) in enumerate(C):
         if modes[i] == BREAK:
             continue
-        fn, ft = fn_ft[i]
+        fn, ft = _det_forces(Dj, owners, modes, mu, i)
         fn, ft = (b * fn / det).rounded(80), (b * ft / det).rounded(80)
         pairing = pairing + fn * dl[i][0] + ft * dl[i][1]
-        wr = [wr[c] + fn * N[c] + ft * Tt[c] for c in range(3)]
-    quad = (wr[0].square() + wr[1].square()) / b + wr[2].square() / bt
-    return margin_formula(pairing, quad, T).rounded(80)
+        wr = [a + x for a, x in zip(wr, wrench(fn, ft, N, Tt))]
+    return margin_formula(pairing, quadratic_term(wr, b, td.bt), T).rounded(80)
+
+
+def _det_forces(Dj, owners, modes, mu, i):
+    """``(det·F_n, det·F_t)`` of contact i of the Cramer solution (F = w/b; a slide's
+    F_t = −σμF_n)."""
+    fn = Dj[owners.index((i, "n"))]
+    if modes[i] == STICK:
+        return fn, Dj[owners.index((i, "t"))]
+    s = 1 if modes[i] == SLIDE_POS else -1
+    return fn, -(mu * fn)._scale(s)
 
 
 def _level_enclosures(td, ch, smp, items, roots, level, need):
@@ -533,30 +580,6 @@ def _level_enclosures(td, ch, smp, items, roots, level, need):
             flat.append(Item(smp, it.kind, it.f_obj, it.obs, it.g))
             bounds.append(box_bounds(td.cls, ParameterBox(ob, root.obs_rot, mu)))
     return enclosures_at(td, ch, flat, bounds, need=need)
-
-
-def _forces(C, v, il2, mu, alpha):
-    """Per contact (det·F_n, det·F_t) of the Cramer solution (F = w/b; a slide's
-    F_t = −σμF_n)."""
-    W, R, owners = assignment_rows(C, alpha, [mu] * len(C))
-    m = len(W)
-    MW = [(w[0], w[1], w[2] * il2) for w in W]
-    G = [[_dot(r, mw) for mw in MW] for r in R]
-    h = [_dot(r, v) for r in R]
-    out = {}
-    for j in range(m):
-        Gj = [[(-h[r]) if c == j else G[r][c] for c in range(m)] for r in range(m)]
-        D = _det(Gj).rounded(80)
-        i, kind = owners[j]
-        fn, ft = out.get(i, (None, None))
-        out[i] = (D, ft) if kind == "n" else (fn, D)
-    for i, m_ in enumerate(alpha):
-        if m_ in (BREAK, STICK):
-            continue
-        s = 1 if m_ == SLIDE_POS else -1
-        D = out[i][0]
-        out[i] = (D, -(mu * D)._scale(s))
-    return out
 
 
 def certified_joint_motion(task, c, contacts, v, *, budget: int = DEFAULT_JOINT_BUDGET,

@@ -33,12 +33,11 @@ from functools import cached_property
 
 import numpy as np
 
-from exactgeo import ExactIntervals, Interval, Q, Truth
+from exactgeo import ExactIntervals, Q
 from exactgeo.floatintervals import TRUTH_FALSE, TRUTH_TRUE
 
 from ..contacts.enclosures import (
     BasicContact,
-    ContactGeometry,
     ParameterBox,
     enclosures_at,
     parameter_box,
@@ -48,20 +47,12 @@ from ..contacts.mechanics import (
     Region,
     contact_forms,
     modes_and_labels,
-    region_label,
 )
-from ..contacts.scene import (
-    BisectionTree,
-    Item,
-    LevelData,
-    Samples,
-    level_batch,
-    next_level,
-    scene_data,
-)
+from ..contacts.refinement import LevelData, refine
+from ..contacts.scene import BisectionTree, Item, Samples, scene_data
 from .witness import prove_occurrence
 
-__all__ = ["MotionRegion", "motion_region", "region_of_geometry", "witnessed_region",
+__all__ = ["MotionRegion", "motion_region", "witnessed_region",
            "witness_reason", "undecided_reason", "motion_batch", "labels_at", "NOT_OCCURRING",
            "DEFAULT_SPLIT_BUDGET"]
 
@@ -136,13 +127,6 @@ def _velocity(v):
     return tuple(Q(x) for x in v)
 
 
-def region_of_geometry(task, geom: ContactGeometry, v) -> int:
-    """The label certified by one enclosure (−1 when it does not decide)."""
-    c = task.control
-    f = contact_forms(geom.d, geom.nu, _velocity(v), Interval(c.b), Interval(c.b_theta))
-    return region_label(f, geom.params.mu)
-
-
 def labels_at(td, ch, items, bounds, tolerances=True):
     """Compatibility, label and well-posedness (Kleene int8) of each item at the parameter
     box of the given bounds, with the data of the escalation test (enclosures, forms,
@@ -155,9 +139,9 @@ def labels_at(td, ch, items, bounds, tolerances=True):
 
 
 def _levels(td, ch, items, budget):
-    """The level-by-level bisection, batched over all items: a level is refined only
-    while at most one certain label has been seen and the whole next level fits the
-    budget (answers do not depend on box order)."""
+    """The refinement (:func:`pathval.contacts.refinement.refine`), batched over all
+    items: a node is decided by a certain label (or discarded where the contact cannot
+    occur), and an item is known once two different certain labels have been seen."""
 
     def evaluate(flat, nodes):
         bounds = [it.tree_in(td).bounds(nd) for it, nd in zip(flat, nodes)]
@@ -166,32 +150,18 @@ def _levels(td, ch, items, budget):
         return [(c, lab, w, batch, k)
                 for k, (c, lab, w) in enumerate(zip(comp.tolist(), label.tolist(), wp.tolist()))]
 
-    memo: dict = {}
-    active = list(items)
-    while active:
-        level_batch(td, active, memo, budget, evaluate)
-        nxt = []
-        for it in active:
-            pending = []
-            for nd in it.level:
-                it.evaluated += 1
-                comp, lab, wp, _, _ = memo[(id(it), nd)]
-                if comp != TRUTH_FALSE:  # else the contact cannot occur in this box
-                    if lab >= 0:
-                        it.labels.setdefault(lab, nd)
-                    else:
-                        it.ill = it.ill or wp != TRUTH_TRUE
-                        pending.append(nd)
-            lv = next_level(td, it, pending, budget)
-            if lv is None:
-                it.undecided.extend(pending)
-                it.leaves.extend(memo[(id(it), nd)][3:] for nd in pending)
-                it.level = []
-                continue
-            it.level = lv
-            if lv and len(it.labels) <= 1:
-                nxt.append(it)
-        active = nxt
+    def settle(it, nd, rec):
+        comp, lab, wp, _, _ = rec
+        if comp == TRUTH_FALSE:  # the contact cannot occur in this box
+            return False
+        if lab >= 0:
+            it.labels.setdefault(lab, nd)
+            return False
+        it.ill = it.ill or wp != TRUTH_TRUE
+        return True
+
+    refine(items, budget, evaluate, settle, tree_of=lambda it: it.tree_in(td),
+           stop=lambda it: len(it.labels) > 1, speculate=not td.cls.exact)
 
 
 def _corner_witnesses(td, ch, items):
