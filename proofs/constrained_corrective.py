@@ -8,7 +8,7 @@ with dΔ'/dt = B⁻¹ D, D = w_R(c_A) − w_R(c_P). This script shows:
 
 1. b · d/dt |Δ'|²_M = margin_formula(Δ'·D, DᵀB⁻¹D, T=0) = 2 Δ'·D along that motion, and
    the one-step change (b/T)(|Δ' + T B⁻¹D|²_M − |Δ'|²_M) = margin_formula(Δ'·D, DᵀB⁻¹D, T)
-   (pathval.motion.corrective.margin_formula, the code's own formula); the one-step margin
+   (pathval.contacts.reactions.margin_formula, the code's own formula); the one-step margin
    exceeds the continuous one by T DᵀB⁻¹D >= 0, so a sample's TRUE implies the continuous
    condition at it; a piece's T = 0 condition at every configuration of it gives a
    non-increasing |Δ'| along the piece (proofs/continuous_corrective.py, claim 5);
@@ -239,7 +239,7 @@ def run(pts, Tv, bb, bbt):
     margin = X.zeros(len(pts))
     has = np.zeros(len(pts), dtype=bool)
     m_c, has_c, _, still_c = con.constrained_margins(td, G, v, mode, act, kinds[act],
-                                                     rigid[act], Tv, code.margin_formula)
+                                                     rigid[act], Tv)
     margin[act] = m_c
     has[act] = has_c
     still = np.zeros(len(pts), dtype=bool)
@@ -372,9 +372,10 @@ con.rotate = orig_rotate
 claim(f"the reference's normal and contact point left at c_A's orientation fail claim 5 "
       f"({len(bad_rot)} failures)", len(bad_rot) > 0)
 
-code.margin_formula = lambda pr, qd, T_: pr * 2  # the T term dropped
+# the T term dropped, in the one formula both margins use (imported by each module)
+code.margin_formula = con.margin_formula = lambda pr, qd, T_: pr * 2
 bad_t, _ = check(n=24)
-code.margin_formula = orig_formula
+code.margin_formula = con.margin_formula = orig_formula
 claim(f"dropping T DᵀB⁻¹D fails claim 5 ({len(bad_t)} failures)", len(bad_t) > 0)
 
 # 7. ------------------------------------------------------------------------------------

@@ -9,7 +9,7 @@ configuration c_A of the domain,
 
     d/dt |Δ|²_M <= 0,   M = diag(1, 1, L²),  L² = b_θ / b,
 
-and this script shows, with the code's own formula pathval.motion.corrective.margin_formula:
+and this script shows, with the code's own formula pathval.contacts.reactions.margin_formula:
 
 1. b · d/dt |Δ|²_M = margin_formula(Δ·w, wᵀB⁻¹w, T=0) = 2 Δ·w   (the continuous condition);
 2. (b/T) (|Δ + T B⁻¹ w|²_M − |Δ|²_M) = margin_formula(Δ·w, wᵀB⁻¹w, T)  (the one-step test);
@@ -31,7 +31,7 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 from _check import claim, finish, zero  # noqa: E402
 
-from pathval.motion.corrective import margin_formula  # noqa: E402  (the code's formula)
+from pathval.contacts.reactions import margin_formula  # noqa: E402  (the code's formula)
 
 b, bt, T, t = sp.symbols("b b_theta T t", positive=True)
 Dx, Dy, Dt, wx, wy, wt = sp.symbols("D_x D_y D_t w_x w_y w_t", real=True)

@@ -4,7 +4,7 @@ Run: python proofs/joint_modes.py   (exits non-zero if a claim fails; one line p
 
 Conventions (docs/conventions.md): B v = B v_c + Σ w_i, B = diag(b, b, b_θ); contact i has
 d_i = p_i − r, normal ν_i on the object (any length), t̂_i = ν_i rotated −90°,
-N_i = (ν_i, d_i × ν_i), T_i = (t̂_i, d_i × t̂_i). Modes (pathval/contacts/joint.py):
+N_i = (ν_i, d_i × ν_i), T_i = (t̂_i, d_i × t̂_i). Modes (tests/pathval/oracles/joint_exact.py, the exact oracle):
 break w_i = 0, N_i·v >= 0; stick N_i·v = T_i·v = 0, w_i = f_n N_i + f_t T_i, |f_t| <= μ f_n;
 slide σ N_i·v = 0, σ T_i·v > 0, w_i = f_n (N_i − σμT_i), f_n >= 0.
 
@@ -60,7 +60,8 @@ def vzero(v) -> bool:
     return all(zero(e) for e in v)
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from pathval.contacts import joint, mechanics  # noqa: E402  (the formulas under proof)
+from pathval.contacts import mechanics  # noqa: E402  (the formulas under proof)
+from tests.pathval.oracles import joint_exact as joint  # noqa: E402  (the exact oracle's)
 
 
 def contact(dx, dy, nx, ny):
@@ -186,7 +187,7 @@ claim("Whitney wedging: with mu = k + epsilon every condition's coefficient of b
       all(sp.ask(sp.Q.negative(sp.simplify(c.subs(mu, k + eps)))) for c in coefs))
 
 # 6 ------------------------------------------------------------------------------------
-from pathval.motion import joint as cj  # noqa: E402  (the certified forms under proof)
+from pathval.motion import joint_modes as cj  # noqa: E402  (the certified forms under proof)
 
 c1 = cj._det3(tuple(T2), tuple(N1), tuple(N2))
 c2 = -cj._det3(tuple(T1), tuple(N1), tuple(N2))

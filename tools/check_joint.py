@@ -10,7 +10,7 @@ configurations of four families (N per family, default 600):
 * ``flush``: a block face flush on a floor (two corner contacts, the same normal),
 
 with random exact damping, friction (including 0) and commands, and compares
-:func:`pathval.contacts.joint.joint_motion` with :func:`lcp_oracle`, a different
+:func:`tests.pathval.oracles.joint_exact.joint_motion` (a test oracle) with :func:`lcp_oracle`, a different
 formulation solved by different code: the quasi-static Stewart–Trinkle linear
 complementarity problem of the two contacts (per contact c_n, β⁺, β⁻, s >= 0 complementary
 to N·v, s + T·v, s − T·v, μc_n − β⁺ − β⁻), every complementarity pattern a polyhedron
@@ -319,7 +319,7 @@ def compare_case(contacts, v, b, bt, mu):
     Also returns the solver's result."""
     from flint import fmpq
 
-    from pathval.contacts.joint import joint_motion
+    from tests.pathval.oracles.joint_exact import joint_motion
 
     def q(x):
         return fmpq(x.numerator, x.denominator)

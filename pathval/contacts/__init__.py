@@ -4,8 +4,8 @@ Holds the planar helpers, the basic contacts and parameter boxes (``features``),
 per-task data in one arithmetic (``scene``), the contact enclosures of §3.2.1
 (``enclosures``), the contact mechanics (contact forms, modes, region labels:
 ``mechanics``), the force domain (``forces``), the collision status (``collision``) and
-Contact Identification (``identification``), and the exact joint solution of
-several simultaneous contacts (``joint``).
+Contact Identification (``identification``), the mechanics kernel (the reactions and the
+error-corrective terms: ``reactions``) and the refinement driver (``refinement``).
 
 May use: :mod:`pathval.task`, :mod:`pathval.errors`, :mod:`pathval.limits`,
 :mod:`exactgeo`.
@@ -23,7 +23,6 @@ from . import (
     forces,
     collision,
     identification,
-    joint,
 )
 from .geometry import (
     Box,
@@ -137,11 +136,6 @@ from .identification import (
     identify_contacts,
     identify_block,
 )
-from .joint import (
-    JointMotion,
-    JointSolution,
-    joint_motion,
-)
 
 __all__ = [
     "Box",
@@ -234,7 +228,4 @@ __all__ = [
     "ContactIdentification",
     "identify_contacts",
     "identify_block",
-    "JointMotion",
-    "JointSolution",
-    "joint_motion",
 ]

@@ -1,7 +1,7 @@
 """Motion analysis: motion regions, witnesses, the Error-Corrective test, the dual plane.
 
 Holds the motion region with bisection (``regions``), the certified joint motion of
-several contacts (``joint``), the proof that a witness contact
+several contacts (``joint``, its mode rule ``joint_modes``), the proof that a witness contact
 occurs (``witness``), the Error-Corrective margin of §3.3 (``corrective``) with the test of
 constrained motion (``constrained``) and the exact
 dual-plane construction of §4 with its figure (``decomposition``, ``dualplane``).
@@ -10,7 +10,7 @@ May use: :mod:`pathval.contacts`, :mod:`pathval.task`, :mod:`pathval.errors`,
 :mod:`pathval.limits`, :mod:`exactgeo`.
 """
 
-from . import regions, witness, constrained, corrective, decomposition, dualplane, joint
+from . import regions, witness, constrained, corrective, decomposition, dualplane, joint_modes, joint
 from .regions import (
     MotionRegion,
     motion_region,

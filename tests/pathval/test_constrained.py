@@ -267,7 +267,7 @@ def test_cli_option_chooses_the_test(capsys, tmp_path):
 
 def test_flush_face_joint_motion_is_unique_and_slides_without_turning():
     """A face flush on a wall is two corner contacts (issue 11's joint motion,
-    pathval.contacts.joint.joint_motion, exact). Without rotation error, a contact
+    tests.pathval.oracles.joint_exact.joint_motion, exact). Without rotation error, a contact
     configuration c_A and the constrained reference c_P have the same contact points
     relative to r and the same normals, so their joint motions are one and the same
     exactly when that motion is unique. Checked at exact realizations of the flush wall
@@ -278,7 +278,7 @@ def test_flush_face_joint_motion_is_unique_and_slides_without_turning():
     solutions. Sampled realizations only: the certified joint test over the whole domain
     (interval joint motion) is not built here."""
     from pathval import load_task
-    from pathval.contacts.joint import joint_motion
+    from tests.pathval.oracles.joint_exact import joint_motion
     from pathval.evaluation.evaluate import discretize_path
 
     task = load_task(WALL)

@@ -6,7 +6,7 @@ Oracles, independent of the certified code:
 * sampled exact realizations of the jam example's last sample (examples/peg_in_hole_jam.toml),
   built from the exact geometry of the peg and the hole (rational rotations, the reference
   point's position solved by exact bisection so that the chosen contacts touch), each solved
-  by the exact joint solution (pathval.contacts.joint.joint_motion, checked in
+  by the exact joint solution (tests.pathval.oracles.joint_exact.joint_motion, checked in
   test_joint.py): the sensed force of a state is its total reaction ``B (v − v_c)``. When the
   rule says GUARDED with the state identified, every sampled realization of another state
   (the side contact alone, the corner contact alone) must have a reaction more than 2e away
@@ -28,7 +28,7 @@ from flint import fmpq
 
 from exactgeo import CertifiedFloats, ExactIntervals, Q
 from pathval.contacts.identification import identify_block
-from pathval.contacts.joint import UNIQUE, joint_motion
+from tests.pathval.oracles.joint_exact import UNIQUE, joint_motion
 from pathval.contacts.scene import Item, Samples, scene_data
 from pathval.evaluation.contact_states import lone_reactions, states_identified
 from pathval.evaluation.evaluate import AMBIGUOUS, GUARDED, discretize_path, evaluate_samples

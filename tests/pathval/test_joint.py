@@ -1,4 +1,4 @@
-"""The exact joint solution of several contacts (pathval.contacts.joint) against oracles.
+"""The exact joint solution of several contacts (tests.pathval.oracles.joint_exact) against oracles.
 
 Oracles, each independent of the solver's code:
 * k = 1: the single-contact damping solution of pathval.contacts.mechanics (closed forms);
@@ -23,8 +23,8 @@ import pytest
 from flint import fmpq
 
 from pathval.contacts import mechanics
-from pathval.contacts.joint import (ILL_POSED, ILL_POSED_REASON, UNIQUE, contact_wrenches,
-                                    feasible_point, joint_motion)
+from tests.pathval.oracles.joint_exact import (ILL_POSED, ILL_POSED_REASON, UNIQUE, contact_wrenches,
+                                               feasible_point, joint_motion)
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tools"))

@@ -1,7 +1,7 @@
 """The certified joint motion (pathval.motion.joint) and its use in Configuration-Evaluation.
 
 Oracle: sampled exact realizations solved by the exact joint solution
-(pathval.contacts.joint.joint_motion, itself checked against independent oracles in
+(tests.pathval.oracles.joint_exact.joint_motion, itself checked against independent oracles in
 test_joint.py). A certain mode or jammed value that some sampled realization inside the box
 contradicts fails the test; so does a wedged peg certified COMPLIANT (the issue's first
 case), or two contacts that are proven apart although a realization has both.
@@ -17,7 +17,7 @@ from flint import fmpq
 
 from exactgeo import CertifiedFloats, ExactIntervals, Q
 from pathval.contacts.identification import identify_contacts
-from pathval.contacts.joint import UNIQUE, joint_motion
+from tests.pathval.oracles.joint_exact import UNIQUE, joint_motion
 from pathval.evaluation.evaluate import COMPLIANT, classify_configuration, evaluate_samples
 from pathval.motion.joint import certified_joint_motion, joint_rule
 from pathval.task.loader import parse_task

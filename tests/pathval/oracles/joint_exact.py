@@ -1,9 +1,15 @@
-"""Several simultaneous contacts under damping control: the exact joint solution.
+"""Test oracle: the exact joint solution of several simultaneous contacts under damping control.
+
+An **independent oracle** of the certified joint motion (:mod:`pathval.motion.joint`), which
+the method never calls: it imports nothing of pathval (its own wrenches, assignment rows,
+mode names and Fourier–Motzkin elimination), so where it and the method agree nothing is
+shared that could be wrong in both. Used by the tests, ``tools/check_joint.py`` (against a
+third, LCP-style oracle) and ``proofs/joint_modes.py``.
 
 The law is ``B v = B v_c + Σ w_i`` (``docs/conventions.md``), ``B = diag(b, b, b_θ)``, with
 one reaction ``w_i`` per contact ``i`` (point ``p_i``, ``d_i = p_i − r``, normal ``ν_i`` on
 the object, any length; ``N_i = (ν_i, d_i × ν_i)``, ``T_i = (t̂_i, d_i × t̂_i)``,
-``t̂_i = ν_i`` rotated −90°, as in :mod:`pathval.contacts.mechanics`). Each contact is in
+``t̂_i = ν_i`` rotated −90°, as in ``pathval.contacts.mechanics``). Each contact is in
 one of four modes (Coulomb friction, coefficient μ):
 
 * break: ``w_i = 0`` and the gap rate ``N_i·v >= 0``;
@@ -41,8 +47,6 @@ twist is not 0, or the command is 0; None otherwise.
 
 Scalar-only and exact (``fmpq``): one realization of the contacts. The certified version
 over interval enclosures is :mod:`pathval.motion.joint`.
-
-May use: :mod:`exactgeo`, :mod:`pathval.contacts.mechanics`.
 """
 
 from __future__ import annotations
@@ -52,9 +56,10 @@ from dataclasses import dataclass
 
 from flint import fmpq, fmpq_mat
 
-from exactgeo import Q
-
-from .mechanics import BREAK, MODES, SLIDE_NEG, SLIDE_POS, STICK
+#: The mode names (the strings of ``pathval.contacts.mechanics.MODES``, the vocabulary the
+#: answers are compared in; written here, not imported).
+BREAK, STICK, SLIDE_POS, SLIDE_NEG = "break", "stick", "slide+", "slide-"
+MODES = (BREAK, STICK, SLIDE_POS, SLIDE_NEG)
 
 __all__ = [
     "assignment_rows",
@@ -87,7 +92,22 @@ _Z = fmpq(0)
 
 
 def _q(x) -> fmpq:
-    return x if isinstance(x, fmpq) else Q(x)
+    """An exact rational from an fmpq, int, Fraction or decimal string."""
+    if isinstance(x, fmpq):
+        return x
+    if isinstance(x, int):
+        return fmpq(x)
+    if isinstance(x, float):
+        from fractions import Fraction
+        f = Fraction(x)
+        return fmpq(f.numerator, f.denominator)
+    if hasattr(x, "numerator") and hasattr(x, "denominator"):
+        return fmpq(int(x.numerator), int(x.denominator))
+    if isinstance(x, str):
+        from fractions import Fraction
+        f = Fraction(x)
+        return fmpq(f.numerator, f.denominator)
+    raise TypeError(f"not an exact number: {x!r}")
 
 
 def contact_wrenches(d, nu) -> tuple[tuple, tuple]:
@@ -199,8 +219,8 @@ def assignment_rows(contacts, assignment, mu):
     owners ``(contact, "n" | "t")`` of one mode assignment: a stick contributes N and T
     to both, a slide its friction cone's edge ``N − σμT`` (σ = +1 for slide+) to W and N
     to R, a break nothing. ``contacts``: per contact ``(N, T)``; ``mu`` one coefficient
-    per contact. Written once for every arithmetic (the exact joint motion here, the
-    certified one of :mod:`pathval.motion.joint`)."""
+    per contact. (:mod:`pathval.motion.joint` writes its own: the oracle shares nothing
+    with the code it checks.)"""
     W, R, owners = [], [], []
     for i, ((N, T), m) in enumerate(zip(contacts, assignment)):
         if m == BREAK:
