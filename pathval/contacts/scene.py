@@ -348,12 +348,6 @@ class SceneData:
                 j = int(self.g_local[g])
                 _degenerate(ob.vertices[j], ob.vertices[(j + 1) % len(ob.vertices)], ob.tolerance)
 
-    def prepare(self) -> SceneData:
-        """Compute every lazy part now (benchmarks time the precomputation this way)."""
-        _ = (self.vertex_boxes, self.edge_boxes, self.obstacle_boxes, self.convexity,
-             self.edges_ok)  # undetermined convexities and edges: decided on first use
-        return self
-
     def exact(self) -> SceneData:
         """The same task in exact rational intervals."""
         return self if self.cls.exact else scene_data(self.task, ExactIntervals)

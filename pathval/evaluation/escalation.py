@@ -15,6 +15,16 @@ keeps its (certified) float answer, which is then at most more conservative than
 exact one. The collision status escalates on its own test (:func:`touch_robust`): where
 it hangs on a pair that touches only within rounding of its float enclosure.
 
+:func:`escalate` is the one re-run: the chosen items of a block, on the subset of its
+samples they belong to, in exact rational intervals through the caller's own code; the
+callers choose the items by :func:`thin_motion` (motion regions), :func:`thin_corrective`
+(error-corrective answers) and :func:`joint_needs_exact` (joint motions: every set left
+undetermined after evaluating some sub-box, with no thin test: the joint rule keeps no
+magnitudes to test, and a test would escalate fewer sets than today and could leave
+undetermined a set the exact arithmetic decides). The identification
+(:mod:`pathval.contacts.identification`, below this layer) takes :func:`robust_test` as an
+argument and re-runs its undecided samples itself, with its own margins.
+
 It reads the data the bisections of :mod:`pathval.motion.regions` and :mod:`pathval.motion.corrective`
 keep for their undecided boxes (nothing is evaluated twice).
 
@@ -25,13 +35,14 @@ from __future__ import annotations
 
 import numpy as np
 
+from exactgeo import ExactIntervals
 from exactgeo.floatintervals import fmpq_to_float_up
 
 from ..contacts.features import body_pose_error_bound
 from ..contacts.mechanics import contact_forms, decisions
 
 __all__ = ["THIN_RELATIVE", "Magnitudes", "thin", "thin_motion", "thin_corrective",
-           "robust_test"]
+           "joint_needs_exact", "robust_test", "escalate"]
 
 #: A float-undecided decision whose interval reaches past 0 by at most this fraction of
 #: the magnitude of its terms is "thin": the exact rationals might decide it.
@@ -199,3 +210,21 @@ def robust_test(td):
         return gap_ok & edge_ok
 
     return d_box, touch_robust
+
+
+def joint_needs_exact(result) -> bool:
+    """Does a float joint motion go to the exact arithmetic? When the set may occur, its
+    motion is not certain, and some sub-box was evaluated (module docstring)."""
+    return result.occurs and result.modes is None and result.boxes > 0
+
+
+def escalate(td, ch, samples, run):
+    """The exact re-run of the certified mode: ``run(tdx, chx, pos)`` on the samples
+    ``samples`` of the block ``ch`` (indices into it) in exact rational intervals
+    (``tdx = td.exact()``, ``chx`` those samples renumbered, ``pos`` the old index → the
+    new one); returns what ``run`` returns (None when there is nothing to re-run)."""
+    smps = sorted(set(samples))
+    if not smps:
+        return None
+    pos = {s: k for k, s in enumerate(smps)}
+    return run(td.exact(), ch.subset(ExactIntervals, smps), pos)

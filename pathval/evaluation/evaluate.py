@@ -53,7 +53,7 @@ from ..contacts.collision import POSSIBLY_COLLIDING
 from ..contacts.enclosures import BasicContact
 from ..motion.corrective import DEFAULT_CORRECTIVE_BUDGET, CorrectiveResult, corrective_batch
 from ..errors import PathvalError
-from .escalation import robust_test, thin_corrective, thin_motion
+from .escalation import escalate, robust_test, thin_corrective, thin_motion
 from .contact_states import identified_samples
 from .joint_sets import joint_groups, joint_verdict
 from .partners import paired_contacts
@@ -122,10 +122,6 @@ class ConfigurationResult:
     #: the contact state identified by the sensed force (pathval.evaluation.contact_states):
     #: True/False when asked (S with several contacts, d FALSE), else None
     identified: bool | None = None
-
-    @property
-    def klass(self) -> str:
-        return self.cls
 
 
 def _feasible_reason(results: list[ContactResult], paired=frozenset()) -> tuple[bool, str | None]:
@@ -350,18 +346,19 @@ def identify_samples(task, samples, *, mode: str = "certified",
 
 
 def _escalate(td, ch, items, thin_test, run) -> int:
-    """Re-run in exact arithmetic, through the same code (``run``), the items whose float
-    answer is undecided and thin; their results replace the float ones."""
+    """Re-run exactly (:func:`pathval.evaluation.escalation.escalate`), through the same
+    code (``run``), the items whose float answer is undecided and thin; their results
+    replace the float ones."""
     th = thin_test(td, ch, items)
     redo = [it for it in items if th.get(id(it), False)]
-    if redo:
-        smps = sorted({it.smp for it in redo})
-        pos = {s: k for k, s in enumerate(smps)}
-        chx = ch.subset(ExactIntervals, smps)
+
+    def again(tdx, chx, pos):
         fresh = [Item(pos[it.smp], it.kind, it.f_obj, it.obs, it.g) for it in redo]
-        run(td.exact(), chx, fresh)
+        run(tdx, chx, fresh)
         for it, f in zip(redo, fresh):
             it.result = f.result
+
+    escalate(td, ch, [it.smp for it in redo], again)
     return len(redo)
 
 

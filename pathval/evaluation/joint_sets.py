@@ -25,18 +25,20 @@ same code); :func:`joint_verdict` is the part of Configuration-Evaluation
   (:func:`pathval.motion.joint.joint_corrective`);
 * it allows GUARDED only when it is certainly jammed (v = 0: the motion is blocked).
 
-May use: :mod:`pathval.motion`, :mod:`pathval.contacts`, :mod:`exactgeo`.
+May use: :mod:`pathval.motion`, :mod:`pathval.contacts`, :mod:`pathval.evaluation.escalation`,
+:mod:`exactgeo`.
 """
 
 from __future__ import annotations
 
 import itertools
 
-from exactgeo import ExactIntervals, Truth
+from exactgeo import Truth
 
 from ..contacts.mechanics import BREAK
 from ..contacts.scene import Item
 from ..motion.joint import DEFAULT_JOINT_BUDGET, JointResult, joint_batch
+from .escalation import escalate, joint_needs_exact
 
 __all__ = ["MAX_CONTACTS_FOR_SETS", "joint_groups", "joint_verdict", "occurring"]
 
@@ -86,15 +88,15 @@ def joint_groups(td, ch, items_of_sample, *, refine_exact: bool, T=1,
 def _run(td, ch, groups, refine_exact, T, budget):
     res = joint_batch(td, ch, groups, budget, T)
     if refine_exact and not td.cls.exact:
-        redo = [k for k, r in enumerate(res) if r.occurs and r.modes is None and r.boxes > 0]
-        if redo:
-            smps = sorted({groups[k][0] for k in redo})
-            pos = {s: i for i, s in enumerate(smps)}
-            chx = ch.subset(ExactIntervals, smps)
-            fresh = [(pos[groups[k][0]], [Item(pos[groups[k][0]], it.kind, it.f_obj, it.obs, it.g)
-                                          for it in groups[k][1]]) for k in redo]
-            for k, r in zip(redo, joint_batch(td.exact(), chx, fresh, budget, T)):
+        redo = [k for k, r in enumerate(res) if joint_needs_exact(r)]
+
+        def again(tdx, chx, pos):
+            fresh = [(pos[groups[k][0]], [Item(pos[groups[k][0]], it.kind, it.f_obj, it.obs,
+                                               it.g) for it in groups[k][1]]) for k in redo]
+            for k, r in zip(redo, joint_batch(tdx, chx, fresh, budget, T)):
                 res[k] = r
+
+        escalate(td, ch, [groups[k][0] for k in redo], again)
     return res
 
 
