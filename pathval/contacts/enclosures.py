@@ -78,7 +78,7 @@ class Enclosures:
 
     def touch(self) -> np.ndarray:
         """bool: may the features touch (:func:`pathval.contacts.features.touch_code` not FALSE)."""
-        return touch_code(self.gap, self.along, self.along_max) != -1
+        return touch_code(self.gap, self.along, self.along_max) != TRUTH_FALSE
 
 
 _FIELDS = {"ident": ("a_x", "a_y", "rel_x", "rel_y"),

@@ -37,7 +37,7 @@ import numpy as np
 
 from exactgeo import ExactIntervals, Interval, Q, Truth
 from flint import fmpq
-from exactgeo.floatintervals import TRUTH_FALSE, as_truth
+from exactgeo.floatintervals import TRUTH_FALSE, TRUTH_TRUE, as_truth
 
 from .collision import (
     COLLIDING,
@@ -453,7 +453,7 @@ def touchable_on_piece(td, ch, s, pairs) -> set:
     params = params_of(cls, [(0, 0, 0, 0) + tuple(mu)] * K)
     G = contact_enclosures(td, ch.poses(smp), arr, params, tolerances=False, need="ident",
                            dt_body=(zero, zero), shift=(zero, zero))
-    within = in_edge_code(G.along, G.along_max) == 1
+    within = in_edge_code(G.along, G.along_max) == TRUTH_TRUE
     out = set()
     for k, (ct, _) in enumerate(pairs):
         if not within[k]:

@@ -193,7 +193,7 @@ def modes_and_labels(f: ContactForms, mu):
     nf = V[1:] != TRUTH_FALSE  # stick, slide+, slide- not excluded
     which = np.argmax(nf, axis=0) + 1
     chosen_true = V[which, np.arange(K)] == TRUTH_TRUE
-    m_wp = np.where(brk == TRUTH_TRUE, 0,
+    m_wp = np.where(brk == TRUTH_TRUE, MODE_BREAK,
                     np.where((brk == TRUTH_FALSE) & (nf.sum(axis=0) == 1) & chosen_true,
                              which, MODE_NONE))
     tr = V == TRUTH_TRUE
@@ -202,10 +202,10 @@ def modes_and_labels(f: ContactForms, mu):
     mode = np.where(wp == TRUTH_TRUE, m_wp, m_nwp).astype(np.int8)
     rt = q["r"].is_nonnegative()
     lab_tab = np.array([[0, 0], [5, 6], [1, 2], [4, 3]], dtype=np.int8)  # [mode][r >= 0]
-    label = np.where(mode == 0, 0,
-                     np.where((mode > 0) & (rt != TRUTH_UNDETERMINED),
+    label = np.where(mode == MODE_BREAK, Region.BREAK,
+                     np.where((mode > MODE_BREAK) & (rt != TRUTH_UNDETERMINED),
                               lab_tab[np.maximum(mode, 0), (rt == TRUTH_TRUE).astype(np.int64)],
-                              -1)).astype(np.int8)
+                              Region.UNDETERMINED)).astype(np.int8)
     return label, mode, wp, V, q
 
 

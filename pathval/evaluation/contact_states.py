@@ -56,7 +56,7 @@ from flint import fmpq
 
 from ..contacts.enclosures import contact_enclosures
 from ..contacts.forces import reaction_enclosures
-from ..contacts.mechanics import BREAK
+from ..contacts.mechanics import BREAK, Region
 from ..contacts.scene import item_arrays, params_of
 
 __all__ = ["lone_reactions", "joint_reaction", "states_identified", "identified_samples"]
@@ -119,11 +119,11 @@ def states_identified(results, lone, joint, v_c, b, b_theta, e_force, e_torque):
     for r in results:
         c = r.contact
         f = lone.get(c)
-        if r.region.label == -1 or f is None:
+        if r.region.label == Region.UNDETERMINED or f is None:
             return False, f"the sensed force of {c.describe()} alone is not certain"
-        settled = r.region.label == 0 or (1 <= r.region.label <= 4 and r.corrective is not None
+        settled = r.region.label == Region.BREAK or (1 <= r.region.label <= 4 and r.corrective is not None
                                           and r.corrective.value is Truth.TRUE)
-        states.append((frozenset() if r.region.label == 0 else frozenset([c]), f, settled,
+        states.append((frozenset() if r.region.label == Region.BREAK else frozenset([c]), f, settled,
                        f"{c.describe()} alone"))
     for j in joint:
         if not j.occurs:

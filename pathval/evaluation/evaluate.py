@@ -60,6 +60,7 @@ from .partners import paired_contacts
 from ..contacts.features import body_pose_error_bound
 from ..contacts.identification import ContactIdentification, identify_block
 from ..limits import MAX_SAMPLES, check_sample_count, segment_sample_count
+from ..contacts.mechanics import Region
 from ..motion.regions import DEFAULT_SPLIT_BUDGET, MotionRegion, motion_batch
 from ..contacts.scene import Item, Samples, scene_data
 
@@ -125,12 +126,12 @@ class ConfigurationResult:
 
 
 def _feasible_reason(results: list[ContactResult], paired=frozenset()) -> tuple[bool, str | None]:
-    active = [r for r in results if r.region.label != 0]
+    active = [r for r in results if r.region.label != Region.BREAK]
     if not active:
         return True, None
     labels = {r.region.label for r in active}
-    if -1 in labels:
-        bad = next(r for r in active if r.region.label == -1)
+    if Region.UNDETERMINED in labels:
+        bad = next(r for r in active if r.region.label == Region.UNDETERMINED)
         return False, f"motion region undetermined at {bad.contact.describe()}: {bad.region.reason}"
     if len(labels) > 1:
         return False, ("the command gives different contact motions at different compatible "
@@ -175,7 +176,7 @@ def classify_configuration(c, v, ident, results, *, index: int | None = None,
     feasible, why = _feasible_reason(list(results), paired)
     jv = joint_verdict(results, joint)
     if feasible:
-        active = [r for r in results if r.region.label != 0]
+        active = [r for r in results if r.region.label != Region.BREAK]
         if jv["compliant"] if active else jv["free"]:
             return out(COMPLIANT if active else FREE)
         why = jv["why"]
@@ -373,12 +374,12 @@ def _evaluate_block(td, ch, certified, stats, motion_budget, corrective_budget, 
     motion_batch(td, ch, items, motion_budget)
     if filtered and escalate:
         cand = [it for it in items
-                if it.result.label == -1 and it.result.witness is None and it.undecided]
+                if it.result.label == Region.UNDETERMINED and it.result.witness is None and it.undecided]
         stats.exact_motion += _escalate(td, ch, cand, thin_motion,
                                         lambda t, c, its: motion_batch(t, c, its, motion_budget))
     citems = []
     for it in items:
-        if it.result.label > 0:
+        if it.result.label > Region.BREAK:  # a contact motion
             it.corr = it.fresh()
             citems.append(it.corr)
     stats.corrective_items += len(citems)

@@ -54,7 +54,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..contacts.features import VERTEX_EDGE, realized_as_nominal
-from ..contacts.mechanics import BREAK, ContactForms, contact_forms, dot3, modes_and_labels
+from ..contacts.mechanics import BREAK, MODE_BREAK, MODE_NONE, ContactForms, contact_forms, dot3, \
+    modes_and_labels
 from ..contacts.reactions import margin_formula, mode_reactions, quadratic_term, wrench
 from ..contacts.planar import inverse, rotate, rotation
 
@@ -211,9 +212,9 @@ def constrained_margins(td, G, v_rel, mode_A, act, kinds, rigid, T):
     mu = G.mu[I]
     _, mode_P, _, _, _ = modes_and_labels(fP, mu)
     mA = mode_A[I]
-    same = (mode_P == mA) & (mA > 0)
+    same = (mode_P == mA) & (mA > MODE_BREAK)
     has[:] = same
-    mode = np.where(same, mA, -1)
+    mode = np.where(same, mA, MODE_NONE)
     for idx, fn, ft in mode_reactions(f, mode, mu, td.b, td.inv_L2):
         w_R = wrench(fn, ft, [x[idx] for x in f.N], [x[idx] for x in f.T])
         turn = w_R[2]  # the rotation component of w_R (times b_θ)

@@ -46,7 +46,7 @@ from exactgeo import ExactIntervals, Interval, Q, Truth
 from exactgeo.floatintervals import TRUTH_FALSE, TRUTH_TRUE
 
 from ..contacts.enclosures import BasicContact, ParameterBox, enclosures_at
-from ..contacts.mechanics import contact_forms, dot3, modes_and_labels
+from ..contacts.mechanics import MODE_BREAK, MODE_NONE, contact_forms, dot3, modes_and_labels
 from ..contacts.reactions import (
     margin_formula,
     normal_pairing,
@@ -115,7 +115,7 @@ def margins(td, G, v, T=1, method="paper", kinds=None, rigid=None):
     K = mode.shape[0]
     margin = cls.zeros(K)
     fn, ft = reaction_forces(cls, f, mode, mu, b, td.inv_L2)
-    act = np.flatnonzero(mode > 0)
+    act = np.flatnonzero(mode > MODE_BREAK)  # stick or slide
     scale = None
     if act.size:
         fa, fta = fn[act].rounded(80), ft[act].rounded(80)
@@ -129,7 +129,7 @@ def margins(td, G, v, T=1, method="paper", kinds=None, rigid=None):
         margin[act] = margin_formula(pairing, quad, T).rounded(80)
         if not cls.exact:
             scale = 2.0 * (fa.mag() * n_delta.mag() + fta.mag() * t_delta.mag()) + quad.mag()
-    has = mode >= 0
+    has = mode != MODE_NONE
     if method not in CORRECTIVE_METHODS:
         raise ValueError(f"unknown error-corrective method {method!r}")
     if method == "constrained" and act.size:

@@ -23,7 +23,10 @@ from exactgeo.floatintervals import (TRUTH_FALSE, TRUTH_TRUE, TRUTH_UNDETERMINED
 from ..contacts.mechanics import BREAK, MODES, SLIDE_POS, STICK, contact_wrenches, dot3
 
 __all__ = ["joint_rule", "assignment_code", "cone_membership", "assignment_rows", "cramer",
-           "nonzero"]
+           "nonzero", "NO_ASSIGNMENT"]
+
+#: The ``which`` of :func:`joint_rule` where no assignment is certain.
+NO_ASSIGNMENT = -1
 
 
 def _det2(a, b, c, d):
@@ -255,13 +258,13 @@ def joint_rule(contacts, v, b, b_theta, mu, il2=None):
             vel.append(tuple(x / det for x in vdet))
     V = np.stack(codes)
     certain = ((V == TRUTH_TRUE).sum(axis=0) == 1) & ((V == TRUTH_FALSE).sum(axis=0) == len(alphas) - 1)
-    which = np.where(certain, np.argmax(V == TRUTH_TRUE, axis=0), -1)
-    modes = [alphas[w] if w >= 0 else None for w in which.tolist()]
+    which = np.where(certain, np.argmax(V == TRUTH_TRUE, axis=0), NO_ASSIGNMENT)
+    modes = [alphas[w] if w != NO_ASSIGNMENT else None for w in which.tolist()]
     jammed = np.full(K, TRUTH_UNDETERMINED, dtype=np.int8)
     cls = type(v[0])
     vel_out = (zero, zero, zero)
     commanded = truth_or(*(nonzero(x) for x in v))
-    for w in sorted(set(which.tolist()) - {-1}):
+    for w in sorted(set(which.tolist()) - {NO_ASSIGNMENT}):
         sel = which == w
         vw = tuple(cls.where(forced[w], zero, vel[w][c]) for c in range(3))
         vel_out = tuple(cls.where(sel, vw[c], vel_out[c]) for c in range(3))

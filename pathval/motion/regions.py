@@ -154,7 +154,7 @@ def _levels(td, ch, items, budget):
         comp, lab, wp, _, _ = rec
         if comp == TRUTH_FALSE:  # the contact cannot occur in this box
             return False
-        if lab >= 0:
+        if lab != Region.UNDETERMINED:
             it.labels.setdefault(lab, nd)
             return False
         it.ill = it.ill or wp != TRUTH_TRUE
@@ -188,7 +188,7 @@ def _corner_witnesses(td, ch, items):
             tree = it.tree_in(td)
             found[idx] = {lab: tree.box(nd) for lab, nd in it.labels.items()}
         lab = int(label[k])
-        if comp[k] == TRUTH_FALSE or lab < 0:
+        if comp[k] == TRUTH_FALSE or lab == Region.UNDETERMINED:
             continue
         found[idx].setdefault(lab, corners[k][0])
         if len(found[idx]) > 1:
