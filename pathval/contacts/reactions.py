@@ -121,14 +121,15 @@ def quadratic_term(w, b, b_theta):
     return (w[0].square() + w[1].square()) / b + w[2].square() / b_theta
 
 
-def margin_formula(pairing, quad, T):
+def margin_formula(pairing, quad, step):
     """The error-corrective margin from ``pairing = Δ·w_R`` and ``quad = w_Rᵀ B⁻¹ w_R``:
-    ``E = 2·pairing + T·quad`` (any arithmetic, sympy too). ``T = 1``: the paper's
-    one-step test (``(b/T)(|Δ + T B⁻¹w|²_M − |Δ|²_M)``); ``T = 0``: the continuous
-    condition ``b·d/dt |Δ|²_M`` along the motion. ``proofs/continuous_corrective.py``
-    derives both from this function."""
-    if T == 0:
+    ``E = 2·pairing + T·quad`` with ``T = step`` the time to the next sample (the paper's
+    T; any arithmetic, sympy too). ``step = 1``: the paper's one-step test
+    (``(b/T)(|Δ + T B⁻¹w|²_M − |Δ|²_M)``); ``step = 0``: the continuous condition
+    ``b·d/dt |Δ|²_M`` along the motion. ``proofs/continuous_corrective.py`` derives both
+    from this function. (``T`` elsewhere in this module is the tangent wrench.)"""
+    if step == 0:
         return pairing * 2
-    if T == 1:
+    if step == 1:
         return pairing * 2 + quad
-    return pairing * 2 + quad * (Q(T) if isinstance(T, (int, fmpq)) else T)
+    return pairing * 2 + quad * (Q(step) if isinstance(step, (int, fmpq)) else step)

@@ -66,7 +66,7 @@ from ..contacts.scene import Item, Samples, scene_data
 
 __all__ = [
     "FREE", "COMPLIANT", "GUARDED", "AMBIGUOUS", "COLLIDING", "CONFIGURATION_CLASSES",
-    "ConfigurationClass", "MODES", "EvaluationStats", "evaluate_samples", "identify_samples",
+    "ConfigurationClass", "ARITHMETIC_MODES", "EvaluationStats", "evaluate_samples", "identify_samples",
     "ContactResult", "ConfigurationResult", "evaluate_configuration",
     "classify_configuration", "discretize_path", "path_class_of", "Piece", "PieceResult",
     "DEFAULT_PIECE_DEPTH", "object_reach", "motion_bound", "path_pieces", "evaluate_pieces"
@@ -233,7 +233,7 @@ def path_class_of(classes) -> str:
 
 # =========================================================================== the driver
 #: The arithmetics of :func:`evaluate_samples`.
-MODES = ("certified", "float", "exact")
+ARITHMETIC_MODES = ("certified", "float", "exact")
 _ARITHMETIC = {"certified": CertifiedFloats, "float": NearestFloats, "exact": ExactIntervals}
 
 #: Samples per block.
@@ -260,7 +260,7 @@ class EvaluationStats:
 
 def _arithmetic(mode):
     if mode not in _ARITHMETIC:
-        raise PathvalError(f"mode must be one of {', '.join(MODES)}, got {mode!r}")
+        raise PathvalError(f"mode must be one of {', '.join(ARITHMETIC_MODES)}, got {mode!r}")
     return _ARITHMETIC[mode]
 
 

@@ -157,9 +157,9 @@ def reference_shift(gap, nu):
     return (-(k * nx)).rounded(80), (-(k * ny)).rounded(80)
 
 
-def constrained_margins(td, G, v_rel, mode_A, act, kinds, rigid, T):
-    """Enclosures of the constrained margin ``E' = 2 Δ'·D + T DᵀB⁻¹D`` of the active items
-    ``act`` (indices into the batch of ``G``, their certain mode at ``c_A`` in ``mode_A``):
+def constrained_margins(td, G, v_rel, mode_A, act, kinds, rigid, step):
+    """Enclosures of the constrained margin ``E' = 2 Δ'·D + T DᵀB⁻¹D`` (T = ``step``) of
+    the active items ``act`` (indices into the batch of ``G``, their certain mode at ``c_A`` in ``mode_A``):
     ``(margin, has, scale, still)``. ``kinds``: 0 vertex-edge, 1 edge-vertex (per active
     item); ``rigid``: the item's relative rotation error is exactly zero (its parameter box
     has zero object and obstacle rotations). ``has`` is False where the mode at ``c_P`` is
@@ -222,7 +222,7 @@ def constrained_margins(td, G, v_rel, mode_A, act, kinds, rigid, T):
         Dw = [cls.zeros(idx.size) if x.d is None else x.d.rounded(80) for x in w_R]
         pairing = dot3((ddx[idx], ddy[idx], dth[idx]), Dw)
         quad = quadratic_term(Dw, td.b, td.bt)
-        margin[idx] = margin_formula(pairing, quad, T).rounded(80)
+        margin[idx] = margin_formula(pairing, quad, step).rounded(80)
         if scale is not None:
             scale[idx] = 2.0 * (ddx[idx].mag() * Dw[0].mag() + ddy[idx].mag() * Dw[1].mag()
                                 + dth[idx].mag() * Dw[2].mag()) + quad.mag()

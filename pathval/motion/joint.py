@@ -287,7 +287,7 @@ def joint_corrective(td, ch, smp, items, modes, T, budget=DEFAULT_JOINT_BUDGET):
     return r.value, r.reason
 
 
-def _joint_margin(td, G, v, modes, k, L, T):
+def _joint_margin(td, G, v, modes, k, L, step):
     """E of the joint reaction for L sub-boxes (items ordered box-major, k per box)."""
     idx = [np.arange(L) * k + i for i in range(k)]
     vx, vy, w = (x[idx[0]] for x in v)
@@ -313,7 +313,7 @@ def _joint_margin(td, G, v, modes, k, L, T):
         fn, ft = (b * fn / det).rounded(80), (b * ft / det).rounded(80)
         pairing = pairing + fn * dl[i][0] + ft * dl[i][1]
         wr = [a + x for a, x in zip(wr, wrench(fn, ft, N, Tt))]
-    return margin_formula(pairing, quadratic_term(wr, b, td.bt), T).rounded(80)
+    return margin_formula(pairing, quadratic_term(wr, b, td.bt), step).rounded(80)
 
 
 def _det_forces(Dj, owners, modes, mu, i):
