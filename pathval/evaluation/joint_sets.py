@@ -128,6 +128,15 @@ def joint_verdict(results, joint) -> dict:
             compliant = False
             why = why or f"the contacts {names} jam together (joint motion v = 0, modes {list(j.modes)})"
         elif j.jammed is None and carrying:
+            # Reached with certain modes only. With two or more carrying contacts the next
+            # rule would refuse compliance too (the joint error-corrective test is not run
+            # unless jammed is False). With one carrying contact the twist is never 0 in
+            # fact: were it 0 in a realization, a breaking contact of the set could stick
+            # there with zero force, so that assignment would not be proven inconsistent
+            # and the modes would not be certain; jammed is then None only because the
+            # twist's enclosure did not exclude 0 componentwise (precision), and this rule
+            # keeps such a set from compliance, conservatively (test_joint_certified.py,
+            # test_a_joint_motion_not_proven_nonzero_is_not_compliant).
             compliant = False
             why = why or f"the joint motion of {names} may be zero (jamming not excluded)"
         elif len(carrying) > 1 and j.corrective is not Truth.TRUE:

@@ -168,3 +168,31 @@ def _dict(task):
         "control": {"damping": {"b": "1", "b_theta": "400"}, "friction": "0.1"},
         "path": {"configurations": [[0, 0, 0]], "step": "0.004"},
     }
+
+
+def test_a_joint_motion_not_proven_nonzero_is_not_compliant():
+    """The rule "the joint motion may be zero (jamming not excluded)" of joint_verdict
+    decides the class where nothing else does: one contact carries a certain joint motion,
+    the others break, the carrying contact alone has a certain contact motion, and the
+    twist's enclosure does not exclude 0 (jammed None). Without the rule the set would
+    allow COMPLIANT (the next rules look only at the corrective test of two or more
+    carrying contacts and at the carrying contact's own region)."""
+    from pathval.contacts.features import BasicContact
+    from pathval.evaluation.evaluate import ContactResult
+    from pathval.evaluation.joint_sets import joint_verdict
+    from pathval.motion.corrective import CorrectiveResult
+    from pathval.motion.joint import JointResult
+    from pathval.motion.regions import MotionRegion
+    from exactgeo import Truth
+
+    floor = BasicContact("vertex-edge", 0, "floor", 2)
+    wall = BasicContact("vertex-edge", 2, "wall", 1)
+    results = [ContactResult(floor, MotionRegion(6), CorrectiveResult(Truth.TRUE)),
+               ContactResult(wall, MotionRegion(0), None)]
+    moving = JointResult((floor, wall), True, ("stick", "break"), None, None, False)
+    assert joint_verdict(results, [moving])["compliant"] is True
+    unproven = JointResult((floor, wall), True, ("stick", "break"), None, None, None)
+    jv = joint_verdict(results, [unproven])
+    assert jv["compliant"] is False and "may be zero" in jv["why"]
+    jammed = JointResult((floor, wall), True, ("stick", "break"), (0, 0, 0), None, True)
+    assert joint_verdict(results, [jammed])["compliant"] is False
