@@ -191,7 +191,7 @@ def identify_block(td, ch, *, certified=True, robust=None, stats=None, keep=None
     ``certified``: in a float arithmetic, hand what the floats cannot settle to the exact
     arithmetic through the same code (a nominal overlap the floats leave undecided; a
     collision status that hangs on a pair touching only within rounding). ``robust``:
-    ``(margin, touch_robust(td, G))`` of that test (pathval.evaluation.escalation). ``keep(s,
+    ``(margin, touch_robust(G))`` of that test (pathval.evaluation.escalation). ``keep(s,
     contact)``: None to keep a contact in S, or the note that removes it."""
     margin, touch_robust = robust if robust is not None else (None, None)
     near, items, rob_box = candidate_pairs(td, ch, margin)
@@ -206,7 +206,7 @@ def identify_block(td, ch, *, certified=True, robust=None, stats=None, keep=None
                                need="ident")
         touch = G.touch()
         inS = touch & (G.app != TRUTH_FALSE)
-        rob = touch & rob_box & (touch_robust(td, G) if touch_robust is not None else True)
+        rob = touch & rob_box & (touch_robust(G) if touch_robust is not None else True)
     corner = set()
     if smp.size and certified and not td.cls.exact:
         # a touch at what may be exactly an end of the edge: a corner on a corner, whose

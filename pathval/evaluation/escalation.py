@@ -119,7 +119,7 @@ def _length_scale(td) -> float:
     return L
 
 
-def _thin_forms(f, fm, mu, q):
+def _thin_forms(fm, mu, q):
     qm = decisions(fm, Magnitudes(mu.mag()))
     out = np.zeros(q["n_c"].shape, dtype=bool)
     for k, x in q.items():
@@ -167,25 +167,25 @@ def _per_item(items, flags_of) -> dict:
     return out
 
 
-def thin_motion(td, ch, items) -> dict:
+def thin_motion(td, items) -> dict:
     """Does any undecided leaf box of an item (motion) have a thin decision? {id: bool}
     (from the data the bisection kept: nothing is evaluated again)."""
 
     def flags(data):
         G, f, q, v = data
         fm = _mag_forms(td, G.dx, G.dy, G.nux, G.nuy, v)
-        return _thin_forms(f, fm, G.mu, q) | _geom_thin(td, G)
+        return _thin_forms(fm, G.mu, q) | _geom_thin(td, G)
 
     return _per_item(items, flags)
 
 
-def thin_corrective(td, ch, items) -> dict:
+def thin_corrective(td, items) -> dict:
     """Does any undecided leaf box of an item (error-corrective) have a thin decision?"""
 
     def flags(data):
         margin, (f, q, (act, scale), v), G = data
         fm = _mag_forms(td, G.drx, G.dry, G.nrx, G.nry, v)
-        th = _thin_forms(f, fm, G.mu, q) | _geom_thin(td, G)
+        th = _thin_forms(fm, G.mu, q) | _geom_thin(td, G)
         if act.size:
             th[act] |= thin(margin[act], scale)
             # the sign of the nominal gap chooses the reference of the constrained test
@@ -197,13 +197,13 @@ def thin_corrective(td, ch, items) -> dict:
 
 
 def robust_test(td):
-    """``(margin, touch_robust)`` for :func:`pathval.contacts.identification.identify_block`: box
+    """``(margin, touch_robust(G))`` for :func:`pathval.contacts.identification.identify_block`: box
     overlaps and touching pairs with a margin that exceeds any float-vs-exact discrepancy
     (rounding, the sine/cosine widening), so that the exact arithmetic finds them too."""
     reach = _length_scale(td) + _float_up(sum(body_pose_error_bound(td.task)[:2])) + 1.0
     d_box, d2 = 1e-7 * reach, 1e-7 * reach * reach
 
-    def touch_robust(td_, G):
+    def touch_robust(G):
         gap_ok = (G.gap.lo < -d2) & (G.gap.hi > d2)
         half = G.along_max * 0.5
         edge_ok = (G.along.lo + d2 < half.hi - d2) & (G.along.hi - d2 > -half.hi + d2)

@@ -350,7 +350,7 @@ def _escalate(td, ch, items, thin_test, run) -> int:
     """Re-run exactly (:func:`pathval.evaluation.escalation.escalate`), through the same
     code (``run``), the items whose float answer is undecided and thin; their results
     replace the float ones."""
-    th = thin_test(td, ch, items)
+    th = thin_test(td, items)
     redo = [it for it in items if th.get(id(it), False)]
 
     def again(tdx, chx, pos):

@@ -102,12 +102,11 @@ def cone_membership(gens, u):
                     np.where(outside == TRUTH_TRUE, TRUTH_FALSE, TRUTH_UNDETERMINED)).astype(np.int8)
 
 
-def assignment_code(C, v, il2, mu, alpha, zero):
+def assignment_code(C, v, il2, mu, alpha):
     """The Kleene code of one mode assignment ``alpha`` (mode names) over interval arrays
     (module docstring), with ``(forced_zero, det, vdet)``: where v = 0 is forced, and
     otherwise the determinant and ``det·v`` of the Cramer solution (None when not used).
-    ``C``: per contact ``(N, T)``; ``v``: the command; ``il2 = b/b_θ``; ``zero``: an array
-    of zeros of the arithmetic (shape K)."""
+    ``C``: per contact ``(N, T)``; ``v``: the command; ``il2 = b/b_θ``."""
     K = v[0].shape[0]
     W, R, owners = assignment_rows(C, alpha, mu)
     m = len(W)
@@ -248,7 +247,7 @@ def joint_rule(contacts, v, b, b_theta, mu, il2=None):
             forced.append(np.zeros(K, dtype=bool))
             vel.append((zero, zero, zero))
             continue
-        code, fz, det, vdet = assignment_code(C, v, il2, mu, alpha, zero)
+        code, fz, det, vdet = assignment_code(C, v, il2, mu, alpha)
         open_ += code != TRUTH_FALSE
         codes.append(code)
         forced.append(fz)
