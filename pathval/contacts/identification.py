@@ -60,7 +60,7 @@ from .forces import (
 )
 from .planar import rotate, rotation, with_tolerance
 from .features import in_edge_code
-from .scene import Samples, params_of, scene_data
+from .scene import Samples, params_of, rerun_exact, scene_data
 
 __all__ = [
     "ContactIdentification",
@@ -256,10 +256,8 @@ def distinguishable_samples(td, ch, S_items, items, *, certified=True) -> dict:
         # the samples the floats do not prove, unless some pair fails by a margin that
         # exact arithmetic (the same formulas, narrower only by rounding) cannot bridge
         redo = [s for s in todo if not out[s] and not hopeless[s]]
-        if redo:
-            tdx = td.exact()
-            chx = ch.subset(ExactIntervals, redo)
-            pos = {s: k for k, s in enumerate(redo)}
+
+        def again(tdx, chx, pos):
             smp_x = items[0].copy()
             for s in redo:
                 smp_x[S_items[s]] = pos[s]
@@ -268,6 +266,8 @@ def distinguishable_samples(td, ch, S_items, items, *, certified=True) -> dict:
                                      (smp_x,) + tuple(items[1:]))
             for s in redo:
                 out[s] = ex[pos[s]]
+
+        rerun_exact(td, ch, redo, again)
     return out
 
 
@@ -397,8 +397,7 @@ def _identify_one(td, ch, s, near, per_s, overlap, items, examined, certified, s
         # the exact arithmetic decides this configuration (same code)
         if stats is not None:
             stats.exact_identify += 1
-        tdx = td.exact()
-        (ex,) = identify_block(tdx, ch.subset(ExactIntervals, [s]), keep=None)
+        (ex,) = rerun_exact(td, ch, [s], lambda tdx, chx, _: identify_block(tdx, chx, keep=None))
         k_of = {ct: k for ct, k in S_k}
         missing = [ct for ct in ex.ident.contacts if ct not in k_of]
         if missing:  # the float S contains the exact S: this is a bug, never an answer

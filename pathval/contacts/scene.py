@@ -36,7 +36,7 @@ from .features import (
 from .canonical import canonical_task
 from .planar import cross, rotate, rotation, with_tolerance
 
-__all__ = ["SceneData", "scene_data", "clear_cache", "BisectionTree", "Samples", "Item",
+__all__ = ["SceneData", "scene_data", "clear_cache", "BisectionTree", "Samples", "rerun_exact", "Item",
            "item_arrays", "convexity_code", "box_bounds", "params_of"]
 
 
@@ -457,6 +457,21 @@ class Samples:
 
     def velocities(self, smp):
         return self.vx[smp], self.vy[smp], self.w[smp]
+
+
+def rerun_exact(td, ch, samples, run):
+    """The exact re-run of the certified mode, the one place it is done: ``run(tdx, chx,
+    pos)`` on the samples ``samples`` of the block ``ch`` (indices into it), in exact
+    rational intervals through the caller's own code (``tdx = td.exact()``, ``chx`` those
+    samples renumbered from 0, ``pos`` the old index → the new one); returns what ``run``
+    returns, or None when there is nothing to re-run. Which items go there is the
+    caller's policy (:mod:`pathval.evaluation.escalation`; the identification's own tests
+    in :mod:`pathval.contacts.identification`)."""
+    smps = sorted(set(samples))
+    if not smps:
+        return None
+    pos = {s: k for k, s in enumerate(smps)}
+    return run(td.exact(), ch.subset(ExactIntervals, smps), pos)
 
 
 class Item:

@@ -18,6 +18,8 @@ from .escalation import (
     thin_motion,
     thin_corrective,
     robust_test,
+    joint_needs_exact,
+    rerun_exact,
 )
 from .evaluate import (
     FREE,
@@ -53,6 +55,8 @@ __all__ = [
     "thin_motion",
     "thin_corrective",
     "robust_test",
+    "joint_needs_exact",
+    "rerun_exact",
     "FREE",
     "COMPLIANT",
     "GUARDED",

@@ -15,34 +15,35 @@ keeps its (certified) float answer, which is then at most more conservative than
 exact one. The collision status escalates on its own test (:func:`touch_robust`): where
 it hangs on a pair that touches only within rounding of its float enclosure.
 
-:func:`escalate` is the one re-run: the chosen items of a block, on the subset of its
-samples they belong to, in exact rational intervals through the caller's own code; the
-callers choose the items by :func:`thin_motion` (motion regions), :func:`thin_corrective`
+:func:`rerun_exact` (:mod:`pathval.contacts.scene`, re-exported here) is the one re-run:
+the chosen items of a block, on the subset of its samples they belong to, in exact
+rational intervals through the caller's own code; the callers choose the items by :func:`thin_motion` (motion regions), :func:`thin_corrective`
 (error-corrective answers) and :func:`joint_needs_exact` (joint motions: every set left
 undetermined after evaluating some sub-box, with no thin test: the joint rule keeps no
 magnitudes to test, and a test would escalate fewer sets than today and could leave
 undetermined a set the exact arithmetic decides). The identification
 (:mod:`pathval.contacts.identification`, below this layer) takes :func:`robust_test` as an
-argument and re-runs its undecided samples itself, with its own margins.
+argument and chooses its re-runs (through :func:`rerun_exact` too) by its own margins.
 
 It reads the data the bisections of :mod:`pathval.motion.regions` and :mod:`pathval.motion.corrective`
 keep for their undecided boxes (nothing is evaluated twice).
 
-May use: :mod:`pathval.contacts.mechanics`, :mod:`pathval.contacts.features`.
+May use: :mod:`pathval.contacts.mechanics`, :mod:`pathval.contacts.features`,
+:mod:`pathval.contacts.scene`.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from exactgeo import ExactIntervals
 from exactgeo.floatintervals import fmpq_to_float_up
 
 from ..contacts.features import body_pose_error_bound
+from ..contacts.scene import rerun_exact
 from ..contacts.mechanics import contact_forms, decisions
 
 __all__ = ["THIN_RELATIVE", "Magnitudes", "thin", "thin_motion", "thin_corrective",
-           "joint_needs_exact", "robust_test", "escalate"]
+           "joint_needs_exact", "robust_test", "rerun_exact"]
 
 #: A float-undecided decision whose interval reaches past 0 by at most this fraction of
 #: the magnitude of its terms is "thin": the exact rationals might decide it.
@@ -217,14 +218,3 @@ def joint_needs_exact(result) -> bool:
     motion is not certain, and some sub-box was evaluated (module docstring)."""
     return result.occurs and result.modes is None and result.boxes > 0
 
-
-def escalate(td, ch, samples, run):
-    """The exact re-run of the certified mode: ``run(tdx, chx, pos)`` on the samples
-    ``samples`` of the block ``ch`` (indices into it) in exact rational intervals
-    (``tdx = td.exact()``, ``chx`` those samples renumbered, ``pos`` the old index → the
-    new one); returns what ``run`` returns (None when there is nothing to re-run)."""
-    smps = sorted(set(samples))
-    if not smps:
-        return None
-    pos = {s: k for k, s in enumerate(smps)}
-    return run(td.exact(), ch.subset(ExactIntervals, smps), pos)

@@ -53,7 +53,7 @@ from ..contacts.collision import POSSIBLY_COLLIDING
 from ..contacts.enclosures import BasicContact
 from ..motion.corrective import DEFAULT_CORRECTIVE_BUDGET, CorrectiveResult, corrective_batch
 from ..errors import PathvalError
-from .escalation import escalate, robust_test, thin_corrective, thin_motion
+from .escalation import rerun_exact, robust_test, thin_corrective, thin_motion
 from .contact_states import identified_samples
 from .joint_sets import joint_groups, joint_verdict
 from .partners import paired_contacts
@@ -347,7 +347,7 @@ def identify_samples(task, samples, *, mode: str = "certified",
 
 
 def _escalate(td, ch, items, thin_test, run) -> int:
-    """Re-run exactly (:func:`pathval.evaluation.escalation.escalate`), through the same
+    """Re-run exactly (:func:`pathval.evaluation.escalation.rerun_exact`), through the same
     code (``run``), the items whose float answer is undecided and thin; their results
     replace the float ones."""
     th = thin_test(td, items)
@@ -359,7 +359,7 @@ def _escalate(td, ch, items, thin_test, run) -> int:
         for it, f in zip(redo, fresh):
             it.result = f.result
 
-    escalate(td, ch, [it.smp for it in redo], again)
+    rerun_exact(td, ch, [it.smp for it in redo], again)
     return len(redo)
 
 

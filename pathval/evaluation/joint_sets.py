@@ -38,7 +38,7 @@ from exactgeo import Truth
 from ..contacts.mechanics import BREAK
 from ..contacts.scene import Item
 from ..motion.joint import DEFAULT_JOINT_BUDGET, JointResult, joint_batch
-from .escalation import escalate, joint_needs_exact
+from .escalation import joint_needs_exact, rerun_exact
 
 __all__ = ["MAX_CONTACTS_FOR_SETS", "joint_groups", "joint_verdict", "occurring"]
 
@@ -96,7 +96,7 @@ def _run(td, ch, groups, refine_exact, T, budget):
             for k, r in zip(redo, joint_batch(tdx, chx, fresh, budget, T)):
                 res[k] = r
 
-        escalate(td, ch, [groups[k][0] for k in redo], again)
+        rerun_exact(td, ch, [groups[k][0] for k in redo], again)
     return res
 
 
