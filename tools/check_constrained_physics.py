@@ -202,19 +202,22 @@ def apply_break(mode):
     orig = constrained.constrained_margins
     if mode == "rigid":
         # every contact free of rotation error and of compliant rotation: D = 0, E' = 0
-        def broken(td, G, v_rel, mode_A, act, kinds, rigid, T, formula):
+        def broken(td, G, v_rel, mode_A, act, kinds, rigid, step):
             m, h, s, still = orig(td, G, v_rel, mode_A, act, np.zeros_like(kinds),
-                                  np.ones_like(rigid), T, formula)
+                                  np.ones_like(rigid), step)
             return m, h, s, np.ones_like(still)
     elif mode == "turn":
         # the compliant rotation ignored (the test as it was before the rotation gate)
-        def broken(td, G, v_rel, mode_A, act, kinds, rigid, T, formula):
-            m, h, s, still = orig(td, G, v_rel, mode_A, act, kinds, rigid, T, formula)
+        def broken(td, G, v_rel, mode_A, act, kinds, rigid, step):
+            m, h, s, still = orig(td, G, v_rel, mode_A, act, kinds, rigid, step)
             return m, h, s, np.ones_like(still)
     elif mode == "sign":
-        def broken(td, G, v_rel, mode_A, act, kinds, rigid, T, formula):
-            m, h, s, still = orig(td, G, v_rel, mode_A, act, kinds, rigid, T,
-                                  lambda p, q, T_: formula(-p, q, T_))
+        # the pairing's sign flipped in the margin formula the constrained test uses
+        formula = constrained.margin_formula
+        constrained.margin_formula = lambda p, q, T_: formula(-p, q, T_)
+
+        def broken(td, G, v_rel, mode_A, act, kinds, rigid, step):
+            m, h, s, still = orig(td, G, v_rel, mode_A, act, kinds, rigid, step)
             return m, h, s, np.ones_like(still)
     else:
         raise SystemExit(f"--break: unknown mode {mode!r}")

@@ -132,7 +132,7 @@ def reaction_enclosures(td, G, v):
     return w, known
 
 
-def forces_separated(w, known, a, b, e_force, e_torque, cls, far=False):
+def forces_separated(w, known, a, b, e_force, e_torque, arith, far=False):
     """bool per pair ``(a[k], b[k])`` of items: are their sensed force domains, widened by
     the sensor bound (``|f_x|, |f_y| <= e_force``, ``|τ| <= e_torque``), certainly
     disjoint? True only when some component of the two reaction enclosures is apart by
@@ -148,7 +148,7 @@ def forces_separated(w, known, a, b, e_force, e_torque, cls, far=False):
     hopeless = ~ok
     for i, e in ((0, e_force), (1, e_force), (2, e_torque)):
         diff = w[i][a] - w[i][b]
-        twice = cls.from_fmpq(2 * e)
+        twice = arith.from_fmpq(2 * e)
         up, down = diff - twice, -diff - twice
         sep |= (up.is_positive() == TRUTH_TRUE) | (down.is_positive() == TRUTH_TRUE)
         if far:
@@ -201,7 +201,7 @@ def co_occurrence_excluded(td, G, poses, params, obs, a, b, far=False):
     the normals' sizes): any fixed weights are sound; the δt box bounds the rest (the
     certificate of an infeasible two-constraint linear system). ``G``: enclosures with ``need="all"``; ``params``: the items' (obj_rot,
     obs_rot, mu); ``obs``: the items' obstacle indices."""
-    cls = td.cls
+    arith = td.cls
     cx, cy, cth = poses
     obj_rot, obs_rot, _ = params
     dtx, dty = rotate(rotation(cth), td.XB, td.YB)  # δt, world axes
@@ -223,8 +223,8 @@ def co_occurrence_excluded(td, G, poses, params, obs, a, b, far=False):
     for t in _ANGLES:  # candidate combinations (λ_a, λ_b) = (cos t / |ν_a|, sin t / |ν_b|)
         if out.all() and not far:
             break
-        la = cls.from_fmpq([Q(float(x)) for x in np.cos(t) / size[a]])
-        lb = cls.from_fmpq([Q(float(x)) for x in np.sin(t) / size[b]])
+        la = arith.from_fmpq([Q(float(x)) for x in np.cos(t) / size[a]])
+        lb = arith.from_fmpq([Q(float(x)) for x in np.sin(t) / size[b]])
         lhs = ((la * nwx[a] + lb * nwx[b]) * dtx[a] + (la * nwy[a] + lb * nwy[b]) * dty[a]
                + (la * m[a] + lb * m[b]) * obj_rot[a] + la * own[a] + lb * own[b])
         rhs = la * I[a] + lb * I[b]

@@ -95,11 +95,11 @@ def mode_reactions(f, mode, mu, b, inv_L2):
     return parts
 
 
-def reaction_forces(cls, f, mode, mu, b, inv_L2):
-    """``(f_n, f_t)`` arrays of arithmetic ``cls`` (0 where the mode is break or not
+def reaction_forces(arith, f, mode, mu, b, inv_L2):
+    """``(f_n, f_t)`` arrays of arithmetic ``arith`` (0 where the mode is break or not
     certain) from :func:`mode_reactions`."""
     K = mode.shape[0]
-    fn, ft = cls.zeros(K), cls.zeros(K)
+    fn, ft = arith.zeros(K), arith.zeros(K)
     for idx, fni, fti in mode_reactions(f, mode, mu, b, inv_L2):
         fn[idx], ft[idx] = fni, fti
     return fn, ft

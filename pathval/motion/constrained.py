@@ -172,12 +172,12 @@ def constrained_margins(td, G, v_rel, mode_A, act, kinds, rigid, step):
     ``scale``: magnitudes of the terms (floats) for the escalation's thin test, or None.
     The reaction in each mode and the margin's terms are those of the one-contact test
     (:mod:`pathval.contacts.reactions`), here in :class:`Differences`. Certified."""
-    cls = td.cls
+    arith = td.cls
     n = act.size
-    margin = cls.zeros(n)
+    margin = arith.zeros(n)
     has = np.ones(n, dtype=bool)
     still = np.zeros(n, dtype=bool)
-    scale = np.zeros(n) if not cls.exact else None
+    scale = np.zeros(n) if not arith.exact else None
     if not n:
         return margin, has, scale, still
     zero = (kinds == 0) & rigid  # vertex on edge, no relative rotation: D = 0 exactly
@@ -192,17 +192,17 @@ def constrained_margins(td, G, v_rel, mode_A, act, kinds, rigid, step):
     # the normal at c_P: vertex-edge the obstacle edge's (the same); edge-vertex the object
     # edge's at the orientation of c, R(−Δθ) ν_A
     nPx, nPy = rotate(rinv, nA[0], nA[1])
-    nPx, nPy = cls.where(ev, nPx, nA[0]), cls.where(ev, nPy, nA[1])
+    nPx, nPy = arith.where(ev, nPx, nA[0]), arith.where(ev, nPy, nA[1])
     sx, sy = reference_shift(gap, (nPx, nPy))
     ddx, ddy = (G.dtx[I] - sx).rounded(80), (G.dty[I] - sy).rounded(80)  # Δ' = c_A − c_P
     # contact point at c_P relative to r: vertex-edge R(−Δθ) d_A (the same body vertex at
     # the orientation of c), edge-vertex d_A + Δ'_xy (the same obstacle vertex W)
     rPx, rPy = rotate(rinv, dA[0], dA[1])
-    dPx = cls.where(ev, dA[0] + ddx, rPx).rounded(80)
-    dPy = cls.where(ev, dA[1] + ddy, rPy).rounded(80)
+    dPx = arith.where(ev, dA[0] + ddx, rPx).rounded(80)
+    dPy = arith.where(ev, dA[1] + ddy, rPy).rounded(80)
     dDx, dDy = (dA[0] - dPx).rounded(80), (dA[1] - dPy).rounded(80)
-    nDx = cls.where(ev, (nA[0] - nPx).rounded(80), cls.zeros(n))
-    nDy = cls.where(ev, (nA[1] - nPy).rounded(80), cls.zeros(n))
+    nDx = arith.where(ev, (nA[0] - nPx).rounded(80), arith.zeros(n))
+    nDy = arith.where(ev, (nA[1] - nPy).rounded(80), arith.zeros(n))
     D = Differences
     f = contact_forms((D(dPx, dDx), D(dPy, dDy)), (D(nPx, nDx), D(nPy, nDy)),
                       (D(vrx), D(vry), D(w)), D(td.b), D(td.bt), D(td.inv_L2))
@@ -219,7 +219,7 @@ def constrained_margins(td, G, v_rel, mode_A, act, kinds, rigid, step):
         w_R = wrench(fn, ft, [x[idx] for x in f.N], [x[idx] for x in f.T])
         turn = w_R[2]  # the rotation component of w_R (times b_θ)
         still[idx] = _certainly_zero(turn.p) & _certainly_zero(turn.actual())
-        Dw = [cls.zeros(idx.size) if x.d is None else x.d.rounded(80) for x in w_R]
+        Dw = [arith.zeros(idx.size) if x.d is None else x.d.rounded(80) for x in w_R]
         pairing = dot3((ddx[idx], ddy[idx], dth[idx]), Dw)
         quad = quadratic_term(Dw, td.b, td.bt)
         margin[idx] = margin_formula(pairing, quad, step).rounded(80)
@@ -228,7 +228,7 @@ def constrained_margins(td, G, v_rel, mode_A, act, kinds, rigid, step):
                                 + dth[idx].mag() * Dw[2].mag()) + quad.mag()
     Z = np.flatnonzero(zero & same)
     if Z.size:  # D = 0 exactly (claim 4): the margin is exactly 0
-        margin[Z] = cls.zeros(Z.size)
+        margin[Z] = arith.zeros(Z.size)
         if scale is not None:
             scale[Z] = 0.0
     return margin, has, scale, still

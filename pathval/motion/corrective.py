@@ -105,7 +105,7 @@ def margins(td, G, v, T=1, method="paper", kinds=None, rigid=None):
     c_P (the rotation of its reaction is not certainly 0: realizations that reach the
     surface at different times turn apart, ``docs/model.md``), E' is not used (the box has
     no margin unless E <= 0 is certain)."""
-    cls = td.cls
+    arith = td.cls
     vx, vy, w = v
     # velocities in the obstacle's actual frame (rotation-invariant quantities)
     vrx, vry = rotate(inverse(G.rot_obs), vx, vy)
@@ -113,8 +113,8 @@ def margins(td, G, v, T=1, method="paper", kinds=None, rigid=None):
     mu, b, bt = G.mu, td.b, td.bt
     _, mode, _, _, q = modes_and_labels(f, mu)
     K = mode.shape[0]
-    margin = cls.zeros(K)
-    fn, ft = reaction_forces(cls, f, mode, mu, b, td.inv_L2)
+    margin = arith.zeros(K)
+    fn, ft = reaction_forces(arith, f, mode, mu, b, td.inv_L2)
     act = np.flatnonzero(mode > MODE_BREAK)  # stick or slide
     scale = None
     if act.size:
@@ -127,7 +127,7 @@ def margins(td, G, v, T=1, method="paper", kinds=None, rigid=None):
         pairing = fa * n_delta + fta * t_delta
         quad = quadratic_term(wv, b, bt)
         margin[act] = margin_formula(pairing, quad, T).rounded(80)
-        if not cls.exact:
+        if not arith.exact:
             scale = 2.0 * (fa.mag() * n_delta.mag() + fta.mag() * t_delta.mag()) + quad.mag()
     has = mode != MODE_NONE
     if method not in CORRECTIVE_METHODS:
@@ -142,7 +142,7 @@ def margins(td, G, v, T=1, method="paper", kinds=None, rigid=None):
         # <= 0 certain when either is, > 0 certain when both are
         use_con = has_c & (((cc == TRUTH_FALSE) & (pc != TRUTH_FALSE))
                            | ((pc == TRUTH_TRUE) & (cc != TRUTH_TRUE)))
-        margin[act] = cls.where(use_con, con, paper)
+        margin[act] = arith.where(use_con, con, paper)
         has[act] &= has_c | (pc == TRUTH_FALSE)
         if scale is not None:
             scale = np.maximum(scale, sc)

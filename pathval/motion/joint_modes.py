@@ -260,13 +260,13 @@ def joint_rule(contacts, v, b, b_theta, mu, il2=None):
     which = np.where(certain, np.argmax(V == TRUTH_TRUE, axis=0), NO_ASSIGNMENT)
     modes = [alphas[w] if w != NO_ASSIGNMENT else None for w in which.tolist()]
     jammed = np.full(K, TRUTH_UNDETERMINED, dtype=np.int8)
-    cls = type(v[0])
+    arith = type(v[0])
     vel_out = (zero, zero, zero)
     commanded = truth_or(*(nonzero(x) for x in v))
     for w in sorted(set(which.tolist()) - {NO_ASSIGNMENT}):
         sel = which == w
-        vw = tuple(cls.where(forced[w], zero, vel[w][c]) for c in range(3))
-        vel_out = tuple(cls.where(sel, vw[c], vel_out[c]) for c in range(3))
+        vw = tuple(arith.where(forced[w], zero, vel[w][c]) for c in range(3))
+        vel_out = tuple(arith.where(sel, vw[c], vel_out[c]) for c in range(3))
         moving = truth_or(*(nonzero(x) for x in vw))
         jam_w = np.where(forced[w], commanded,
                          np.where(moving == TRUTH_TRUE, TRUTH_FALSE, TRUTH_UNDETERMINED))
