@@ -81,9 +81,9 @@ def test_the_check_catches_a_test_that_ignores_rotation_errors(monkeypatch):
     import pathval.motion.corrective as corrective
     orig = corrective.constrained_margins
 
-    def broken(td, G, v_rel, mode_A, act, kinds, rigid, T, formula):
+    def broken(td, G, v_rel, mode_A, act, kinds, rigid, step):
         m, h, s, still = orig(td, G, v_rel, mode_A, act, np.zeros_like(kinds),
-                              np.ones_like(rigid), T, formula)
+                              np.ones_like(rigid), step)
         return m, h, s, np.ones_like(still)
 
     monkeypatch.setattr(corrective, "constrained_margins", broken)
@@ -110,8 +110,8 @@ def test_a_turning_slide_drifts_and_is_not_certified(monkeypatch):
     import pathval.motion.corrective as corrective
     orig = corrective.constrained_margins
 
-    def no_gate(td, G, v_rel, mode_A, act, kinds, rigid, T, formula):
-        m, h, s, still = orig(td, G, v_rel, mode_A, act, kinds, rigid, T, formula)
+    def no_gate(td, G, v_rel, mode_A, act, kinds, rigid, step):
+        m, h, s, still = orig(td, G, v_rel, mode_A, act, kinds, rigid, step)
         return m, h, s, np.ones_like(still)
 
     monkeypatch.setattr(corrective, "constrained_margins", no_gate)
