@@ -77,7 +77,6 @@ from .enclosures import (
     contact_enclosures,
     enclosures_at,
     contact_geometry,
-    polygon_vertex_convexity,
 )
 from .mechanics import (
     BREAK,
@@ -186,7 +185,6 @@ __all__ = [
     "contact_enclosures",
     "enclosures_at",
     "contact_geometry",
-    "polygon_vertex_convexity",
     "BREAK",
     "STICK",
     "SLIDE_POS",

@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from exactgeo import ExactIntervals, Q, Truth
+from exactgeo import ExactIntervals
 from exactgeo.floatintervals import (TRUTH_FALSE, TRUTH_TRUE, TRUTH_UNDETERMINED, as_truth,
                                      truth_and, truth_or)
 
@@ -48,7 +48,7 @@ from .features import (
     touch_code,
 )
 from .planar import cross, dot, inverse, norm2, rotate, rotation, with_tolerance
-from .scene import Samples, box_bounds, convexity_code, item_arrays, params_of, scene_data
+from .scene import Samples, box_bounds, item_arrays, params_of, scene_data
 
 __all__ = [
     "BasicContact",
@@ -63,7 +63,6 @@ __all__ = [
     "enclosures_at",
     "contact_geometry",
     "candidate_contacts",
-    "polygon_vertex_convexity",
     "vertex_vertex_code",
     "edge_end_code",
 ]
@@ -408,16 +407,3 @@ def contact_geometry(task, c, contact: BasicContact, params: ParameterBox | None
                            pair(G.px, G.py), pair(G.dtx, G.dty), iv(G.dth), iv(G.gap_c),
                            iv(G.curv), pair(G.drx, G.dry), pair(G.nrx, G.nry))
 
-
-def polygon_vertex_convexity(vertices, i, tolerance) -> Truth:
-    """Can vertex i of a CCW polygon be convex (interior angle <= 180°) when every vertex
-    moves within ``tolerance`` (box)?  TRUE: certainly convex; FALSE: certainly reflex.
-    Scalar form of :func:`pathval.contacts.scene.convexity_code` (exact)."""
-    E = ExactIntervals
-    n = len(vertices)
-    vx = E.from_fmpq([Q(v[0]) for v in vertices])
-    vy = E.from_fmpq([Q(v[1]) for v in vertices])
-    t = Q(tolerance)
-    code = convexity_code(E, vx, vy, np.array([(i - 1) % n]), np.array([i]),
-                          np.array([(i + 1) % n]), E.symmetric(2 * t), t == 0)
-    return as_truth(code[0])
