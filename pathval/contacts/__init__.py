@@ -4,8 +4,8 @@ Holds the planar helpers, the basic contacts and parameter boxes (``features``),
 per-task data in one arithmetic (``scene``), the contact enclosures of §3.2.1
 (``enclosures``), the contact mechanics (contact forms, modes, region labels:
 ``mechanics``), the force domain (``forces``), the collision status (``collision``) and
-Contact Identification (``identification``), and the exact joint solution of
-several simultaneous contacts (``joint``).
+Contact Identification (``identification``), the mechanics kernel (the reactions and the
+error-corrective terms: ``reactions``) and the refinement driver (``refinement``).
 
 May use: :mod:`pathval.task`, :mod:`pathval.errors`, :mod:`pathval.limits`,
 :mod:`exactgeo`.
@@ -18,10 +18,11 @@ from . import (
     scene,
     enclosures,
     mechanics,
+    reactions,
+    refinement,
     forces,
     collision,
     identification,
-    joint,
 )
 from .geometry import (
     Box,
@@ -64,11 +65,9 @@ from .scene import (
     clear_cache,
     BisectionTree,
     Samples,
+    rerun_exact,
     Item,
     item_arrays,
-    next_level,
-    level_batch,
-    LevelData,
     convexity_code,
     box_bounds,
     params_of,
@@ -78,7 +77,6 @@ from .enclosures import (
     contact_enclosures,
     enclosures_at,
     contact_geometry,
-    polygon_vertex_convexity,
 )
 from .mechanics import (
     BREAK,
@@ -90,13 +88,31 @@ from .mechanics import (
     REGION_NAMES,
     Region,
     ContactForms,
+    contact_wrenches,
+    dot3,
     contact_forms,
     decisions,
     modes_and_labels,
     mode_validity,
     well_posed,
     region_label,
-    label_of_mode,
+)
+from .reactions import (
+    stick_forces,
+    slide_forces,
+    mode_reactions,
+    reaction_forces,
+    wrench,
+    normal_pairing,
+    quadratic_term,
+    margin_formula,
+)
+from .refinement import (
+    LevelData,
+    level_fits,
+    next_level,
+    level_batch,
+    refine,
 )
 from .forces import (
     force_domain,
@@ -119,11 +135,6 @@ from .identification import (
     ContactIdentification,
     identify_contacts,
     identify_block,
-)
-from .joint import (
-    JointMotion,
-    JointSolution,
-    joint_motion,
 )
 
 __all__ = [
@@ -161,6 +172,7 @@ __all__ = [
     "clear_cache",
     "BisectionTree",
     "Samples",
+    "rerun_exact",
     "Item",
     "item_arrays",
     "next_level",
@@ -173,7 +185,6 @@ __all__ = [
     "contact_enclosures",
     "enclosures_at",
     "contact_geometry",
-    "polygon_vertex_convexity",
     "BREAK",
     "STICK",
     "SLIDE_POS",
@@ -183,13 +194,24 @@ __all__ = [
     "REGION_NAMES",
     "Region",
     "ContactForms",
+    "contact_wrenches",
+    "dot3",
     "contact_forms",
     "decisions",
     "modes_and_labels",
     "mode_validity",
     "well_posed",
     "region_label",
-    "label_of_mode",
+    "stick_forces",
+    "slide_forces",
+    "mode_reactions",
+    "reaction_forces",
+    "wrench",
+    "normal_pairing",
+    "quadratic_term",
+    "margin_formula",
+    "level_fits",
+    "refine",
     "force_domain",
     "force_domain_generators",
     "force_compatible",
@@ -206,7 +228,4 @@ __all__ = [
     "ContactIdentification",
     "identify_contacts",
     "identify_block",
-    "JointMotion",
-    "JointSolution",
-    "joint_motion",
 ]

@@ -37,7 +37,7 @@ import numpy as np
 
 from exactgeo import ExactIntervals, Interval, Q, Truth
 from flint import fmpq
-from exactgeo.floatintervals import TRUTH_FALSE, as_truth
+from exactgeo.floatintervals import TRUTH_FALSE, TRUTH_TRUE, as_truth
 
 from .collision import (
     COLLIDING,
@@ -60,7 +60,7 @@ from .forces import (
 )
 from .planar import rotate, rotation, with_tolerance
 from .features import in_edge_code
-from .scene import Samples, params_of, scene_data
+from .scene import Samples, params_of, rerun_exact, scene_data
 
 __all__ = [
     "ContactIdentification",
@@ -191,7 +191,7 @@ def identify_block(td, ch, *, certified=True, robust=None, stats=None, keep=None
     ``certified``: in a float arithmetic, hand what the floats cannot settle to the exact
     arithmetic through the same code (a nominal overlap the floats leave undecided; a
     collision status that hangs on a pair touching only within rounding). ``robust``:
-    ``(margin, touch_robust(td, G))`` of that test (pathval.evaluation.escalation). ``keep(s,
+    ``(margin, touch_robust(G))`` of that test (pathval.evaluation.escalation). ``keep(s,
     contact)``: None to keep a contact in S, or the note that removes it."""
     margin, touch_robust = robust if robust is not None else (None, None)
     near, items, rob_box = candidate_pairs(td, ch, margin)
@@ -206,7 +206,7 @@ def identify_block(td, ch, *, certified=True, robust=None, stats=None, keep=None
                                need="ident")
         touch = G.touch()
         inS = touch & (G.app != TRUTH_FALSE)
-        rob = touch & rob_box & (touch_robust(td, G) if touch_robust is not None else True)
+        rob = touch & rob_box & (touch_robust(G) if touch_robust is not None else True)
     corner = set()
     if smp.size and certified and not td.cls.exact:
         # a touch at what may be exactly an end of the edge: a corner on a corner, whose
@@ -256,10 +256,8 @@ def distinguishable_samples(td, ch, S_items, items, *, certified=True) -> dict:
         # the samples the floats do not prove, unless some pair fails by a margin that
         # exact arithmetic (the same formulas, narrower only by rounding) cannot bridge
         redo = [s for s in todo if not out[s] and not hopeless[s]]
-        if redo:
-            tdx = td.exact()
-            chx = ch.subset(ExactIntervals, redo)
-            pos = {s: k for k, s in enumerate(redo)}
+
+        def again(tdx, chx, pos):
             smp_x = items[0].copy()
             for s in redo:
                 smp_x[S_items[s]] = pos[s]
@@ -268,6 +266,8 @@ def distinguishable_samples(td, ch, S_items, items, *, certified=True) -> dict:
                                      (smp_x,) + tuple(items[1:]))
             for s in redo:
                 out[s] = ex[pos[s]]
+
+        rerun_exact(td, ch, redo, again)
     return out
 
 
@@ -397,8 +397,7 @@ def _identify_one(td, ch, s, near, per_s, overlap, items, examined, certified, s
         # the exact arithmetic decides this configuration (same code)
         if stats is not None:
             stats.exact_identify += 1
-        tdx = td.exact()
-        (ex,) = identify_block(tdx, ch.subset(ExactIntervals, [s]), keep=None)
+        (ex,) = rerun_exact(td, ch, [s], lambda tdx, chx, _: identify_block(tdx, chx, keep=None))
         k_of = {ct: k for ct, k in S_k}
         missing = [ct for ct in ex.ident.contacts if ct not in k_of]
         if missing:  # the float S contains the exact S: this is a bug, never an answer
@@ -453,7 +452,7 @@ def touchable_on_piece(td, ch, s, pairs) -> set:
     params = params_of(cls, [(0, 0, 0, 0) + tuple(mu)] * K)
     G = contact_enclosures(td, ch.poses(smp), arr, params, tolerances=False, need="ident",
                            dt_body=(zero, zero), shift=(zero, zero))
-    within = in_edge_code(G.along, G.along_max) == 1
+    within = in_edge_code(G.along, G.along_max) == TRUTH_TRUE
     out = set()
     for k, (ct, _) in enumerate(pairs):
         if not within[k]:

@@ -15,10 +15,21 @@ keeps its (certified) float answer, which is then at most more conservative than
 exact one. The collision status escalates on its own test (:func:`touch_robust`): where
 it hangs on a pair that touches only within rounding of its float enclosure.
 
+:func:`rerun_exact` (:mod:`pathval.contacts.scene`, re-exported here) is the one re-run:
+the chosen items of a block, on the subset of its samples they belong to, in exact
+rational intervals through the caller's own code; the callers choose the items by :func:`thin_motion` (motion regions), :func:`thin_corrective`
+(error-corrective answers) and :func:`joint_needs_exact` (joint motions: every set left
+undetermined after evaluating some sub-box, with no thin test: the joint rule keeps no
+magnitudes to test, and a test would escalate fewer sets than today and could leave
+undetermined a set the exact arithmetic decides). The identification
+(:mod:`pathval.contacts.identification`, below this layer) takes :func:`robust_test` as an
+argument and chooses its re-runs (through :func:`rerun_exact` too) by its own margins.
+
 It reads the data the bisections of :mod:`pathval.motion.regions` and :mod:`pathval.motion.corrective`
 keep for their undecided boxes (nothing is evaluated twice).
 
-May use: :mod:`pathval.contacts.mechanics`, :mod:`pathval.contacts.features`.
+May use: :mod:`pathval.contacts.mechanics`, :mod:`pathval.contacts.features`,
+:mod:`pathval.contacts.scene`.
 """
 
 from __future__ import annotations
@@ -28,10 +39,11 @@ import numpy as np
 from exactgeo.floatintervals import fmpq_to_float_up
 
 from ..contacts.features import body_pose_error_bound
+from ..contacts.scene import rerun_exact
 from ..contacts.mechanics import contact_forms, decisions
 
 __all__ = ["THIN_RELATIVE", "Magnitudes", "thin", "thin_motion", "thin_corrective",
-           "robust_test"]
+           "joint_needs_exact", "robust_test", "rerun_exact"]
 
 #: A float-undecided decision whose interval reaches past 0 by at most this fraction of
 #: the magnitude of its terms is "thin": the exact rationals might decide it.
@@ -108,7 +120,7 @@ def _length_scale(td) -> float:
     return L
 
 
-def _thin_forms(f, fm, mu, q):
+def _thin_forms(fm, mu, q):
     qm = decisions(fm, Magnitudes(mu.mag()))
     out = np.zeros(q["n_c"].shape, dtype=bool)
     for k, x in q.items():
@@ -156,25 +168,25 @@ def _per_item(items, flags_of) -> dict:
     return out
 
 
-def thin_motion(td, ch, items) -> dict:
+def thin_motion(td, items) -> dict:
     """Does any undecided leaf box of an item (motion) have a thin decision? {id: bool}
     (from the data the bisection kept: nothing is evaluated again)."""
 
     def flags(data):
         G, f, q, v = data
         fm = _mag_forms(td, G.dx, G.dy, G.nux, G.nuy, v)
-        return _thin_forms(f, fm, G.mu, q) | _geom_thin(td, G)
+        return _thin_forms(fm, G.mu, q) | _geom_thin(td, G)
 
     return _per_item(items, flags)
 
 
-def thin_corrective(td, ch, items) -> dict:
+def thin_corrective(td, items) -> dict:
     """Does any undecided leaf box of an item (error-corrective) have a thin decision?"""
 
     def flags(data):
         margin, (f, q, (act, scale), v), G = data
         fm = _mag_forms(td, G.drx, G.dry, G.nrx, G.nry, v)
-        th = _thin_forms(f, fm, G.mu, q) | _geom_thin(td, G)
+        th = _thin_forms(fm, G.mu, q) | _geom_thin(td, G)
         if act.size:
             th[act] |= thin(margin[act], scale)
             # the sign of the nominal gap chooses the reference of the constrained test
@@ -186,16 +198,23 @@ def thin_corrective(td, ch, items) -> dict:
 
 
 def robust_test(td):
-    """``(margin, touch_robust)`` for :func:`pathval.contacts.identification.identify_block`: box
+    """``(margin, touch_robust(G))`` for :func:`pathval.contacts.identification.identify_block`: box
     overlaps and touching pairs with a margin that exceeds any float-vs-exact discrepancy
     (rounding, the sine/cosine widening), so that the exact arithmetic finds them too."""
     reach = _length_scale(td) + _float_up(sum(body_pose_error_bound(td.task)[:2])) + 1.0
     d_box, d2 = 1e-7 * reach, 1e-7 * reach * reach
 
-    def touch_robust(td_, G):
+    def touch_robust(G):
         gap_ok = (G.gap.lo < -d2) & (G.gap.hi > d2)
         half = G.along_max * 0.5
         edge_ok = (G.along.lo + d2 < half.hi - d2) & (G.along.hi - d2 > -half.hi + d2)
         return gap_ok & edge_ok
 
     return d_box, touch_robust
+
+
+def joint_needs_exact(result) -> bool:
+    """Does a float joint motion go to the exact arithmetic? When the set may occur, its
+    motion is not certain, and some sub-box was evaluated (module docstring)."""
+    return result.occurs and result.modes is None and result.boxes > 0
+

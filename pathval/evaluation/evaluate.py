@@ -45,7 +45,7 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from exactgeo import CertifiedFloats, ExactIntervals, NearestFloats, Q, Truth
+from exactgeo import CertifiedFloats, ExactIntervals, NearestFloats, Truth
 from flint import fmpq
 
 from ..contacts.collision import COLLIDING as ST_COLLIDING
@@ -53,19 +53,20 @@ from ..contacts.collision import POSSIBLY_COLLIDING
 from ..contacts.enclosures import BasicContact
 from ..motion.corrective import DEFAULT_CORRECTIVE_BUDGET, CorrectiveResult, corrective_batch
 from ..errors import PathvalError
-from .escalation import robust_test, thin_corrective, thin_motion
+from .escalation import rerun_exact, robust_test, thin_corrective, thin_motion
 from .contact_states import identified_samples
 from .joint_sets import joint_groups, joint_verdict
 from .partners import paired_contacts
 from ..contacts.features import body_pose_error_bound
 from ..contacts.identification import ContactIdentification, identify_block
 from ..limits import MAX_SAMPLES, check_sample_count, segment_sample_count
+from ..contacts.mechanics import Region
 from ..motion.regions import DEFAULT_SPLIT_BUDGET, MotionRegion, motion_batch
 from ..contacts.scene import Item, Samples, scene_data
 
 __all__ = [
     "FREE", "COMPLIANT", "GUARDED", "AMBIGUOUS", "COLLIDING", "CONFIGURATION_CLASSES",
-    "ConfigurationClass", "MODES", "EvaluationStats", "evaluate_samples", "identify_samples",
+    "ConfigurationClass", "ARITHMETIC_MODES", "EvaluationStats", "evaluate_samples", "identify_samples",
     "ContactResult", "ConfigurationResult", "evaluate_configuration",
     "classify_configuration", "discretize_path", "path_class_of", "Piece", "PieceResult",
     "DEFAULT_PIECE_DEPTH", "object_reach", "motion_bound", "path_pieces", "evaluate_pieces"
@@ -123,18 +124,14 @@ class ConfigurationResult:
     #: True/False when asked (S with several contacts, d FALSE), else None
     identified: bool | None = None
 
-    @property
-    def klass(self) -> str:
-        return self.cls
-
 
 def _feasible_reason(results: list[ContactResult], paired=frozenset()) -> tuple[bool, str | None]:
-    active = [r for r in results if r.region.label != 0]
+    active = [r for r in results if r.region.label != Region.BREAK]
     if not active:
         return True, None
     labels = {r.region.label for r in active}
-    if -1 in labels:
-        bad = next(r for r in active if r.region.label == -1)
+    if Region.UNDETERMINED in labels:
+        bad = next(r for r in active if r.region.label == Region.UNDETERMINED)
         return False, f"motion region undetermined at {bad.contact.describe()}: {bad.region.reason}"
     if len(labels) > 1:
         return False, ("the command gives different contact motions at different compatible "
@@ -179,7 +176,7 @@ def classify_configuration(c, v, ident, results, *, index: int | None = None,
     feasible, why = _feasible_reason(list(results), paired)
     jv = joint_verdict(results, joint)
     if feasible:
-        active = [r for r in results if r.region.label != 0]
+        active = [r for r in results if r.region.label != Region.BREAK]
         if jv["compliant"] if active else jv["free"]:
             return out(COMPLIANT if active else FREE)
         why = jv["why"]
@@ -236,7 +233,7 @@ def path_class_of(classes) -> str:
 
 # =========================================================================== the driver
 #: The arithmetics of :func:`evaluate_samples`.
-MODES = ("certified", "float", "exact")
+ARITHMETIC_MODES = ("certified", "float", "exact")
 _ARITHMETIC = {"certified": CertifiedFloats, "float": NearestFloats, "exact": ExactIntervals}
 
 #: Samples per block.
@@ -263,7 +260,7 @@ class EvaluationStats:
 
 def _arithmetic(mode):
     if mode not in _ARITHMETIC:
-        raise PathvalError(f"mode must be one of {', '.join(MODES)}, got {mode!r}")
+        raise PathvalError(f"mode must be one of {', '.join(ARITHMETIC_MODES)}, got {mode!r}")
     return _ARITHMETIC[mode]
 
 
@@ -350,18 +347,19 @@ def identify_samples(task, samples, *, mode: str = "certified",
 
 
 def _escalate(td, ch, items, thin_test, run) -> int:
-    """Re-run in exact arithmetic, through the same code (``run``), the items whose float
-    answer is undecided and thin; their results replace the float ones."""
-    th = thin_test(td, ch, items)
+    """Re-run exactly (:func:`pathval.evaluation.escalation.rerun_exact`), through the same
+    code (``run``), the items whose float answer is undecided and thin; their results
+    replace the float ones."""
+    th = thin_test(td, items)
     redo = [it for it in items if th.get(id(it), False)]
-    if redo:
-        smps = sorted({it.smp for it in redo})
-        pos = {s: k for k, s in enumerate(smps)}
-        chx = ch.subset(ExactIntervals, smps)
+
+    def again(tdx, chx, pos):
         fresh = [Item(pos[it.smp], it.kind, it.f_obj, it.obs, it.g) for it in redo]
-        run(td.exact(), chx, fresh)
+        run(tdx, chx, fresh)
         for it, f in zip(redo, fresh):
             it.result = f.result
+
+    rerun_exact(td, ch, [it.smp for it in redo], again)
     return len(redo)
 
 
@@ -376,18 +374,18 @@ def _evaluate_block(td, ch, certified, stats, motion_budget, corrective_budget, 
     motion_batch(td, ch, items, motion_budget)
     if filtered and escalate:
         cand = [it for it in items
-                if it.result.label == -1 and it.result.witness is None and it.undecided]
+                if it.result.label == Region.UNDETERMINED and it.result.witness is None and it.undecided]
         stats.exact_motion += _escalate(td, ch, cand, thin_motion,
                                         lambda t, c, its: motion_batch(t, c, its, motion_budget))
     citems = []
     for it in items:
-        if it.result.label > 0:
+        if it.result.label > Region.BREAK:  # a contact motion
             it.corr = it.fresh()
             citems.append(it.corr)
     stats.corrective_items += len(citems)
     corrective_batch(td, ch, citems, corrective_budget, T)
     if filtered and escalate:
-        cand = [it for it in citems if it.und and not (it.saw_t and it.saw_f)]
+        cand = [it for it in citems if it.undecided and not (it.saw_t and it.saw_f)]
         stats.exact_corrective += _escalate(
             td, ch, cand, thin_corrective,
             lambda t, c, its: corrective_batch(t, c, its, corrective_budget, T))

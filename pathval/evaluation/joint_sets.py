@@ -25,18 +25,20 @@ same code); :func:`joint_verdict` is the part of Configuration-Evaluation
   (:func:`pathval.motion.joint.joint_corrective`);
 * it allows GUARDED only when it is certainly jammed (v = 0: the motion is blocked).
 
-May use: :mod:`pathval.motion`, :mod:`pathval.contacts`, :mod:`exactgeo`.
+May use: :mod:`pathval.motion`, :mod:`pathval.contacts`, :mod:`pathval.evaluation.escalation`,
+:mod:`exactgeo`.
 """
 
 from __future__ import annotations
 
 import itertools
 
-from exactgeo import ExactIntervals, Truth
+from exactgeo import Truth
 
 from ..contacts.mechanics import BREAK
 from ..contacts.scene import Item
 from ..motion.joint import DEFAULT_JOINT_BUDGET, JointResult, joint_batch
+from .escalation import joint_needs_exact, rerun_exact
 
 __all__ = ["MAX_CONTACTS_FOR_SETS", "joint_groups", "joint_verdict", "occurring"]
 
@@ -86,15 +88,15 @@ def joint_groups(td, ch, items_of_sample, *, refine_exact: bool, T=1,
 def _run(td, ch, groups, refine_exact, T, budget):
     res = joint_batch(td, ch, groups, budget, T)
     if refine_exact and not td.cls.exact:
-        redo = [k for k, r in enumerate(res) if r.occurs and r.modes is None and r.boxes > 0]
-        if redo:
-            smps = sorted({groups[k][0] for k in redo})
-            pos = {s: i for i, s in enumerate(smps)}
-            chx = ch.subset(ExactIntervals, smps)
-            fresh = [(pos[groups[k][0]], [Item(pos[groups[k][0]], it.kind, it.f_obj, it.obs, it.g)
-                                          for it in groups[k][1]]) for k in redo]
-            for k, r in zip(redo, joint_batch(td.exact(), chx, fresh, budget, T)):
+        redo = [k for k, r in enumerate(res) if joint_needs_exact(r)]
+
+        def again(tdx, chx, pos):
+            fresh = [(pos[groups[k][0]], [Item(pos[groups[k][0]], it.kind, it.f_obj, it.obs,
+                                               it.g) for it in groups[k][1]]) for k in redo]
+            for k, r in zip(redo, joint_batch(tdx, chx, fresh, budget, T)):
                 res[k] = r
+
+        rerun_exact(td, ch, [groups[k][0] for k in redo], again)
     return res
 
 
@@ -126,6 +128,15 @@ def joint_verdict(results, joint) -> dict:
             compliant = False
             why = why or f"the contacts {names} jam together (joint motion v = 0, modes {list(j.modes)})"
         elif j.jammed is None and carrying:
+            # Reached with certain modes only. With two or more carrying contacts the next
+            # rule would refuse compliance too (the joint error-corrective test is not run
+            # unless jammed is False). With one carrying contact the twist is never 0 in
+            # fact: were it 0 in a realization, a breaking contact of the set could stick
+            # there with zero force, so that assignment would not be proven inconsistent
+            # and the modes would not be certain; jammed is then None only because the
+            # twist's enclosure did not exclude 0 componentwise (precision), and this rule
+            # keeps such a set from compliance, conservatively (test_joint_certified.py,
+            # test_a_joint_motion_not_proven_nonzero_is_not_compliant).
             compliant = False
             why = why or f"the joint motion of {names} may be zero (jamming not excluded)"
         elif len(carrying) > 1 and j.corrective is not Truth.TRUE:

@@ -1,10 +1,12 @@
 """The joint motion of several simultaneous contacts, certified under uncertainty.
 
-The exact joint solution of one realization is :func:`pathval.contacts.joint.joint_motion`
-(its module docstring states the modes and the assignment systems). Here the same
+The exact joint solution of one realization is the tests' oracle
+``tests/pathval/oracles/joint_exact.py`` (its docstring states the modes and the assignment
+systems; it shares no code with this module). Here the same
 conditions are written once over interval arrays (:mod:`exactgeo.arithmetics`), on the
 enclosures of each contact's ``d`` and ``ν``, the friction interval and the command
-(:func:`joint_rule`). For each mode assignment α it answers, for every realization in the
+(:func:`pathval.motion.joint_modes.joint_rule`). For each mode assignment α it answers, for
+every realization in the
 box, "consistent" (TRUE), "inconsistent" (FALSE) or undetermined:
 
 * every contact breaks (no unknowns): ``N_i·v_c >= 0`` for each i;
@@ -32,28 +34,29 @@ not to occur is discarded; a set discarded in every sub-box **cannot act togethe
 (proven). The answer holds when every other sub-box gives the same certain motion.
 :func:`certified_joint_motion` is the scalar form (one configuration, exact intervals).
 
-May use: :mod:`exactgeo`, :mod:`pathval.contacts`.
+May use: :mod:`exactgeo`, :mod:`pathval.contacts`, :mod:`pathval.motion.joint_modes`,
+:mod:`pathval.motion.corrective`, :mod:`pathval.motion.constrained`.
 """
 
 from __future__ import annotations
 
-import itertools
 from dataclasses import dataclass
 
 import numpy as np
 
 from exactgeo import ExactIntervals, Interval, Q, Truth
-from exactgeo.floatintervals import (TRUTH_FALSE, TRUTH_TRUE, TRUTH_UNDETERMINED, truth_and,
-                                     truth_or)
+from exactgeo.floatintervals import TRUTH_FALSE, TRUTH_TRUE, TRUTH_UNDETERMINED
 
 from ..contacts.enclosures import enclosures_at, parameter_box
-from ..contacts.joint import assignment_rows
 from ..contacts.features import ParameterBox
-from ..contacts.mechanics import BREAK, MODES, SLIDE_POS, STICK
+from ..contacts.mechanics import BREAK, SLIDE_POS, STICK, contact_wrenches, dot3
 from ..contacts.planar import inverse, rotate
-from ..contacts.scene import Item, Samples, box_bounds, scene_data
+from ..contacts.reactions import margin_formula, normal_pairing, quadratic_term, wrench
+from ..contacts.refinement import joint_level_fits, level_fits, refine
+from ..contacts.scene import BisectionTree, Item, Samples, box_bounds, scene_data
 from .constrained import rigid_vertex_edge_set
-from .corrective import margin_formula
+from .corrective import JOINT_CONTACT, corrective_verdict
+from .joint_modes import assignment_code, assignment_rows, cone_membership, cramer, joint_rule
 
 __all__ = ["JointResult", "joint_rule", "assignment_code", "cone_membership", "joint_batch",
            "joint_corrective", "certified_joint_motion", "DEFAULT_JOINT_BUDGET", "MAX_JOINT_SET"]
@@ -62,231 +65,6 @@ __all__ = ["JointResult", "joint_rule", "assignment_code", "cone_membership", "j
 DEFAULT_JOINT_BUDGET = 16
 #: The largest set of contacts analysed jointly (4^k assignments).
 MAX_JOINT_SET = 3
-
-
-def _dot(a, b):
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
-def _det2(a, b, c, d):
-    return a * d - b * c
-
-
-def _det3(r0, r1, r2):
-    return (r0[0] * _det2(r1[1], r1[2], r2[1], r2[2]) - r0[1] * _det2(r1[0], r1[2], r2[0], r2[2])
-            + r0[2] * _det2(r1[0], r1[1], r2[0], r2[1]))
-
-
-def _det(G):
-    m = len(G)
-    if m == 1:
-        return G[0][0]
-    if m == 2:
-        return _det2(G[0][0], G[0][1], G[1][0], G[1][1])
-    return _det3(G[0], G[1], G[2])
-
-
-def _nonzero(x):
-    return truth_or(x.is_positive(), (-x).is_positive())
-
-
-def _wrenches(dx, dy, nx, ny):
-    return (nx, ny, dx * ny - dy * nx), (ny, -nx, -(dx * nx) - dy * ny)
-
-
-def cone_membership(gens, u):
-    """Kleene codes: ``u`` in the cone of the generators ``gens`` (3-tuples of interval
-    arrays) for every realization (TRUE), for none (FALSE), or undetermined. TRUE is
-    proven by a triple with certain non-negative Cramer coefficients, FALSE by a plane
-    through two generators that certainly separates u from all the others."""
-    K = u[0].shape[0]
-    inside = np.full(K, TRUTH_FALSE, dtype=np.int8)
-    outside = np.full(K, TRUTH_FALSE, dtype=np.int8)
-    for a, b, c in itertools.combinations(range(len(gens)), 3):
-        ea, eb, ec = gens[a], gens[b], gens[c]
-        D = _det3(ea, eb, ec)
-        lam = (_det3(u, eb, ec), _det3(ea, u, ec), _det3(ea, eb, u))
-        for s in (1, -1):
-            ok = (D._scale(s)).is_positive()
-            for x in lam:
-                ok = truth_and(ok, x._scale(s).is_nonnegative())
-            inside = truth_or(inside, ok)
-    # facets: a pair whose plane has every other generator strictly on one side; u is
-    # inside when every pair is certainly a facet or certainly not one and u is on the
-    # inner side of every facet (robust where u lies on a diagonal plane of the cone)
-    facets_ok = np.full(K, TRUTH_TRUE, dtype=np.int8)
-    for a, b in itertools.combinations(range(len(gens)), 2):
-        side_u = _det3(gens[a], gens[b], u)
-        others = [_det3(gens[a], gens[b], gens[c]) for c in range(len(gens)) if c not in (a, b)]
-        pos = np.full(K, TRUTH_TRUE, dtype=np.int8)
-        neg = np.full(K, TRUTH_TRUE, dtype=np.int8)
-        mixed = np.full(K, TRUTH_FALSE, dtype=np.int8)
-        anyp = np.full(K, TRUTH_FALSE, dtype=np.int8)
-        anyn = np.full(K, TRUTH_FALSE, dtype=np.int8)
-        for x in others:
-            pos = truth_and(pos, x.is_positive())
-            neg = truth_and(neg, (-x).is_positive())
-            anyp = truth_or(anyp, x.is_positive())
-            anyn = truth_or(anyn, (-x).is_positive())
-        mixed = truth_and(anyp, anyn)
-        ok = np.where(mixed == TRUTH_TRUE, TRUTH_TRUE,
-                      np.where(pos == TRUTH_TRUE, side_u.is_nonnegative(),
-                               np.where(neg == TRUTH_TRUE, (-side_u).is_nonnegative(),
-                                        TRUTH_UNDETERMINED))).astype(np.int8)
-        facets_ok = truth_and(facets_ok, np.where(ok == TRUTH_TRUE, TRUTH_TRUE,
-                                                  TRUTH_UNDETERMINED).astype(np.int8))
-        for s in (1, -1):
-            sep = side_u._scale(-s).is_positive()  # y·u < 0
-            for x in others:
-                sep = truth_and(sep, x._scale(s).is_nonnegative())
-            outside = truth_or(outside, sep)
-    inside = truth_or(inside, facets_ok)
-    return np.where(inside == TRUTH_TRUE, TRUTH_TRUE,
-                    np.where(outside == TRUTH_TRUE, TRUTH_FALSE, TRUTH_UNDETERMINED)).astype(np.int8)
-
-
-def assignment_code(C, v, il2, mu, alpha, zero):
-    """The Kleene code of one mode assignment ``alpha`` (mode names) over interval arrays
-    (module docstring), with ``(forced_zero, det, vdet)``: where v = 0 is forced, and
-    otherwise the determinant and ``det·v`` of the Cramer solution (None when not used).
-    ``C``: per contact ``(N, T)``; ``v``: the command; ``il2 = b/b_θ``; ``zero``: an array
-    of zeros of the arithmetic (shape K)."""
-    K = v[0].shape[0]
-    W, R, owners = assignment_rows(C, alpha, [mu] * len(C))
-    m = len(W)
-    if m == 0:
-        code = np.full(K, TRUTH_TRUE, dtype=np.int8)
-        for N, _ in C:
-            code = truth_and(code, _dot(N, v).is_nonnegative())
-        return code, np.zeros(K, dtype=bool), None, None
-    forced = np.full(K, TRUTH_FALSE, dtype=np.int8)
-    if m >= 3:
-        for rows in itertools.combinations(R, 3):
-            forced = truth_or(forced, _nonzero(_det3(*rows)))
-    forced = forced == TRUTH_TRUE
-    code = np.full(K, TRUTH_UNDETERMINED, dtype=np.int8)
-    if forced.any():
-        if any(md not in (BREAK, STICK) for md in alpha):
-            c1 = np.full(K, TRUTH_FALSE, dtype=np.int8)
-        else:
-            gens = [tuple(n + (mu * t)._scale(s) for n, t in zip(N, T))
-                    for (N, T), md in zip(C, alpha) if md == STICK for s in (1, -1)]
-            u = (-v[0], -v[1], -(v[2] / il2))
-            c1 = cone_membership(gens, u)
-        code = np.where(forced, c1, code)
-    det = vdet = None
-    if m <= 3:
-        MW = [(w[0], w[1], w[2] * il2) for w in W]
-        G = [[_dot(r, mw) for mw in MW] for r in R]
-        h = [_dot(r, v) for r in R]
-        det = _det(G).rounded(80)
-        Dj = []
-        for j in range(m):
-            Gj = [[(-h[r]) if c == j else G[r][c] for c in range(m)] for r in range(m)]
-            Dj.append(_det(Gj).rounded(80))
-        vdet = tuple((det * v[c] + _sum(MW[j][c] * Dj[j] for j in range(m))).rounded(80)
-                     for c in range(3))
-        per_sign = []
-        for s in (1, -1):
-            ok = np.full(K, TRUTH_TRUE, dtype=np.int8)
-            for i, ((N, T), md) in enumerate(zip(C, alpha)):
-                if md == BREAK:
-                    ok = truth_and(ok, _dot(N, vdet)._scale(s).is_nonnegative())
-                    continue
-                dn = Dj[owners.index((i, "n"))]._scale(s)
-                ok = truth_and(ok, dn.is_nonnegative())
-                if md == STICK:
-                    dt = Dj[owners.index((i, "t"))]._scale(s)
-                    ok = truth_and(ok, (mu * dn - dt).is_nonnegative(), (mu * dn + dt).is_nonnegative())
-                else:
-                    sg = s if md == SLIDE_POS else -s
-                    ok = truth_and(ok, _dot(T, vdet)._scale(sg).is_positive())
-            per_sign.append(ok)
-        pos, neg = det.is_positive() == TRUTH_TRUE, (-det).is_positive() == TRUTH_TRUE
-        c2 = np.where(pos, per_sign[0], np.where(neg, per_sign[1], TRUTH_UNDETERMINED))
-        c2 = np.where(_slides_contradict(C, alpha), TRUTH_FALSE, c2)
-        code = np.where(forced, code, c2).astype(np.int8)
-    return code, forced, det, vdet
-
-
-def _slides_contradict(C, alpha):
-    """Two sliding contacts and nothing else: N_1·v = N_2·v = 0 and σ_i T_i·v > 0 are
-    contradictory when the linear relation c_1 T_1 + c_2 T_2 + c_3 N_1 + c_4 N_2 = 0 of the
-    four vectors of R³ (c_1 = det[T_2, N_1, N_2], c_2 = −det[T_1, N_1, N_2]) has σ_1 c_1
-    and σ_2 c_2 certainly non-negative and one certainly positive (then
-    σ_1 c_1 (σ_1 T_1·v) + σ_2 c_2 (σ_2 T_2·v) = 0 cannot hold with both rates > 0;
-    proofs/joint_modes.py). Bool per item (True: proven inconsistent)."""
-    sl = [i for i, m in enumerate(alpha) if m != BREAK]
-    if len(alpha) != 2 or len(sl) != 2 or any(m == STICK for m in alpha):
-        return False
-    (N1, T1), (N2, T2) = C
-    s1 = 1 if alpha[0] == SLIDE_POS else -1
-    s2 = 1 if alpha[1] == SLIDE_POS else -1
-    c1 = _det3(T2, N1, N2)._scale(s1)
-    c2 = (-_det3(T1, N1, N2))._scale(s2)
-    out = np.zeros(c1.shape[0], dtype=bool)
-    for g in (1, -1):
-        a, b = c1._scale(g), c2._scale(g)
-        nn = truth_and(a.is_nonnegative(), b.is_nonnegative())
-        p = truth_or(a.is_positive(), b.is_positive())
-        out |= truth_and(nn, p) == TRUTH_TRUE
-    return out
-
-
-def _sum(terms):
-    terms = list(terms)
-    out = terms[0]
-    for t in terms[1:]:
-        out = out + t
-    return out
-
-
-def joint_rule(contacts, v, b, b_theta, mu, il2=None):
-    """The certified joint motion of one set of k contacts over interval arrays (shape K):
-    ``contacts`` one ``(dx, dy, nx, ny)`` per contact. Returns ``(which, modes, jammed,
-    velocity, codes)``: the index of the certain assignment (−1 none), the mode names
-    (None where not certain) per item, jammed Kleene codes, the twist enclosure of the
-    certain assignment ((3,) arrays; meaningless where not certain) and the (4^k, K)
-    assignment codes."""
-    il2 = b / b_theta if il2 is None else il2
-    C = [_wrenches(*c) for c in contacts]
-    k = len(C)
-    K = v[0].shape[0]
-    zero = v[0] * 0
-    alphas = list(itertools.product(MODES, repeat=k))
-    codes, forced, vel = [], [], []
-    open_ = np.zeros(K, dtype=np.int64)  # assignments not proven inconsistent, per item
-    for alpha in alphas:
-        if (open_ >= 2).all():  # no item can be certain any more: the rest is not needed
-            codes.append(np.full(K, TRUTH_UNDETERMINED, dtype=np.int8))
-            forced.append(np.zeros(K, dtype=bool))
-            vel.append((zero, zero, zero))
-            continue
-        code, fz, det, vdet = assignment_code(C, v, il2, mu, alpha, zero)
-        open_ += code != TRUTH_FALSE
-        codes.append(code)
-        forced.append(fz)
-        if det is None:  # every contact breaks (v = v_c), or only the v = 0 branch applies
-            vel.append(tuple(v) if all(m == BREAK for m in alpha) else (zero, zero, zero))
-        else:
-            vel.append(tuple(x / det for x in vdet))
-    V = np.stack(codes)
-    certain = ((V == TRUTH_TRUE).sum(axis=0) == 1) & ((V == TRUTH_FALSE).sum(axis=0) == len(alphas) - 1)
-    which = np.where(certain, np.argmax(V == TRUTH_TRUE, axis=0), -1)
-    modes = [alphas[w] if w >= 0 else None for w in which.tolist()]
-    jammed = np.full(K, TRUTH_UNDETERMINED, dtype=np.int8)
-    cls = type(v[0])
-    vel_out = (zero, zero, zero)
-    commanded = truth_or(*(_nonzero(x) for x in v))
-    for w in sorted(set(which.tolist()) - {-1}):
-        sel = which == w
-        vw = tuple(cls.where(forced[w], zero, vel[w][c]) for c in range(3))
-        vel_out = tuple(cls.where(sel, vw[c], vel_out[c]) for c in range(3))
-        moving = truth_or(*(_nonzero(x) for x in vw))
-        jam_w = np.where(forced[w], commanded,
-                         np.where(moving == TRUTH_TRUE, TRUTH_FALSE, TRUTH_UNDETERMINED))
-        jammed = np.where(sel, jam_w, jammed).astype(np.int8)
-    return which, modes, jammed, vel_out, V
 
 
 # --------------------------------------------------------------------------- over parameter boxes
@@ -318,6 +96,8 @@ class JointResult:
 
 
 def _split(box):
+    """The halving rule of the shared sub-boxes ``(object rotation, μ)``: the rotation
+    while it is at least a hundredth of the friction interval's width, else μ."""
     ob, mu = box
     if ob.width * 100 >= mu.width and ob.width > 0:
         m = ob.mid
@@ -328,6 +108,43 @@ def _split(box):
     return None
 
 
+class _Group:
+    """One set of contacts of one sample in the refinement driver
+    (:func:`pathval.contacts.refinement.refine`): its tree of shared sub-boxes and what
+    the sub-boxes showed."""
+
+    __slots__ = ("smp", "items", "roots", "tree", "level", "evaluated", "undecided", "leaves",
+                 "answers", "jams", "vel", "saw_t", "saw_f")
+
+    def __init__(self, td, smp, items):
+        task = td.task
+        self.smp, self.items = smp, items
+        self.roots = [parameter_box(task, task.obstacle(td.contact_of(it).obstacle))
+                      for it in items]
+        self.tree = BisectionTree((self.roots[0].obj_rot, self.roots[0].mu), None, _split)
+        self.level, self.evaluated, self.undecided, self.leaves = [1], 0, [], []
+        self.answers, self.jams, self.vel = set(), set(), []
+        self.saw_t = self.saw_f = False
+
+
+def _run_groups(groups, budget, evaluate_level, settle, stop, fits, exhausted):
+    """The driver over groups: ``evaluate_level(group, boxes)`` gives one record per box
+    (one batched call per group and level: a set's k contacts share each sub-box)."""
+
+    def evaluate(flat, nodes):
+        by = {}
+        for g, nd in zip(flat, nodes):
+            by.setdefault(id(g), (g, []))[1].append(nd)
+        recs = {}
+        for g, nds in by.values():
+            for nd, rec in zip(nds, evaluate_level(g, [g.tree.box(nd) for nd in nds])):
+                recs[(id(g), nd)] = rec
+        return [recs[(id(g), nd)] for g, nd in zip(flat, nodes)]
+
+    refine(groups, budget, evaluate, settle, tree_of=lambda g: g.tree, stop=stop,
+           fits=fits, exhausted=exhausted)
+
+
 def joint_batch(td, ch, groups, budget=DEFAULT_JOINT_BUDGET, T=None):
     """The certified joint motion of each group ``(sample index, [Item, ...])`` of the
     samples ``ch``, in ``td``'s arithmetic: a list of :class:`JointResult` (module
@@ -335,7 +152,36 @@ def joint_batch(td, ch, groups, budget=DEFAULT_JOINT_BUDGET, T=None):
     assumed to occur). ``T`` (1: one step, 0: continuous; None: not run): the joint
     error-corrective test (:func:`joint_corrective`) of a certain motion that moves and is
     carried by several contacts."""
-    task = td.task
+    run = [_Group(td, smp, items) for smp, items in groups if len(items) <= MAX_JOINT_SET]
+
+    def evaluate_level(g, level):
+        k, L = len(g.items), len(level)
+        G, smps = _level_enclosures(td, ch, g.smp, g.items, g.roots, level, "motion")
+        comp = G.compatible()
+        sel = lambda x: [x[np.arange(L) * k + i] for i in range(k)]  # noqa: E731
+        dx, dy, nx, ny = (sel(getattr(G, nm)) for nm in ("dx", "dy", "nux", "nuy"))
+        vv = tuple(x[np.arange(L) * k] for x in ch.velocities(smps))
+        _, modes, jammed, vel, _ = joint_rule(
+            [(dx[i], dy[i], nx[i], ny[i]) for i in range(k)], vv, td.b, td.bt,
+            G.mu[np.arange(L) * k], td.inv_L2)
+        # some contact of the set cannot occur in the sub-box: discarded
+        return [(any(comp[j * k + i] == TRUTH_FALSE for i in range(k)), modes[j],
+                 int(jammed[j]), vel, j) for j in range(L)]
+
+    def settle(g, nd, rec):
+        excluded, modes, jam, vel, j = rec
+        if excluded:
+            return False
+        if modes is None:
+            return True
+        g.answers.add(modes)
+        g.jams.add(jam)
+        _hull_into(g.vel, [vel[c].interval_at(j) for c in range(3)])
+        return False
+
+    _run_groups(run, budget, evaluate_level, settle, lambda g: len(g.answers) > 1,
+                joint_level_fits, lambda g, pending: g.answers.add(None))
+    done = iter(run)
     out = []
     for smp, items in groups:
         contacts = tuple(td.contact_of(it) for it in items)
@@ -344,54 +190,22 @@ def joint_batch(td, ch, groups, budget=DEFAULT_JOINT_BUDGET, T=None):
                                    f"{len(items)} contacts at once: more than {MAX_JOINT_SET} "
                                    "are not analysed jointly", 0))
             continue
-        roots = [parameter_box(task, task.obstacle(c.obstacle)) for c in contacts]
-        level = [(roots[0].obj_rot, roots[0].mu)]
-        answers, jams, undecided, evaluated = set(), set(), [], 0
-        while level:
-            G, smps = _level_enclosures(td, ch, smp, items, roots, level, "motion")
-            comp = G.compatible()
-            k = len(items)
-            L = len(level)
-            sel = lambda x: [x[np.arange(L) * k + i] for i in range(k)]  # noqa: E731
-            dx, dy, nx, ny = (sel(getattr(G, nm)) for nm in ("dx", "dy", "nux", "nuy"))
-            vv = tuple(x[np.arange(L) * k] for x in ch.velocities(smps))
-            mus = G.mu[np.arange(L) * k]
-            which, modes, jammed, vel, _ = joint_rule(
-                [(dx[i], dy[i], nx[i], ny[i]) for i in range(k)], vv, td.b, td.bt, mus, td.inv_L2)
-            evaluated += L
-            pending = []
-            for j in range(L):
-                if any(comp[j * k + i] == TRUTH_FALSE for i in range(k)):
-                    continue  # some contact of the set cannot occur in this sub-box
-                if modes[j] is None:
-                    pending.append(level[j])
-                    continue
-                answers.add(modes[j])
-                jams.add(int(jammed[j]))
-                answers_vel = [vel[c].interval_at(j) for c in range(3)]
-                _hull_into(undecided, answers_vel)
-            if len(answers) > 1:
-                break
-            nxt = []
-            for bx in pending:
-                halves = _split(bx)
-                if halves is None or evaluated + len(nxt) + 2 * (len(pending)) > budget:
-                    nxt = None
-                    break
-                nxt.extend(halves)
-            if nxt is None:
-                answers.add(None)
-                break
-            level = nxt
-        r = _result(contacts, answers, jams, undecided, evaluated, ch.v_exact[smp])
-        if T is not None and r.certain and r.jammed is False and \
-                sum(m != BREAK for m in r.modes) > 1:
-            value, why = joint_corrective(td, ch, smp, items, r.modes, T, budget)
-            r = JointResult(*[getattr(r, f) for f in ("contacts", "occurs", "modes", "velocity",
-                                                       "velocity_bounds", "jammed", "reason",
-                                                       "boxes")], value, why)
-        out.append(r)
+        g = next(done)
+        out.append(_result(contacts, g.answers, g.jams, g.vel, g.evaluated, ch.v_exact[smp]))
+    if T is not None:
+        _with_corrective(td, ch, groups, out, T, budget)
     return out
+
+
+def _with_corrective(td, ch, groups, out, T, budget):
+    """Add the joint error-corrective answer to every certain result that moves and is
+    carried by several contacts (in place)."""
+    for k, ((smp, items), r) in enumerate(zip(groups, out)):
+        if r.certain and r.jammed is False and sum(m != BREAK for m in r.modes) > 1:
+            value, why = joint_corrective(td, ch, smp, items, r.modes, T, budget)
+            out[k] = JointResult(*[getattr(r, f) for f in (
+                "contacts", "occurs", "modes", "velocity", "velocity_bounds", "jammed",
+                "reason", "boxes")], value, why)
 
 
 def _hull_into(acc, ivs):
@@ -430,17 +244,17 @@ def _result(contacts, answers, jams, vel_hull, evaluated, v_c):
 
 def joint_corrective(td, ch, smp, items, modes, T, budget=DEFAULT_JOINT_BUDGET):
     """The error-corrective test of the paper (§3.3) on a joint reaction:
-    ``E = 2 Δ·w_R + T w_Rᵀ B⁻¹ w_R`` (:func:`pathval.motion.corrective.margin_formula`)
+    ``E = 2 Δ·w_R + T w_Rᵀ B⁻¹ w_R`` (:func:`pathval.contacts.reactions.margin_formula`)
     with ``w_R = Σ w_i`` the reactions of the certain modes ``modes`` (Cramer's solution
     of their assignment system, in the obstacle's frame) and ``Δ·w_i = f_n (N_i·Δ) +
     f_t (T_i·Δ)`` from each contact's enclosures of ``N_i·Δ`` and ``T_i·Δ``, as the
     one-contact test does. Run only when every contact is on the same obstacle or no
     obstacle has a placement error (one configuration error Δ for all). ``(Truth, reason)``:
-    TRUE when E <= 0 is proven in every sub-box where the set may occur; with the test of
+    TRUE when E <= 0 is proven in every sub-box where the set may occur
+    (:func:`pathval.motion.corrective.corrective_verdict`); with the test of
     constrained motion, also by :func:`pathval.motion.constrained.rigid_vertex_edge_set`."""
     task = td.task
     contacts = [td.contact_of(it) for it in items]
-    roots = [parameter_box(task, task.obstacle(c.obstacle)) for c in contacts]
     if getattr(task, "corrective", "paper") == "constrained" and \
             rigid_vertex_edge_set(task, contacts, modes):
         return Truth.TRUE, None  # the constrained test: D = 0 exactly
@@ -449,48 +263,31 @@ def joint_corrective(td, ch, smp, items, modes, T, budget=DEFAULT_JOINT_BUDGET):
                             for ob in task.obstacles):
         return Truth.UNDETERMINED, ("the error-corrective test of a joint reaction on several "
                                     "obstacles with placement errors is not implemented")
-    level = [(roots[0].obj_rot, roots[0].mu)]
-    k = len(items)
-    saw_t = saw_f = False
-    evaluated = 0
-    while level:
-        G, smps = _level_enclosures(td, ch, smp, items, roots, level, "corrective")
+    g = _Group(td, smp, items)
+
+    def evaluate_level(g, level):
+        k, L = len(items), len(level)
+        G, smps = _level_enclosures(td, ch, smp, items, g.roots, level, "corrective")
         comp = G.compatible()
-        L = len(level)
-        margin = _joint_margin(td, G, ch.velocities(smps), modes, k, L, T)
-        evaluated += L
-        pos = margin.is_positive()
-        pending = []
-        for j in range(L):
-            if any(comp[j * k + i] == TRUTH_FALSE for i in range(k)):
-                continue
-            if pos[j] == TRUTH_FALSE:
-                saw_t = True
-            elif pos[j] == TRUTH_TRUE:
-                saw_f = True
-            else:
-                pending.append(level[j])
-        if saw_t and saw_f:
-            break
-        nxt = []
-        for bx in pending:
-            halves = _split(bx)
-            if halves is None or evaluated + 2 * len(pending) > budget:
-                return Truth.UNDETERMINED, ("could not prove the distance does not grow for "
-                                            "every contact configuration of the joint contact")
-            nxt.extend(halves)
-        level = nxt
-    if saw_t and not saw_f:
-        return Truth.TRUE, None
-    if saw_f and not saw_t:
-        return Truth.FALSE, ("the joint contact motion moves the object away from the nominal "
-                             "path for every contact configuration")
-    if not (saw_t or saw_f):
-        return Truth.TRUE, "the contacts cannot act together here"
-    return Truth.UNDETERMINED, "the answer depends on the contact configuration c_A"
+        pos = _joint_margin(td, G, ch.velocities(smps), modes, k, L, T).is_positive()
+        return [(any(comp[j * k + i] == TRUTH_FALSE for i in range(k)), pos[j], None, j)
+                for j in range(L)]
+
+    def settle(g, nd, rec):
+        excluded, pos, _, _ = rec
+        if excluded:
+            return False
+        g.saw_t = g.saw_t or pos == TRUTH_FALSE
+        g.saw_f = g.saw_f or pos == TRUTH_TRUE
+        return pos == TRUTH_UNDETERMINED
+
+    _run_groups([g], budget, evaluate_level, settle, lambda g: g.saw_t and g.saw_f,
+                level_fits, None)
+    r = corrective_verdict(g.saw_t, g.saw_f, bool(g.undecided), None, JOINT_CONTACT)
+    return r.value, r.reason
 
 
-def _joint_margin(td, G, v, modes, k, L, T):
+def _joint_margin(td, G, v, modes, k, L, step):
     """E of the joint reaction for L sub-boxes (items ordered box-major, k per box)."""
     idx = [np.arange(L) * k + i for i in range(k)]
     vx, vy, w = (x[idx[0]] for x in v)
@@ -499,28 +296,34 @@ def _joint_margin(td, G, v, modes, k, L, T):
         I = idx[i]
         rot = (G.rot_obs[0][I], G.rot_obs[1][I])
         vrx, vry = rotate(inverse(rot), vx, vy)
-        C.append(_wrenches(G.drx[I], G.dry[I], G.nrx[I], G.nry[I]))
-        cu = G.curv[I]
-        N, Tt = C[-1]
-        dl.append((-G.gap_c[I] + (-cu).hull(cu),
-                   Tt[0] * G.dtx[I] + Tt[1] * G.dty[I] + Tt[2] * G.dth[I]))
+        C.append(contact_wrenches(G.drx[I], G.dry[I], G.nrx[I], G.nry[I]))
+        dl.append((normal_pairing(G.gap_c[I], G.curv[I]),
+                   dot3(C[-1][1], (G.dtx[I], G.dty[I], G.dth[I]))))
     mu = G.mu[idx[0]]
+    W, R, owners = assignment_rows(C, modes, mu)
+    _, det, Dj = cramer(W, R, (vrx, vry, w), td.inv_L2)
+    b = td.b
     zero = vx * 0
-    _, _, det, _ = assignment_code(C, (vrx, vry, w), td.inv_L2, mu, modes, zero)
-    # the unknowns' Cramer numerators, recomputed (assignment_code keeps only det·v)
-    fn_ft = _forces(C, (vrx, vry, w), td.inv_L2, mu, modes)
-    b, bt = td.b, td.bt
     pairing = zero
     wr = [zero, zero, zero]
     for i, (N, Tt) in enumerate(C):
         if modes[i] == BREAK:
             continue
-        fn, ft = fn_ft[i]
+        fn, ft = _det_forces(Dj, owners, modes, mu, i)
         fn, ft = (b * fn / det).rounded(80), (b * ft / det).rounded(80)
         pairing = pairing + fn * dl[i][0] + ft * dl[i][1]
-        wr = [wr[c] + fn * N[c] + ft * Tt[c] for c in range(3)]
-    quad = (wr[0].square() + wr[1].square()) / b + wr[2].square() / bt
-    return margin_formula(pairing, quad, T).rounded(80)
+        wr = [a + x for a, x in zip(wr, wrench(fn, ft, N, Tt))]
+    return margin_formula(pairing, quadratic_term(wr, b, td.bt), step).rounded(80)
+
+
+def _det_forces(Dj, owners, modes, mu, i):
+    """``(det·F_n, det·F_t)`` of contact i of the Cramer solution (F = w/b; a slide's
+    F_t = −σμF_n)."""
+    fn = Dj[owners.index((i, "n"))]
+    if modes[i] == STICK:
+        return fn, Dj[owners.index((i, "t"))]
+    s = 1 if modes[i] == SLIDE_POS else -1
+    return fn, -(mu * fn)._scale(s)
 
 
 def _level_enclosures(td, ch, smp, items, roots, level, need):
@@ -533,30 +336,6 @@ def _level_enclosures(td, ch, smp, items, roots, level, need):
             flat.append(Item(smp, it.kind, it.f_obj, it.obs, it.g))
             bounds.append(box_bounds(td.cls, ParameterBox(ob, root.obs_rot, mu)))
     return enclosures_at(td, ch, flat, bounds, need=need)
-
-
-def _forces(C, v, il2, mu, alpha):
-    """Per contact (det·F_n, det·F_t) of the Cramer solution (F = w/b; a slide's
-    F_t = −σμF_n)."""
-    W, R, owners = assignment_rows(C, alpha, [mu] * len(C))
-    m = len(W)
-    MW = [(w[0], w[1], w[2] * il2) for w in W]
-    G = [[_dot(r, mw) for mw in MW] for r in R]
-    h = [_dot(r, v) for r in R]
-    out = {}
-    for j in range(m):
-        Gj = [[(-h[r]) if c == j else G[r][c] for c in range(m)] for r in range(m)]
-        D = _det(Gj).rounded(80)
-        i, kind = owners[j]
-        fn, ft = out.get(i, (None, None))
-        out[i] = (D, ft) if kind == "n" else (fn, D)
-    for i, m_ in enumerate(alpha):
-        if m_ in (BREAK, STICK):
-            continue
-        s = 1 if m_ == SLIDE_POS else -1
-        D = out[i][0]
-        out[i] = (D, -(mu * D)._scale(s))
-    return out
 
 
 def certified_joint_motion(task, c, contacts, v, *, budget: int = DEFAULT_JOINT_BUDGET,
