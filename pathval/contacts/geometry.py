@@ -16,14 +16,9 @@ __all__ = [
     "box_around",
     "add",
     "sub",
-    "scale",
-    "dot",
     "cross",
-    "rot_minus_90",
-    "rot_plus_90",
     "rotation",
     "rotate",
-    "l1_norm",
     "box_hull",
     "boxes_may_overlap",
 ]
@@ -54,27 +49,9 @@ def sub(a: Box, b: Box) -> Box:
     return (a[0] - b[0], a[1] - b[1])
 
 
-def scale(k, a: Box) -> Box:
-    return (a[0] * k, a[1] * k)
-
-
-def dot(a: Box, b: Box) -> Interval:
-    return (a[0] * b[0] + a[1] * b[1]).rounded(PRECISION_BITS)
-
-
 def cross(a: Box, b: Box) -> Interval:
     """``a × b = a_x b_y − a_y b_x`` (positive when b is CCW of a)."""
     return (a[0] * b[1] - a[1] * b[0]).rounded(PRECISION_BITS)
-
-
-def rot_plus_90(a: Box) -> Box:
-    """J(a) = (−a_y, a_x)."""
-    return (-a[1], a[0])
-
-
-def rot_minus_90(a: Box) -> Box:
-    """(a_y, −a_x): rotation by −90°."""
-    return (a[1], -a[0])
 
 
 def rotation(angle) -> tuple[Interval, Interval]:
@@ -88,11 +65,6 @@ def rotate(cs: tuple[Interval, Interval], a: Box) -> Box:
     """``R a`` for every rotation whose (cos, sin) lie in ``cs``."""
     c, s = cs
     return ((c * a[0] - s * a[1]).rounded(PRECISION_BITS), (s * a[0] + c * a[1]).rounded(PRECISION_BITS))
-
-
-def l1_norm(a: Box) -> Interval:
-    """``|a_x| + |a_y|``: an upper bound of the Euclidean norm, without square roots."""
-    return abs(a[0]) + abs(a[1])
 
 
 def box_hull(boxes) -> Box:
