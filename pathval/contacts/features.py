@@ -209,11 +209,6 @@ class ContactGeometry:
         return as_truth(compatible_code(_exact(self.gap), _exact(self.along),
                                         _exact(self.along_max), np.int8(self.applicable.code)))
 
-    @property
-    def certainly_penetrating(self) -> bool:
-        """Every realization puts the vertex strictly on the inner side within the edge."""
-        return self.gap.hi < 0 and in_edge(self.along, self.along_max) is Truth.TRUE
-
 
 def _exact(iv: Interval):
     return ExactIntervals.from_interval(iv)
