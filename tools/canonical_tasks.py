@@ -24,6 +24,16 @@ goal is kept beside the task, not in it). Deterministic in ``(seed, family, inde
 * ``step``: a block slid along a floor, pressed onto it, that climbs a step by a ramp or
   slides off a step and is pressed onto the lower floor.
 
+**Convex parts.** Every obstacle is a convex polygon; a hole, a corner or a step is two
+or three convex parts, each with its own placement origin (so pathval does not fuse them
+into one rigid part, and they are placed independently in pathval's model as in the
+simulator's draws). The simulator cuts a non-convex obstacle into triangles
+(``pathval.simulation.engine.triangulate``), and a corner sliding along the polygon can
+catch on the triangles' internal edges: with the chamfered hole drawn as one non-convex
+polygon, the zero-error realization of ``chamfer-1-5`` wedges 3.1 deep, tilted by
+-0.078 rad, at both time steps; drawn as three convex parts, it seats at the bottom, tilted
+by -0.005 rad.
+
 The uncertainty of each task is a budget ``U`` (the lateral error that reaches the
 contact) split over the gripper (35 %), the grasp (25 %), the placement (25 %) and the
 vertex tolerances (the rest); for the clearance families ``U`` is a ratio (0.3 to 3) of the
@@ -145,8 +155,9 @@ def _task(name, obj, obstacles, g, d, place, tol, *, b_theta, friction, configs,
     return {
         "name": name,
         "object": {"vertices": [_pt(v) for v in obj], "tolerance": tol},
-        "obstacle": [{"name": n, "vertices": [_pt(v) for v in vs], "tolerance": tol,
-                      "placement": dict(place)} for n, vs in obstacles],
+        "obstacle": [{"name": ob[0], "vertices": [_pt(v) for v in ob[1]], "tolerance": tol,
+                      "placement": dict(place, **({"origin": _pt(ob[2])} if len(ob) > 2 else {}))}
+                     for ob in obstacles],
         "uncertainty": {"gripper": g, "object_in_gripper": d,
                         "force_sensor": {"force": force_sensor[0], "torque": force_sensor[1]}},
         "control": {"damping": {"b": "1", "b_theta": dec(b_theta, 2)},
@@ -176,8 +187,11 @@ def _chamfer(rng, seed, index):
     rotation = index % 2 == 1
     g, d, place, tol = _uncertainty(rng, U, rotation=rotation, placement_origin=(0, 0))
     a = w / 2 + c
-    hole = [(-40, -depth - 15), (40, -depth - 15), (40, 0), (a + ch, 0), (a, -ch),
-            (a, -depth), (-a, -depth), (-a, -ch), (-a - ch, 0), (-40, 0)]
+    # three convex parts, each placed on its own (module docstring, "Convex parts")
+    parts = [("left", [(-40, -depth), (-a, -depth), (-a, -ch), (-a - ch, 0), (-40, 0)], (-a, 0)),
+             ("right", [(a, -depth), (40, -depth), (40, 0), (a + ch, 0), (a, -ch)], (a, 0)),
+             ("bottom", [(-40, -depth - 15), (40, -depth - 15), (40, -depth), (-40, -depth)],
+              (0, -depth))]
     # a lateral offset: the corner lands on a chamfer for the larger ones
     off = float(rng.choice([-1, 1])) * float(rng.uniform(0, c + 0.7 * ch))
     press = 1.3 * (0.6 * U + 0.1 * U) + 0.05
@@ -188,7 +202,7 @@ def _chamfer(rng, seed, index):
     configs = [(off, y0, 0.0), (off, -depth - press - lag, 0.0)]
     step = max(0.1, min(0.5, 2 * c))
     task = _task(f"chamfer-{seed}-{index}", [(-w / 2, 0), (w / 2, 0), (w / 2, H), (-w / 2, H)],
-                 [("hole", hole)], g, d, place, tol, b_theta=400,
+                 parts, g, d, place, tol, b_theta=400,
                  friction=_friction(rng, 0.1, 0.5), configs=configs, step=step)
     meta = {"what": f"peg {w:.2f} x 40 into a blind hole with 45-degree chamfers of {ch:.2f}, "
                     f"clearance {c:.3f} per side, depth {depth:.2f}; lowered at offset "
@@ -307,7 +321,8 @@ def _corner(rng, seed, index):
     U = float(rng.uniform(0.03, 0.3))
     rotation = index % 2 == 1
     g, d, place, tol = _uncertainty(rng, U, rotation=rotation)
-    L_shape = [(-30, -20), (60, -20), (60, 0), (0, 0), (0, 60), (-30, 60)]
+    parts = [("floor", [(0, -20), (60, -20), (60, 0), (0, 0)], (w / 2, 0)),
+             ("wall", [(-30, -20), (0, -20), (0, 60), (-30, 60)], (0, h / 2))]
     th_total = 0.003 if rotation else 0.0
     Un = U + max(w, h) * th_total
     p = 1.3 * Un + 0.05
@@ -321,7 +336,7 @@ def _corner(rng, seed, index):
     else:
         configs = [(cx + clear, cy + far, 0.0), (cx - p, cy + far, 0.0), (cx - p, cy - p, 0.0)]
     bt = float(rng.choice([100, 400, 1000]))
-    task = _task(f"corner-{seed}-{index}", verts, [("corner", L_shape)], g, d, place, tol,
+    task = _task(f"corner-{seed}-{index}", verts, parts, g, d, place, tol,
                  b_theta=bt, friction=_friction(rng, 0.1, 0.5), configs=configs, step=0.5)
     meta = {"what": f"block {w:.1f} x {h:.1f} pushed into a floor-wall corner ({kind}), "
                     f"pressed {p:.3f} into both, uncertainty budget {U:.3f}",
@@ -408,7 +423,8 @@ def _step(rng, seed, index):
     clear = 1.0 + 2 * Un
     if kind == "climb":
         rr = s * float(rng.choice([1.0, 2.0]))   # a 45-degree or a gentler ramp
-        poly = [(-60, -20), (60, -20), (60, s), (rr, s), (0, 0), (-60, 0)]
+        parts = [("floor", [(-60, -20), (0, -20), (0, 0), (-60, 0)], (-w / 2, 0)),
+                 ("step", [(0, -20), (60, -20), (60, s), (rr, s), (0, 0)], (rr / 2, s / 2))]
         xe = rr + w / 2 + float(rng.uniform(2, 6))
         # along the floor, up the ramp (the block's lower-right corner on it), along the top
         configs = [(x0, clear, 0.0), (x0, -p, 0.0), (-w / 2, -p, 0.0),
@@ -416,13 +432,14 @@ def _step(rng, seed, index):
         intended = [xe, s, 0.0]
         what = f"climbs a step of {s:.2f} by a ramp of run {rr:.2f}"
     else:
-        poly = [(-60, -20), (60, -20), (60, -s), (0, -s), (0, 0), (-60, 0)]
+        parts = [("upper", [(-60, -20), (0, -20), (0, 0), (-60, 0)], (-w / 2, 0)),
+                 ("lower", [(0, -20), (60, -20), (60, -s), (0, -s)], (w / 2, -s))]
         xe = w / 2 + float(rng.uniform(2, 6))
         configs = [(x0, clear, 0.0), (x0, -p, 0.0), (xe, -p, 0.0), (xe, -s - p, 0.0)]
         intended = [xe, -s, 0.0]
         what = f"slides off a step of {s:.2f} and is pressed onto the lower floor"
     bt = float(rng.choice([100, 400]))
-    task = _task(f"step-{seed}-{index}", verts, [("step", poly)], g, d, place, tol,
+    task = _task(f"step-{seed}-{index}", verts, parts, g, d, place, tol,
                  b_theta=bt, friction=_friction(rng, 0.1, 0.4), configs=configs, step=0.5)
     meta = {"what": f"block {w:.1f} x {h:.1f}, pressed {p:.3f} onto the floor, {what}; "
                     f"uncertainty budget {U:.3f}",
@@ -656,6 +673,12 @@ def judge(task, meta: dict, rollouts: int, seed: int) -> dict:
 # ------------------------------------------------------------------ pathval's verdict
 
 
+def main_reason(reasons) -> str:
+    """The first reason that is not a note ("... treated as contact"), else the first."""
+    real = [x for x in reasons if not x.endswith("treated as contact")]
+    return (real or list(reasons) or ["no reason recorded"])[0]
+
+
 def verdict(task) -> dict:
     """``pathval.evaluate_path`` of ``task``: class, counts, and the first sample or piece
     that is not free or compliant with its reason."""
@@ -670,8 +693,8 @@ def verdict(task) -> dict:
             if r.cls not in ("free", "compliant"):
                 conf = (item.start if kind == "piece" else r.configuration)
                 first = {"where": f"{kind} {j}", "class": r.cls,
-                         "at": [float(v) for v in conf],
-                         "reason": "; ".join(r.reasons) if r.reasons else "no reason recorded"}
+                         "at": [float(v) for v in conf], "reasons": list(r.reasons),
+                         "reason": main_reason(r.reasons)}
                 break
         if first:
             break
@@ -761,6 +784,53 @@ def table_md(rows) -> str:
     return "\n".join(out)
 
 
+def details_md(results) -> str:
+    """Per family: failing tasks and their failure kinds, artefacts (rollouts that failed
+    at dt and succeeded at dt/2), pathval's classes and median time, and the first reasons
+    pathval gives (with how many tasks give each)."""
+    out = ["| family | physical failures (tasks: kinds of failed rollouts) | artefact rollouts | "
+           "pathval classes (all tasks) | median pathval time (s) | first reasons (tasks) |",
+           "|" + "---|" * 6]
+    for fam in FAMILIES:
+        rs = [r for r in results if r["family"] == fam]
+        if not rs:
+            continue
+        fails = []
+        for r in rs:
+            ph = r["physics"]
+            if not ph.get("all_succeed"):
+                kinds = ", ".join(f"{k} {v}" for k, v in sorted(ph.get("kinds", {}).items()))
+                z = "" if ph.get("intended_reached", True) else "zero-error misses the intended end; "
+                fails.append(f"{r['index']}: {z}{ph.get('rollouts', 0) - ph.get('succeeded', 0)}"
+                             f"/{ph.get('rollouts', 0)} fail" + (f" ({kinds})" if kinds else ""))
+        art = sum(r["physics"].get("artefacts", 0) for r in rs)
+        classes = {}
+        for r in rs:
+            c = r.get("pathval", {}).get("class")
+            classes[c] = classes.get(c, 0) + 1
+        times = sorted(r.get("pathval", {}).get("seconds", 0.0) for r in rs)
+        med = times[len(times) // 2] if len(times) % 2 else (times[len(times) // 2 - 1] + times[len(times) // 2]) / 2
+        reasons = {}
+        for r in rs:
+            f = r.get("pathval", {}).get("first_not_compliant")
+            if f:
+                key = _reason_kind(f.get("reason") or "")
+                reasons[key] = reasons.get(key, 0) + 1
+        rs_txt = "; ".join(f"{k} ({v})" for k, v in sorted(reasons.items(), key=lambda kv: -kv[1]))
+        out.append(f"| {fam} | {'; '.join(fails) or 'none'} | {art} | "
+                   f"{', '.join(f'{k} {v}' for k, v in sorted(classes.items(), key=str))} | "
+                   f"{med:.1f} | {rs_txt} |")
+    return "\n".join(out)
+
+
+def _reason_kind(reason: str) -> str:
+    """A reason with its specific features cut off (for counting)."""
+    for cut in (" at object", " obstacle '", ": ", " (", "; "):
+        if cut in reason:
+            reason = reason.split(cut)[0]
+    return reason.strip()
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--per-family", type=int, default=6)
@@ -770,7 +840,16 @@ def main(argv=None) -> int:
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--families", default=",".join(FAMILIES))
     ap.add_argument("--no-verify", action="store_true", help="physics only")
+    ap.add_argument("--from", dest="from_dir", default=None,
+                    help="re-render the tables from DIR/results.jsonl (no run)")
     args = ap.parse_args(argv)
+    if args.from_dir:
+        with open(os.path.join(args.from_dir, "results.jsonl")) as fh:
+            results = [json.loads(line) for line in fh if line.strip()]
+        print(table_md(table(results)))
+        print()
+        print(details_md(results))
+        return 3 if any(r["unsound"] for r in results) else 0
     fams = [f.strip() for f in args.families.split(",") if f.strip()]
     for f in fams:
         if f not in FAMILIES:
@@ -807,6 +886,8 @@ def main(argv=None) -> int:
     rows = table(results)
     md = table_md(rows)
     print(md)
+    print()
+    print(details_md(results))
     print(f"wall time {wall:.1f} s, {len(results)} tasks, {args.rollouts} rollouts each, "
           f"seed {args.seed}, jobs {args.jobs}")
     for r in results:
@@ -819,7 +900,7 @@ def main(argv=None) -> int:
             for r in results:
                 fh.write(json.dumps(r) + "\n")
         with open(os.path.join(args.out, "table.md"), "w") as fh:
-            fh.write(md + f"\n\nwall time {wall:.1f} s; command: python tools/canonical_tasks.py "
+            fh.write(md + "\n\n" + details_md(results) + f"\n\nwall time {wall:.1f} s; command: python tools/canonical_tasks.py "
                      + " ".join(sys.argv[1:] if argv is None else argv) + "\n")
     return 3 if any(r["unsound"] for r in results) else 0
 
