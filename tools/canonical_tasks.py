@@ -594,6 +594,21 @@ def _outcome(task, real, tol, ref_pose, goal):
     return True, None, None, r
 
 
+def _zero_pose(task, zero, tol):
+    _, _, _, r = _outcome(task, zero, tol, (math.nan,) * 3,
+                          {"x": math.inf, "y": math.inf, "theta": math.inf})
+    return _object_pose(r)
+
+
+def _apart(p, q, goal) -> bool:
+    """Do two final poses differ by more than the goal tolerance in some coordinate?"""
+    return any(abs(a - b) > goal[k] for a, b, k in zip(p, q, ("x", "y", "theta")))
+
+
+def _fmt(p) -> str:
+    return "(" + ", ".join(f"{v:.4g}" for v in p) + ")"
+
+
 def _intended_ok(pose, meta, goal):
     """Does the zero-error end ``pose`` lie at the intended end (sidecar) within the goal
     tolerance plus the intended slack? ``(ok, why)``."""
@@ -623,13 +638,16 @@ def judge(task, meta: dict, rollouts: int, seed: int) -> dict:
     # every rollout runs the whole path, and a real jam is judged by where it ends
     tol = dataclasses.replace(default_tolerances(task, dt), jam_distance=math.inf)
     tol2 = tol.halved()
+    tol4 = tol2.halved()
+    ref4 = None
     t0 = time.perf_counter()
     zero = Realization.nominal(task)
     ok0, k0, d0, r0 = _outcome(task, zero, tol, (math.nan,) * 3, {"x": math.inf, "y": math.inf, "theta": math.inf})
     ref = _object_pose(r0)
     ref2 = None
     out = {"dt": dt, "goal": goal, "zero_error_end": list(ref), "zero_error_failure": r0.failure,
-           "rollouts": 0, "succeeded": 0, "failures": [], "artefacts": 0, "kinds": {}}
+           "rollouts": 0, "succeeded": 0, "failures": [], "artefacts": 0, "kinds": {},
+           "unconverged": 0, "unconverged_rollouts": []}
     intended, why = _intended_ok(ref, meta, goal)
     if r0.failure == "penetration":
         intended, why = False, r0.reason
@@ -644,19 +662,38 @@ def judge(task, meta: dict, rollouts: int, seed: int) -> dict:
             label = f"draw {i}"
         ok, kind, detail, r = _outcome(task, real, tol, ref, goal)
         out["rollouts"] += 1
+        unconverged = False
         if not ok:
             if ref2 is None:
-                _, _, _, rr0 = _outcome(task, zero, tol2, (math.nan,) * 3,
-                                        {"x": math.inf, "y": math.inf, "theta": math.inf})
-                ref2 = _object_pose(rr0)
-            ok2, kind2, detail2, _ = _outcome(task, real, tol2, ref2, goal)
+                ref2 = _zero_pose(task, zero, tol2)
+            ok2, kind2, detail2, r2 = _outcome(task, real, tol2, ref2, goal)
             if ok2:
                 out["artefacts"] += 1
                 ok = True
+            elif _apart(_object_pose(r), _object_pose(r2), goal):
+                # the failure itself changes with the step: a quarter step decides
+                if ref4 is None:
+                    ref4 = _zero_pose(task, zero, tol4)
+                ok4, kind4, detail4, r4 = _outcome(task, real, tol4, ref4, goal)
+                if ok4:
+                    out["artefacts"] += 1
+                    ok = True
+                elif _apart(_object_pose(r2), _object_pose(r4), goal):
+                    unconverged = True
+                    kind, detail = kind4, (f"not converged: final object pose "
+                                           f"{_fmt(_object_pose(r))} at dt, {_fmt(_object_pose(r2))} "
+                                           f"at dt/2, {_fmt(_object_pose(r4))} at dt/4; " + detail4)
+                else:
+                    kind, detail = kind4, detail4
             else:
                 kind, detail = kind2, detail2
         if ok:
             out["succeeded"] += 1
+        elif unconverged:
+            out["unconverged"] += 1
+            if len(out["unconverged_rollouts"]) < 5:
+                out["unconverged_rollouts"].append({"rollout": i, "realization": label,
+                                                    "kind": kind, "reason": detail, "seed": seed})
         else:
             out["kinds"][kind] = out["kinds"].get(kind, 0) + 1
             if len(out["failures"]) < 5:
@@ -666,6 +703,9 @@ def judge(task, meta: dict, rollouts: int, seed: int) -> dict:
                                         "placements": [list(p) for p in real.placements],
                                         "friction": real.friction})
     out["all_succeed"] = bool(intended and out["succeeded"] == out["rollouts"])
+    # no confirmed failure, but some rollout's outcome does not settle as the step shrinks
+    out["undecided"] = bool(intended and out["unconverged"] and
+                            out["succeeded"] + out["unconverged"] == out["rollouts"])
     out["seconds"] = time.perf_counter() - t0
     return out
 
@@ -726,6 +766,7 @@ def run_task(args) -> dict:
             res["pathval"] = {"class": "error", "feasible": False,
                               "first_not_compliant": {"reason": f"{type(e).__name__}: {e}"}}
     fc = res.get("pathval", {}).get("class") in ("free", "compliant")
+    res["certified_with_unconverged"] = bool(fc and res["physics"].get("unconverged"))
     res["unsound"] = bool(fc and res["physics"].get("succeeded", 0) < res["physics"].get("rollouts", 0)
                           or fc and not res["physics"].get("intended_reached", True))
     return res
@@ -767,20 +808,21 @@ def table(results: list) -> list[dict]:
             "ambiguous": sum(cls(r) == "ambiguous" for r in ok),
             "fail_feasible": sum(cls(r) in CERTIFIED for r in rs if r not in ok),
             "unsound": sum(r["unsound"] for r in rs),
+            "undecided": sum(bool(r["physics"].get("undecided")) for r in rs),
         })
     return rows
 
 
 def table_md(rows) -> str:
     head = ("| family | tasks | succeed physically | certified feasible | free or compliant | "
-            "compliant | ambiguous | failing, certified guarded | unsound |")
-    out = [head, "|" + "---|" * 9]
+            "compliant | ambiguous | failing, certified guarded | unsound | undecided |")
+    out = [head, "|" + "---|" * 10]
     for r in rows:
         def pc(k):
             return f"{r[k]}" + (f" ({100 * r[k] / r['succeed']:.0f} %)" if r["succeed"] else "")
         out.append(f"| {r['family']} | {r['tasks']} | {r['succeed']} | {pc('feasible')} | "
                    f"{pc('free_or_compliant')} | {pc('compliant')} | {pc('ambiguous')} | "
-                   f"{r['fail_feasible']} | {r['unsound']} |")
+                   f"{r['fail_feasible']} | {r['unsound']} | {r.get('undecided', 0)} |")
     return "\n".join(out)
 
 
@@ -788,7 +830,7 @@ def details_md(results) -> str:
     """Per family: failing tasks and their failure kinds, artefacts (rollouts that failed
     at dt and succeeded at dt/2), pathval's classes and median time, and the first reasons
     pathval gives (with how many tasks give each)."""
-    out = ["| family | physical failures (tasks: kinds of failed rollouts) | artefact rollouts | "
+    out = ["| family | physical failures (tasks: kinds of failed rollouts) | artefact rollouts (failed at dt, succeeded at dt/2 or dt/4; not converged) | "
            "pathval classes (all tasks) | median pathval time (s) | first reasons (tasks) |",
            "|" + "---|" * 6]
     for fam in FAMILIES:
@@ -804,6 +846,9 @@ def details_md(results) -> str:
                 fails.append(f"{r['index']}: {z}{ph.get('rollouts', 0) - ph.get('succeeded', 0)}"
                              f"/{ph.get('rollouts', 0)} fail" + (f" ({kinds})" if kinds else ""))
         art = sum(r["physics"].get("artefacts", 0) for r in rs)
+        unc = sum(r["physics"].get("unconverged", 0) for r in rs)
+        if unc:
+            art = f"{art}; not converged {unc}" 
         classes = {}
         for r in rs:
             c = r.get("pathval", {}).get("class")
@@ -911,7 +956,7 @@ def _progress(res):
     first = (pv.get("first_not_compliant") or {})
     print(f"{res['name']:<20} physics {ph.get('succeeded')}/{ph.get('rollouts')}"
           f"{'' if ph.get('intended_reached', True) else ' (zero-error misses the intended end)'}"
-          f" art {ph.get('artefacts', 0)} {ph.get('seconds', 0):.1f}s | pathval {pv.get('class')} "
+          f" art {ph.get('artefacts', 0)} unconv {ph.get('unconverged', 0)} {ph.get('seconds', 0):.1f}s | pathval {pv.get('class')} "
           f"{pv.get('seconds', 0):.1f}s | {(first.get('reason') or '')[:90]}", file=sys.stderr,
           flush=True)
 
