@@ -427,8 +427,9 @@ def _step(rng, seed, index):
                  ("step", [(0, -20), (60, -20), (60, s), (rr, s), (0, 0)], (rr / 2, s / 2))]
         xe = rr + w / 2 + float(rng.uniform(2, 6))
         # along the floor, up the ramp (the block's lower-right corner on it), along the top
+        # ... and pressed onto the top at the end (a block the ramp lifted comes down)
         configs = [(x0, clear, 0.0), (x0, -p, 0.0), (-w / 2, -p, 0.0),
-                   (rr - w / 2, s - p, 0.0), (xe, s - p, 0.0)]
+                   (rr - w / 2, s - p, 0.0), (xe, s - p, 0.0), (xe, s - 2 * p - 0.5, 0.0)]
         intended = [xe, s, 0.0]
         what = f"climbs a step of {s:.2f} by a ramp of run {rr:.2f}"
     else:
@@ -843,8 +844,10 @@ def details_md(results) -> str:
             if not ph.get("all_succeed"):
                 kinds = ", ".join(f"{k} {v}" for k, v in sorted(ph.get("kinds", {}).items()))
                 z = "" if ph.get("intended_reached", True) else "zero-error misses the intended end; "
-                fails.append(f"{r['index']}: {z}{ph.get('rollouts', 0) - ph.get('succeeded', 0)}"
-                             f"/{ph.get('rollouts', 0)} fail" + (f" ({kinds})" if kinds else ""))
+                nfail = ph.get("rollouts", 0) - ph.get("succeeded", 0) - ph.get("unconverged", 0)
+                unc = f", {ph['unconverged']} not converged" if ph.get("unconverged") else ""
+                fails.append(f"{r['index']}: {z}{nfail}/{ph.get('rollouts', 0)} fail"
+                             + (f" ({kinds})" if kinds else "") + unc)
         art = sum(r["physics"].get("artefacts", 0) for r in rs)
         unc = sum(r["physics"].get("unconverged", 0) for r in rs)
         if unc:
