@@ -166,6 +166,18 @@ def _task(name, obj, obstacles, g, d, place, tol, *, b_theta, friction, configs,
     }
 
 
+#: ``--press F``: every press commanded ``F`` times the normal uncertainty into its
+#: surface instead of the default (about 1.3 times plus 0.05, so that every realization
+#: reaches the surface); ``F < 1`` keeps the nominal path within the uncertainty of it
+PRESS = {"factor": None}
+
+
+def _press_depth(Un, factor, extra):
+    if PRESS["factor"] is not None:
+        return PRESS["factor"] * Un
+    return factor * Un + extra
+
+
 def _friction(rng, lo, hi, interval=True):
     a = float(rng.uniform(lo, hi))
     if interval and rng.random() < 0.5:
@@ -194,7 +206,7 @@ def _chamfer(rng, seed, index):
               (0, -depth))]
     # a lateral offset: the corner lands on a chamfer for the larger ones
     off = float(rng.choice([-1, 1])) * float(rng.uniform(0, c + 0.7 * ch))
-    press = 1.3 * (0.6 * U + 0.1 * U) + 0.05
+    press = _press_depth(0.7 * U, 1.3, 0.05)
     # on a 45-degree chamfer the vertical command loses about as much descent as the
     # chamfer moves the peg sideways (more with friction): command that much further down
     lag = 2.5 * max(0.0, abs(off) + U - c)
@@ -299,7 +311,7 @@ def _press(rng, seed, index):
     reach = max(-(n[0] * (cth * x - sth * y) + n[1] * (sth * x + cth * y)) for x, y in verts)
     th_total = 0.003 if rotation else 0.0
     Un = U + w / 2 * th_total
-    press = 1.3 * Un + 0.05
+    press = _press_depth(Un, 1.3, 0.05)
     touch = (reach * n[0], reach * n[1])
     up = 1.0 + 2 * Un
     configs = [(touch[0] + up * n[0], touch[1] + up * n[1], theta),
@@ -325,7 +337,7 @@ def _corner(rng, seed, index):
              ("wall", [(-30, -20), (0, -20), (0, 60), (-30, 60)], (0, h / 2))]
     th_total = 0.003 if rotation else 0.0
     Un = U + max(w, h) * th_total
-    p = 1.3 * Un + 0.05
+    p = _press_depth(Un, 1.3, 0.05)
     cx, cy = w / 2, 0.0
     far = float(rng.uniform(3, 8))
     clear = 1.0 + 2 * Un
@@ -357,7 +369,7 @@ def _wall(rng, seed, index):
     reach = max(-(c * x - s * y) for x, y in verts)
     th_total = 0.003 if rotation else 0.0
     Un = U + h / 2 * th_total
-    press = float(rng.uniform(1.1, 1.5)) * Un + 0.03
+    press = _press_depth(Un, float(rng.uniform(1.1, 1.5)), 0.03)
     length = float(rng.uniform(10, 30))
     off = 1.0 + 2 * Un
     y0 = -20.0
@@ -391,7 +403,7 @@ def _slot(rng, seed, index):
         intended = [xe, c, 0.0]
         slack = [0.0, c, 2 * c / w]
     else:
-        p = 1.3 * (0.6 * U + 0.1 * U) + 0.05
+        p = _press_depth(0.7 * U, 1.3, 0.05)
         # enter centred, then press onto the lower face once inside
         xin = w / 2 + 3.0
         configs = [(x0, c, 0.0), (xin, c, 0.0), (xe, -p, 0.0)]
@@ -418,7 +430,7 @@ def _step(rng, seed, index):
     s = float(rng.uniform(1, 4))
     th_total = 0.003 if rotation else 0.0
     Un = U + w / 2 * th_total
-    p = 1.3 * Un + 0.05
+    p = _press_depth(Un, 1.3, 0.05)
     x0 = -w / 2 - float(rng.uniform(8, 15))
     clear = 1.0 + 2 * Un
     if kind == "climb":
@@ -429,7 +441,7 @@ def _step(rng, seed, index):
         # along the floor, up the ramp (the block's lower-right corner on it), along the top
         # ... and pressed onto the top at the end (a block the ramp lifted comes down)
         configs = [(x0, clear, 0.0), (x0, -p, 0.0), (-w / 2, -p, 0.0),
-                   (rr - w / 2, s - p, 0.0), (xe, s - p, 0.0), (xe, s - 2 * p - 0.5, 0.0)]
+                   (rr - w / 2, s - p, 0.0), (xe, s - p, 0.0), (xe, s - 2 * p - (0.5 if PRESS['factor'] is None else 0.0), 0.0)]
         intended = [xe, s, 0.0]
         what = f"climbs a step of {s:.2f} by a ramp of run {rr:.2f}"
     else:
@@ -739,7 +751,9 @@ def verdict(task) -> dict:
                 break
         if first:
             break
+    colliding = sum(c.collision == "colliding" for c in pr.configurations)
     return {"class": pr.path_class, "feasible": bool(pr.feasible), "samples": pr.counts,
+            "colliding_samples": colliding,
             "pieces": pr.segment_counts, "first_not_compliant": first,
             "seconds": time.perf_counter() - t0}
 
@@ -748,7 +762,8 @@ def verdict(task) -> dict:
 
 
 def run_task(args) -> dict:
-    seed, family, index, rollouts, do_verify = args
+    seed, family, index, rollouts, do_verify = args[:5]
+    PRESS["factor"] = args[5] if len(args) > 5 else None
     task_dict, meta = generate(seed, family, index)
     task = parse_task(task_dict, source=f"{task_dict['name']}.toml")
     dt = rollout_dt(task)
@@ -888,6 +903,9 @@ def main(argv=None) -> int:
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--families", default=",".join(FAMILIES))
     ap.add_argument("--no-verify", action="store_true", help="physics only")
+    ap.add_argument("--press", type=float, default=None, metavar="F",
+                    help="command every press F times the normal uncertainty into its surface "
+                         "(default: 1.3 times plus 0.05, every realization reaches it)")
     ap.add_argument("--from", dest="from_dir", default=None,
                     help="re-render the tables from DIR/results.jsonl (no run)")
     args = ap.parse_args(argv)
@@ -898,16 +916,17 @@ def main(argv=None) -> int:
         print()
         print(details_md(results))
         return 3 if any(r["unsound"] for r in results) else 0
+    PRESS["factor"] = args.press
     fams = [f.strip() for f in args.families.split(",") if f.strip()]
     for f in fams:
         if f not in FAMILIES:
             ap.error(f"unknown family {f!r}")
     t0 = time.perf_counter()
-    jobs = [(args.seed, f, i, args.rollouts, not args.no_verify)
+    jobs = [(args.seed, f, i, args.rollouts, not args.no_verify, args.press)
             for f in fams for i in range(args.per_family)]
     if args.out:
         os.makedirs(os.path.join(args.out, "tasks"), exist_ok=True)
-        for seed, f, i, _, _ in jobs:
+        for seed, f, i, *_ in jobs:
             d, meta = generate(seed, f, i)
             task = parse_task(d)
             meta["dt"] = rollout_dt(task)
