@@ -64,7 +64,11 @@ pose; the engine's ``jam`` ends the rollout where it stalls, which is then judge
 same rule (a press held by the floor is where it should be; a jammed insertion is not).
 A failing rollout is re-run with half the time step (the simulator's quasi-static check,
 ``Tolerances.halved``) against the zero-error realization at that step, and counts as a
-failure only when it fails there too (``artefacts`` counts the others). The task
+failure only when it fails there too (``artefacts`` counts the others); when its final
+pose moves by more than the goal tolerance between the two, a quarter step decides, and a
+pose still moving is *not converged* (counted neither way). The zero-error realization is
+run at half the step too: a reference that moves by more than the goal tolerance makes
+the task *undecided*. The task
 *succeeds physically* when the zero-error realization reaches the intended end and every
 rollout succeeds.
 
@@ -657,13 +661,19 @@ def judge(task, meta: dict, rollouts: int, seed: int) -> dict:
     zero = Realization.nominal(task)
     ok0, k0, d0, r0 = _outcome(task, zero, tol, (math.nan,) * 3, {"x": math.inf, "y": math.inf, "theta": math.inf})
     ref = _object_pose(r0)
-    ref2 = None
     out = {"dt": dt, "goal": goal, "zero_error_end": list(ref), "zero_error_failure": r0.failure,
            "rollouts": 0, "succeeded": 0, "failures": [], "artefacts": 0, "kinds": {},
            "unconverged": 0, "unconverged_rollouts": []}
     intended, why = _intended_ok(ref, meta, goal)
     if r0.failure == "penetration":
         intended, why = False, r0.reason
+    # the reference itself at half the step (reported, not used: a reference that moves by
+    # more than the goal tolerance makes the task's judgement depend on the step)
+    ref2 = _zero_pose(task, zero, tol2)
+    out["zero_error_end_half_step"] = list(ref2)
+    out["zero_error_converged"] = not _apart(ref, ref2, goal)
+    intended2, _ = _intended_ok(ref2, meta, goal)
+    out["intended_reached_half_step"] = intended2
     out["intended_reached"] = intended
     out["intended_reason"] = why or None
     n_corner = min(8, rollouts // 2)
@@ -715,10 +725,14 @@ def judge(task, meta: dict, rollouts: int, seed: int) -> dict:
                                         "grasp": list(real.grasp),
                                         "placements": [list(p) for p in real.placements],
                                         "friction": real.friction})
-    out["all_succeed"] = bool(intended and out["succeeded"] == out["rollouts"])
-    # no confirmed failure, but some rollout's outcome does not settle as the step shrinks
-    out["undecided"] = bool(intended and out["unconverged"] and
-                            out["succeeded"] + out["unconverged"] == out["rollouts"])
+    out["all_succeed"] = bool(intended and out["succeeded"] == out["rollouts"]
+                              and out["zero_error_converged"])
+    # no confirmed failure, but some rollout's outcome does not settle as the step shrinks,
+    # or the reference (the zero-error end) itself moves with the step
+    out["undecided"] = bool(
+        (not out["zero_error_converged"]) or
+        (intended and out["unconverged"] and
+         out["succeeded"] + out["unconverged"] == out["rollouts"]))
     out["seconds"] = time.perf_counter() - t0
     return out
 
@@ -859,6 +873,8 @@ def details_md(results) -> str:
             if not ph.get("all_succeed"):
                 kinds = ", ".join(f"{k} {v}" for k, v in sorted(ph.get("kinds", {}).items()))
                 z = "" if ph.get("intended_reached", True) else "zero-error misses the intended end; "
+                if ph.get("zero_error_converged") is False:
+                    z = "zero-error end moves with the step (undecided); " + z
                 nfail = ph.get("rollouts", 0) - ph.get("succeeded", 0) - ph.get("unconverged", 0)
                 unc = f", {ph['unconverged']} not converged" if ph.get("unconverged") else ""
                 fails.append(f"{r['index']}: {z}{nfail}/{ph.get('rollouts', 0)} fail"
