@@ -671,7 +671,7 @@ def judge(task, meta: dict, rollouts: int, seed: int) -> dict:
     # more than the goal tolerance makes the task's judgement depend on the step)
     ref2 = _zero_pose(task, zero, tol2)
     out["zero_error_end_half_step"] = list(ref2)
-    out["zero_error_converged"] = not _apart(ref, ref2, goal)
+    out["zero_error_apart"] = _apart(ref, ref2, goal)
     intended2, _ = _intended_ok(ref2, meta, goal)
     out["intended_reached_half_step"] = intended2
     out["intended_reached"] = intended
@@ -725,16 +725,28 @@ def judge(task, meta: dict, rollouts: int, seed: int) -> dict:
                                         "grasp": list(real.grasp),
                                         "placements": [list(p) for p in real.placements],
                                         "friction": real.friction})
-    out["all_succeed"] = bool(intended and out["succeeded"] == out["rollouts"]
-                              and out["zero_error_converged"])
-    # no confirmed failure, but some rollout's outcome does not settle as the step shrinks,
-    # or the reference (the zero-error end) itself moves with the step
-    out["undecided"] = bool(
-        (not out["zero_error_converged"]) or
-        (intended and out["unconverged"] and
-         out["succeeded"] + out["unconverged"] == out["rollouts"]))
+    decide(out)
     out["seconds"] = time.perf_counter() - t0
     return out
+
+
+def decide(ph: dict) -> dict:
+    """Set ``ph["all_succeed"]`` and ``ph["undecided"]`` from the judge's counts: the task
+    succeeds when the zero-error end is the intended one and every rollout succeeds; it is
+    undecided when the reference moves with the step (by more than the goal tolerance, or
+    across the intended-end check) or when no rollout fails for certain but some is not
+    converged."""
+    if "error" in ph:
+        ph["all_succeed"], ph["undecided"] = False, False
+        return ph
+    intended = ph["intended_reached"]
+    moved = bool(ph.get("zero_error_apart")) or (
+        ph.get("intended_reached_half_step", intended) != intended)
+    ph["zero_error_converged"] = not moved
+    ph["all_succeed"] = bool(intended and ph["succeeded"] == ph["rollouts"] and not moved)
+    ph["undecided"] = bool(moved or (intended and ph["unconverged"] and
+                                     ph["succeeded"] + ph["unconverged"] == ph["rollouts"]))
+    return ph
 
 
 # ------------------------------------------------------------------ pathval's verdict
@@ -928,6 +940,11 @@ def main(argv=None) -> int:
     if args.from_dir:
         with open(os.path.join(args.from_dir, "results.jsonl")) as fh:
             results = [json.loads(line) for line in fh if line.strip()]
+        for r in results:
+            decide(r["physics"])
+            pv = r.get("pathval", {}).get("class") in ("free", "compliant")
+            r["unsound"] = bool(pv and (r["physics"].get("succeeded", 0) < r["physics"].get("rollouts", 0)
+                                        or not r["physics"].get("intended_reached", True)))
         print(table_md(table(results)))
         print()
         print(details_md(results))
