@@ -6,7 +6,8 @@ way of dodging a cycle); a sub-package of pathval without an opening docstring; 
 against the pipeline direction (task -> contacts -> motion -> evaluation -> report -> the
 interface; exactgeo below all and importing nothing of pathval); a module of the interface
 layer (pathval.interface, planning, simulation, margin, batch, parallel) importing the
-command line (pathval.cli); a star import; a module of pathval over 600 lines.
+command line (pathval.cli); a star import; a module of pathval or exactgeo over 600 lines,
+or a function over 80.
 """
 
 import ast
@@ -211,10 +212,28 @@ def test_packages_re_export_explicitly():
 
 
 def test_no_module_over_600_lines():
+    """In pathval and exactgeo alike (issue 22)."""
     for name, _is_pkg, f in _files():
-        if name.startswith("pathval") and name not in LONG_MODULES:
+        if name not in LONG_MODULES:
             n = len(f.read_text().splitlines())
             assert n <= 600, f"{name} has {n} lines (split it, or list it in LONG_MODULES)"
+
+
+#: The longest a function (or method) of pathval or exactgeo may be, in source lines.
+MAX_FUNCTION_LINES = 80
+
+
+def test_no_function_over_80_lines():
+    """What would make this fail: a function of pathval or exactgeo (a method or a nested
+    function included) longer than MAX_FUNCTION_LINES lines, decorators excluded."""
+    long = []
+    for name, _is_pkg, tree in _modules():
+        for node in ast.walk(tree):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                n = node.end_lineno - node.lineno + 1
+                if n > MAX_FUNCTION_LINES:
+                    long.append(f"{name}.{node.name} ({n} lines)")
+    assert not long, "split into named steps: " + ", ".join(long)
 
 
 def _absolute(name, node) -> str:
