@@ -52,9 +52,9 @@ def _classes(report):
 
 
 @pytest.fixture(scope="module")
-def wedge():
-    task = load_task(WEDGE)
-    return task, evaluate_path(task)
+def wedge(example_task, example_report):
+    """The wedge example and its report (the session's: tests/shared_reports.py)."""
+    return example_task(WEDGE.name), example_report(WEDGE.name)
 
 
 def _floor_split(task):

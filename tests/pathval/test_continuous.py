@@ -16,12 +16,12 @@ import pytest
 from flint import fmpq
 
 from exactgeo import Truth
-from pathval import load_task
 from pathval.cli import main
 from pathval.motion.corrective import error_corrective
 from pathval.evaluation.evaluate import discretize_path, motion_bound, object_reach, path_pieces
 from pathval.report.path_report import evaluate_path
 from pathval.task.loader import parse_task
+from tests.shared_reports import params
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tools"))
@@ -98,18 +98,17 @@ def test_thin_wall_cli_exit_1(tmp_path):
     assert doc["segments"] and {s["class"] for s in doc["segments"]} - {"free"}
 
 
-#: The sliding examples of issue 12 are long; their segments are checked by test_examples.py's
-#: golden verdicts (the structure checked here does not depend on the example).
-EXAMPLES = sorted(p for p in (ROOT / "examples").glob("*.toml")
-                  if p.name not in {"peg_along_wall.toml", "peg_along_wall_tilted.toml"})
+#: Every example, by file name: each test reads the session's report of the example
+#: (tests/shared_reports.py); the sliding examples of issue 12 are long and marked slow.
+EXAMPLES = sorted(p.name for p in (ROOT / "examples").glob("*.toml"))
 
 
-@pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.name)
-def test_segments_cover_the_path_in_order(path):
+@pytest.mark.parametrize("name", params(EXAMPLES))
+def test_segments_cover_the_path_in_order(name, example_task, example_report):
     """JSON "segments": in path order, without gaps, from the first configuration to the
     last, with exact strings; fails on a gap, an overlap or a missing end."""
-    task = load_task(path)
-    doc = evaluate_path(task).as_dict()
+    task = example_task(name)
+    doc = example_report(name).as_dict()
     segs = doc["segments"]
     cfg = [[str(x) for x in c] for c in task.path.configurations]
     assert segs[0]["start"] == cfg[0] and segs[-1]["end"] == cfg[-1]
@@ -140,14 +139,14 @@ def test_initial_pieces_respect_the_step_as_a_motion_bound():
     assert motion_bound((0, 0, fmpq(1, 1000)), 200.0) >= 0.2
 
 
-def test_continuous_and_one_step_corrective_agree_at_piece_ends():
+def test_continuous_and_one_step_corrective_agree_at_piece_ends(example_task, example_report):
     """At every compliant example sample with a contact motion (region > 0): one-step TRUE
     implies continuous TRUE, continuous FALSE implies one-step FALSE (E₀ <= E); and a
     piece whose continuous answer is TRUE has it TRUE at both its ends (a piece's
     enclosure contains its ends'). Fails if the margin formula or the piece enclosures
     disagree with the point test."""
-    task = load_task(ROOT / "examples" / "peg_in_hole_compliant.toml")
-    rep = evaluate_path(task)
+    task = example_task("peg_in_hole_compliant.toml")
+    rep = example_report("peg_in_hole_compliant.toml")
     seen = 0
     for p in rep.segments:
         for cr in p.result.contacts:
@@ -166,14 +165,14 @@ def test_continuous_and_one_step_corrective_agree_at_piece_ends():
     assert seen >= 4
 
 
-def test_free_piece_with_contacts_only_broken():
+@pytest.mark.parametrize("name", params(EXAMPLES))
+def test_free_piece_with_contacts_only_broken(name, example_report):
     """The paper's rule: a piece free with contacts has all of them broken by the command
     (region 0). Fails if a FREE piece carries a contact the command does not break."""
-    for path in EXAMPLES:
-        rep = evaluate_path(load_task(path))
-        for p in rep.segments:
-            if p.cls == "free":
-                assert all(cr.region.label == 0 for cr in p.result.contacts)
+    rep = example_report(name)
+    for p in rep.segments:
+        if p.cls == "free":
+            assert all(cr.region.label == 0 for cr in p.result.contacts)
 
 
 def test_independent_check_slice():

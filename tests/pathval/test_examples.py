@@ -1,6 +1,8 @@
 """Golden verdicts of the example tasks (examples/*.toml and the bundled example).
 
-Each test is a real run of evaluate_path. The golden verdicts were found by running the
+Each test reads a real run of evaluate_path: the session's report of the example with
+those options (tests/conftest.py, ``example_report``), computed once and shared with the
+other files that read it. The golden verdicts were found by running the
 evaluation and reading the per-configuration reasons (see each file's top comment); a
 change in the method that changes a verdict makes these tests fail, and the example's
 comment must then be revisited.
@@ -18,6 +20,7 @@ from exactgeo import Truth
 
 from pathval import load_task
 from pathval.report.path_report import evaluate_path
+from tests.shared_reports import params
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
@@ -33,14 +36,10 @@ GOLDEN = {
     "peg_in_hole_slide.toml": "compliant",
 }
 
-_REPORTS: dict = {}
-
-
-def _report(name):
-    if name not in _REPORTS:
-        task = load_task(EXAMPLES / name)
-        _REPORTS[name] = (task, evaluate_path(task))
-    return _REPORTS[name]
+@pytest.fixture
+def _report(example_task, example_report):
+    """``_report(name)``: the example's task and its (default) report, shared."""
+    return lambda name: (example_task(name), example_report(name))
 
 
 def test_every_example_has_a_golden_verdict():
@@ -64,8 +63,8 @@ def test_top_comment_states_the_verdict(name):
     assert m and m.group(1).lower() == GOLDEN[name]
 
 
-@pytest.mark.parametrize("name", sorted(GOLDEN))
-def test_golden_verdict(name):
+@pytest.mark.parametrize("name", params(sorted(GOLDEN)))
+def test_golden_verdict(name, _report):
     """A real evaluation gives the golden path class, and feasibility agrees with it."""
     task, rep = _report(name)
     assert rep.path_class == GOLDEN[name], rep.summary()
@@ -73,7 +72,7 @@ def test_golden_verdict(name):
     assert len(rep.configurations) == rep.total_samples  # nothing skipped
 
 
-def test_compliant_example_details():
+def test_compliant_example_details(_report):
     """Compliant: some samples are compliant (a contact is possible on the chamfer and is
     error-corrective), none guarded or ambiguous; every compliant sample's contacts agree
     on one region and are certified error-corrective."""
@@ -88,7 +87,7 @@ def test_compliant_example_details():
             assert all(cr.contact.obstacle == "left" for cr in active)  # the left chamfer
 
 
-def test_ambiguous_example_details():
+def test_ambiguous_example_details(_report):
     """Ambiguous: the blocking samples are at the hole entrance and inside it (the peg's
     bottom near or below the wall tops at y = -3), with several contacts (not
     distinguishable) whose motions are not the same certain region (different regions,
@@ -114,7 +113,7 @@ def test_ambiguous_example_is_the_compliant_one_with_more_uncertainty():
     assert same == a
 
 
-def test_guarded_example_details():
+def test_guarded_example_details(_report, example_report):
     """Guarded: the blocking samples are the last ones, each with exactly one compatible
     contact (the tip on the floor), sticking (region 5 or 6); the last one is certainly
     not error-corrective."""
@@ -131,7 +130,7 @@ def test_guarded_example_details():
     # the paper's test proves the last one not error-corrective; the constrained test
     # (the default) cannot prove it either way (E' = 0 at c_A = c_P, a rotation error)
     assert rep.configurations[-1].contacts[0].corrective.as_json() is None
-    paper = evaluate_path(task.replace(corrective="paper"))
+    paper = example_report("guarded_wedge_on_floor.toml", corrective="paper")
     assert paper.counts == rep.counts
     assert paper.configurations[-1].contacts[0].corrective.as_json() is False
 
@@ -140,7 +139,8 @@ def _sliding(rep, lo, hi):
     return [rep.configurations[i] for i in range(lo, hi)]
 
 
-def test_flush_wall_slide_is_compliant_and_the_paper_cannot_say_so():
+@pytest.mark.slow
+def test_flush_wall_slide_is_compliant_and_the_paper_cannot_say_so(_report, example_report):
     """The square peg pushed up a wall while pressing into it, its left face flush: every
     sample and piece compliant under the constrained test, with the peg's left corners
     (vertices 0 and 3) sliding up (region 3) together: the joint motion of the flush face
@@ -154,11 +154,12 @@ def test_flush_wall_slide_is_compliant_and_the_paper_cannot_say_so():
         active = [cr for cr in r.contacts if cr.region.label != 0]
         assert {cr.contact.object_feature for cr in active} == {0, 3}
         assert {cr.region.label for cr in active} == {3}
-    paper = evaluate_path(task.replace(corrective="paper"), continuous=False)
+    paper = example_report("peg_along_wall.toml", corrective="paper", continuous=False)
     assert paper.counts["compliant"] == 0
 
 
-def test_single_corner_slides_turn_and_are_not_certified():
+@pytest.mark.slow
+def test_single_corner_slides_turn_and_are_not_certified(_report, example_report):
     """The tilted peg (one corner on the wall) and the chamfer-following insertion (one
     corner on the chamfer): the single corner's reaction turns the peg, so realizations
     that reach the surface at different times turn apart and the deviation from the
@@ -181,18 +182,18 @@ def test_single_corner_slides_turn_and_are_not_certified():
         assert {(cr.contact.object_feature, cr.contact.obstacle_feature, cr.region.label)
                 for cr in r.contacts if cr.region.label != 0} == {(0, 2, 1)}
     assert all(93 <= i <= 105 for i in rep.ambiguous)
-    paper = evaluate_path(task.replace(corrective="paper"), continuous=False)
+    paper = example_report("peg_chamfer_insertion.toml", corrective="paper", continuous=False)
     assert paper.counts == want
 
 
-def test_free_example_details():
+def test_free_example_details(_report):
     """Free: no sample has a compatible contact."""
     task, rep = _report("free_cluttered.toml")
     assert all(not r.contacts and r.collision == "free" for r in rep.configurations)
     assert len(task.obstacles) >= 4  # a cluttered scene
 
 
-def test_two_point_contact_examples():
+def test_two_point_contact_examples(_report):
     """Two-point contact of a peg in a hole (issue 11): the last sample has the two contacts
     acting together; with friction 0.1 their certain joint motion slides (both contacts
     sliding, the peg moves) and is error-corrective; with friction 0.5 it is certainly
@@ -215,7 +216,7 @@ def test_two_point_contact_examples():
     assert rs.identified is None or rs.cls == "compliant"
 
 
-def test_bundled_example():
+def test_bundled_example(_report):
     """The bundled example loads through importlib.resources (as after a plain install),
     is the compliant peg-in-hole example and gets its verdict."""
     ref = resources.files("pathval.data").joinpath("peg_in_hole.toml")
@@ -227,13 +228,13 @@ def test_bundled_example():
     assert rep2.path_class == "compliant" and rep2.counts == rep.counts
 
 
-@pytest.mark.parametrize("name", sorted(GOLDEN))
-def test_fast_path_and_exact_path_agree_on_every_sample(name):
+@pytest.mark.parametrize("name", params(sorted(GOLDEN)))
+def test_fast_path_and_exact_path_agree_on_every_sample(name, _report, example_report):
     """The default (vectorised, certified) evaluation and the exact-only evaluation give
     every sample the same class and the same contacts (fails if the fast path decided
     anything the exact path does not, or missed a contact)."""
     task, fast = _report(name)
-    exact = evaluate_path(task, mode="exact", continuous=False)
+    exact = example_report(name, mode="exact", continuous=False)
     assert [r.cls for r in fast.configurations] == [r.cls for r in exact.configurations]
     assert [tuple(c.contact for c in r.contacts) for r in fast.configurations] == \
         [tuple(c.contact for c in r.contacts) for r in exact.configurations]
