@@ -62,7 +62,7 @@ def report(name: str, *, corrective: str | None = None, **options):
     return _REPORTS[key]
 
 
-def params(names):
-    """``pytest.param`` per example file name, the ``SLOW`` ones marked ``slow``."""
-    return [pytest.param(n, id=n, marks=[pytest.mark.slow] if file_name(n) in SLOW else [])
+def params(names, slow=SLOW):
+    """``pytest.param`` per example file name, those in ``slow`` marked ``slow``."""
+    return [pytest.param(n, id=n, marks=[pytest.mark.slow] if file_name(n) in slow else [])
             for n in names]

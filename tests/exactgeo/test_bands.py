@@ -637,6 +637,7 @@ def test_segment_membership_equals_oracle(P, cone, data):
         assert wit.in_band is not None and wit.outside is not None
 
 
+@pytest.mark.slow
 @given(polygons(), maybe_cone, st.data())
 def test_polygons_in_window_cover_band_exactly(P, cone, data):
     """The drawing polygons: a point of the window is in some polygon iff the oracle puts it

@@ -373,6 +373,7 @@ def test_orient2d_translation_invariant(mode, tri, t):
         assert orient2d(*moved) == orient2d(*tri)
 
 
+@pytest.mark.slow
 @modes
 @given(st.lists(st.tuples(exact_point, exact_point, exact_point), min_size=0, max_size=12))
 def test_orient2d_many_matches_scalar_object_arrays(mode, tris):
@@ -663,6 +664,7 @@ def test_det3_matches_oracle_and_symmetries(mode, m):
         assert det3_sign([list(col) for col in zip(*m)]) == s
 
 
+@pytest.mark.slow
 @modes
 @given(st.lists(st.one_of(exact_matrix, float_matrix), min_size=1, max_size=10))
 def test_det3_many_matches_scalar(mode, ms):
@@ -696,6 +698,7 @@ class LineObj:
         self.a, self.b, self.c = a, b, c
 
 
+@pytest.mark.slow
 @modes
 @given(st.lists(st.tuples(st.tuples(exact_num, exact_num, exact_num), exact_point), min_size=1, max_size=6))
 def test_side_of_line_many_matches_scalar(mode, rows):

@@ -107,6 +107,7 @@ def test_arguments_expand_in_order_given(tmp_path):
 # ------------------------------------------------------------------ command line, serial
 
 
+@pytest.mark.slow
 def test_entries_are_the_single_task_reports_in_the_order_given(capsys, singles):
     paths = [EXAMPLES / n for n in reversed(NAMES)]
     code, out, err = run(capsys, "verify", *paths, "--jobs", "1", "--format", "json")
@@ -163,6 +164,7 @@ def test_plot_needs_a_single_task(capsys, tmp_path):
 # ------------------------------------------------------------------ real Dask clusters
 
 
+@pytest.mark.slow
 def test_local_cluster_gives_the_serial_results_and_keeps_stdout_clean(capsys, serial_entries):
     code, out, err = run(capsys, "verify", EXAMPLES, "--jobs", "2", "--format", "json",
                          "--progress")
@@ -185,6 +187,7 @@ def separate_cluster():
         s.connect(("127.0.0.1", port))
 
 
+@pytest.mark.slow
 def test_separate_scheduler_gives_the_serial_results(capsys, serial_entries, separate_cluster):
     code, out, err = run(capsys, "verify", EXAMPLES, "--scheduler", separate_cluster,
                          "--format", "json")
@@ -201,6 +204,7 @@ def _no_times(d):
     return d
 
 
+@pytest.mark.slow
 def test_margin_on_a_separate_cluster_equals_the_serial_margin(separate_cluster):
     task = load_task(EXAMPLES / "peg_in_hole_ambiguous.toml")
     opts = dict(precision=fmpq(1, 4), max_scale=2)

@@ -158,6 +158,7 @@ def assert_not_less_conservative(exact, fast, where):
 
 
 # --------------------------------------------------------------------------- (a) S sound
+@pytest.mark.slow
 @pytest.mark.parametrize("name", sorted(TASKS))
 def test_fast_S_contains_exact_S(name):
     """(a) Every contact the exact identification finds compatible (and every touching
@@ -180,6 +181,7 @@ def test_fast_S_contains_exact_S(name):
 
 
 # --------------------------------------------------------------------------- (b), (c)
+@pytest.mark.slow
 @pytest.mark.parametrize("name,n", [("walls", 30), ("walls0", 30), ("floor", 30),
                                     ("floor0", 30), ("chamfer", 60), ("lshape", 60)])
 def test_regions_corrective_and_classes_agree_with_exact(name, n):

@@ -123,6 +123,7 @@ HEIGHTS = ["-3.55", "-3.9", "-4.05", "-4.3"]
 CASES = [("0", "0", "0.3"), ("0.004", "0", "0.3"), ("0", "0.002", ["0.2", "0.4"])]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("th,obs_th,mu", CASES)
 def test_constrained_answers_hold_on_exact_realizations(th, obs_th, mu):
     task = parse_task(spec(th, obs_th, mu))

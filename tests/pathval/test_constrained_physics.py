@@ -27,6 +27,7 @@ import numpy as np
 import pytest
 
 pytest.importorskip("pymunk")
+pytestmark = pytest.mark.slow  # pymunk rollouts
 
 from pathval.report.path_report import evaluate_path  # noqa: E402
 from pathval.simulation import default_tolerances, realization_rng, sample_realization  # noqa: E402

@@ -175,6 +175,7 @@ def test_free_piece_with_contacts_only_broken(name, example_report):
             assert all(cr.region.label == 0 for cr in p.result.contacts)
 
 
+@pytest.mark.slow
 def test_independent_check_slice():
     """A deterministic slice of tools/check_continuous.py: no FREE piece of 16 generated
     tasks lets a realization touch an obstacle (mpmath verdicts), some pieces come near
@@ -185,6 +186,7 @@ def test_independent_check_slice():
     assert stats["near"] >= 5 and stats["hidden"] >= 1 and stats["tasks"] >= 14
 
 
+@pytest.mark.slow
 def test_independent_check_catches_a_broken_piece_evaluation(monkeypatch):
     """Break the code on purpose: evaluate every piece at its start only (what a sampling
     checker does). The same slice must then find violations; fails if the oracle cannot

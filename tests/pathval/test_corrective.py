@@ -216,6 +216,7 @@ def _hard_cases():
         yield name, hard_spec(mu, th, oth), mus, F(th), F(oth), commands
 
 
+@pytest.mark.slow
 def test_error_corrective_hard_cases_hold_on_exact_contact_realizations():
     """Every TRUE must give E <= 0 (the distance to the nominal path does not grow) at
     every sampled exact contact configuration and friction value, every FALSE E > 0 at

@@ -247,6 +247,7 @@ def _enclosed(iv, x):
     return iv is not None and Q(iv.lo) <= Q(x.numerator) / Q(x.denominator) <= Q(iv.hi)
 
 
+@pytest.mark.slow
 def test_d_against_exact_co_occurrence_and_reactions():
     rng = random.Random(2026)
     told = pooled = found_together = inside = 0
@@ -325,6 +326,7 @@ def _classes_and_d(task, smp):
     return [r.cls for r in rs], [r.distinguishable for r in rs]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("hw", ["5.5", "5.3"])
 def test_a_better_sensor_never_makes_a_verdict_less_certain(hw):
     """e1 < e2: d(e2) TRUE implies d(e1) TRUE, and no sample is GUARDED at e2 but

@@ -20,7 +20,7 @@ from exactgeo import Truth
 
 from pathval import load_task
 from pathval.report.path_report import evaluate_path
-from tests.shared_reports import params
+from tests.shared_reports import SLOW, params
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
@@ -228,7 +228,7 @@ def test_bundled_example(_report):
     assert rep2.path_class == "compliant" and rep2.counts == rep.counts
 
 
-@pytest.mark.parametrize("name", params(sorted(GOLDEN)))
+@pytest.mark.parametrize("name", params(sorted(GOLDEN), slow=SLOW | {"peg_in_hole_ambiguous.toml"}))
 def test_fast_path_and_exact_path_agree_on_every_sample(name, _report, example_report):
     """The default (vectorised, certified) evaluation and the exact-only evaluation give
     every sample the same class and the same contacts (fails if the fast path decided

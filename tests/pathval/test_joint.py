@@ -58,6 +58,7 @@ def test_one_contact_agrees_with_the_single_contact_solution():
     assert seen >= {-1, 0, 1, 2, 3, 4, 5, 6}, seen
 
 
+@pytest.mark.slow
 def test_generated_two_contact_cases_agree_with_the_complementarity_oracle():
     counts, bad = check_joint.run(4, seed=3, verbose=False)
     assert not bad, bad[:3]

@@ -247,6 +247,7 @@ def _reverify(task, keys, scale):
     return evaluate_path(scale_task(task, {k: scale for k in keys}))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("path", [COMPLIANT, AMBIGUOUS])
 def test_margin_of_an_example_is_reverified_independently(path):
     task = load_task(path)
@@ -303,6 +304,7 @@ def _digest(p: Path):
     return hashlib.sha256(p.read_bytes()).hexdigest(), p.stat().st_mtime_ns
 
 
+@pytest.mark.slow
 def test_cli_margin_json_write_scaled_and_reverify(tmp_path, capsys):
     before = _digest(COMPLIANT)
     out_file = tmp_path / "scaled.toml"

@@ -648,6 +648,7 @@ def _near_border_command(rng, d, nu, mu, b, bt, eps):
     return (g[0] / b, g[1] / b, g[2] / bt)
 
 
+@pytest.mark.slow
 def test_motion_region_sound_with_uncertainty(record_property):
     """Soundness: when motion_region certifies a label k >= 0 under uncertainty, every
     sampled exact realization in which the contact occurs has oracle label k. Fails on an
@@ -812,6 +813,7 @@ def _within_bounds(spec, R):
     return ok
 
 
+@pytest.mark.slow
 def test_proven_witnesses_are_real_contacts(record_property):
     """Every proven witness (MotionRegion.occurs) is checked independently, in 50-digit
     mpmath from the task's raw numbers: both ends of each segment respect every bound of

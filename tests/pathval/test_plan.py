@@ -56,6 +56,7 @@ def test_plan_finds_a_path_that_verify_accepts(capsys, tmp_path):
     assert hashlib.sha256(COMPLIANT.read_bytes()).hexdigest() == before
 
 
+@pytest.mark.slow
 def test_library_plan_every_motion_certified():
     task = load_task(COMPLIANT)
     r = plan(task, (-1, "-1.5", 0), start=(-10, 6, 0), time_limit=60, seed=2)
@@ -67,6 +68,7 @@ def test_library_plan_every_motion_certified():
         assert evaluate_path(seg).path_class in ("free", "compliant")
 
 
+@pytest.mark.slow
 def test_an_opening_narrower_than_the_uncertainty_has_no_certified_path(capsys, tmp_path):
     code, out, err = run(capsys, "plan", TIGHT, "--start=0,5,0", "--goal=0,-3.25,0",
                          "--time", 2, "--format", "json")
@@ -100,6 +102,7 @@ def test_plan_refuses_to_write_over_the_task_file(capsys, tmp_path):
     assert f.read_bytes() == COMPLIANT.read_bytes()
 
 
+@pytest.mark.slow
 def test_a_goal_inside_an_obstacle_is_refused_honestly(capsys):
     code, out, err = run(capsys, "plan", COMPLIANT, "--goal=-20,-10,0", "--format", "json")
     d = json.loads(out)

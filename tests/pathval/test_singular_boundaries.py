@@ -96,6 +96,7 @@ def test_issue_task_has_a_verdict(tmp_path, capsys):
 SLICE = [95, 129, 143, 0, 1, 2, 3, 4, 5, 6, 7, 8, 10, 13, 23, 106]
 
 
+@pytest.mark.slow
 def test_generated_tasks_near_singular_boundaries(tmp_path):
     tool = _tool()
     results = [tool.run_case(17, i, tmp_path) for i in SLICE]

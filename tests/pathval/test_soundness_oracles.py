@@ -398,6 +398,7 @@ def test_bar_through_an_arm_is_colliding():
 # ----------------------------------------------------------------- the certain contact mode
 
 
+@pytest.mark.slow
 def test_certain_mode_holds_at_every_point_of_the_enclosure():
     """pathval.motion.corrective.margins picks the reaction of the one mode certain over an
     enclosure of the contact forms: the mode code of pathval.contacts.mechanics.modes_and_labels
