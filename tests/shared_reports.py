@@ -11,9 +11,10 @@ A test that patches the code under test (``monkeypatch``) evaluates its own task
 ``evaluate_path``, never through this cache: it would read, or leave behind, a report of
 the patched code.
 
-``SLOW`` names the examples whose evaluation takes seconds; ``params(names)`` parametrizes
-a test over examples and marks the slow ones ``slow``, so that the development loop's
-quick selection (``-m "not slow"``) leaves their evaluations out.
+``SLOW`` names the examples whose evaluation takes seconds, ``SLOW_EXACT`` those whose
+exact-only evaluation does; ``params(names)`` parametrizes a test over examples and marks
+the slow ones ``slow``, so that the development loop's quick selection (``-m "not slow"``)
+leaves their evaluations out.
 """
 from __future__ import annotations
 
@@ -23,8 +24,13 @@ import pytest
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 
-#: the examples whose evaluations take seconds each (the others: a fraction of a second)
-SLOW = frozenset({"peg_along_wall.toml", "peg_along_wall_tilted.toml", "peg_chamfer_insertion.toml"})
+#: the examples whose (default, certified) evaluation takes seconds (3.6 s of CPU; the
+#: others take under a second: tilted 0.8 s, ambiguous 0.5 s, chamfer 0.3 s, the rest < 0.1 s)
+SLOW = frozenset({"peg_along_wall.toml"})
+#: the examples whose exact-only evaluation takes a second or more (tilted 5 s, ambiguous
+#: 2.9 s, chamfer 1.1 s, the flush wall more; measured on a loaded machine)
+SLOW_EXACT = SLOW | {"peg_along_wall_tilted.toml", "peg_in_hole_ambiguous.toml",
+                     "peg_chamfer_insertion.toml"}
 
 _TASKS: dict = {}
 _REPORTS: dict = {}

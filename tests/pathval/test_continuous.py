@@ -99,7 +99,7 @@ def test_thin_wall_cli_exit_1(tmp_path):
 
 
 #: Every example, by file name: each test reads the session's report of the example
-#: (tests/shared_reports.py); the sliding examples of issue 12 are long and marked slow.
+#: (tests/shared_reports.py); the flush-wall slide of issue 12 is long and marked slow.
 EXAMPLES = sorted(p.name for p in (ROOT / "examples").glob("*.toml"))
 
 

@@ -20,7 +20,7 @@ from exactgeo import Truth
 
 from pathval import load_task
 from pathval.report.path_report import evaluate_path
-from tests.shared_reports import SLOW, params
+from tests.shared_reports import SLOW_EXACT, params
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
@@ -158,7 +158,6 @@ def test_flush_wall_slide_is_compliant_and_the_paper_cannot_say_so(_report, exam
     assert paper.counts["compliant"] == 0
 
 
-@pytest.mark.slow
 def test_single_corner_slides_turn_and_are_not_certified(_report, example_report):
     """The tilted peg (one corner on the wall) and the chamfer-following insertion (one
     corner on the chamfer): the single corner's reaction turns the peg, so realizations
@@ -228,7 +227,7 @@ def test_bundled_example(_report):
     assert rep2.path_class == "compliant" and rep2.counts == rep.counts
 
 
-@pytest.mark.parametrize("name", params(sorted(GOLDEN), slow=SLOW | {"peg_in_hole_ambiguous.toml"}))
+@pytest.mark.parametrize("name", params(sorted(GOLDEN), slow=SLOW_EXACT))
 def test_fast_path_and_exact_path_agree_on_every_sample(name, _report, example_report):
     """The default (vectorised, certified) evaluation and the exact-only evaluation give
     every sample the same class and the same contacts (fails if the fast path decided
