@@ -38,7 +38,7 @@ OPTIONAL = {"pathval.report.plot", "pathval.report.contact_plot", "exactgeo.hull
 
 #: The one import of pathval's own code inside a function, with the reason: the figure of
 #: ``pathval explain --plot`` draws a placeholder when the dual-plane module cannot be
-#: imported (tests/pathval/test_cli.py::test_explain_plot_without_dualplane); not a cycle
+#: imported (tests/pathval/interface/test_cli.py::test_explain_plot_without_dualplane); not a cycle
 #: (the two modules are siblings in report).
 GUARDED_IMPORTS = {("pathval.report.contact_plot", "pathval.report.dualplane_plot")}
 

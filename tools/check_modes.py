@@ -2,7 +2,7 @@
 
 Run ``python tools/check_modes.py [--near N]``. Tasks: every bundled task file
 (examples/, pathval/data/, tests/pathval/data/) on its discretized path, and the generated
-tasks of tests/pathval/test_certified_mode_vs_exact.py (peg between walls, block on a floor, with and
+tasks of tests/pathval/evaluation/test_certified_mode_vs_exact.py (peg between walls, block on a floor, with and
 without uncertainty, chamfered hole, L-shape) on their paths plus N configurations near
 the contacts each. For every sample it compares the class of
 ``evaluate_samples(mode="certified")`` with ``mode="exact"`` (the same code in exact

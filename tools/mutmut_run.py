@@ -3,8 +3,8 @@
 Run once so far (mutmut 3.10, exactgeo/polygons.py, 948 mutants in 26 min: docs/testing.md).
 
     python tools/mutmut_run.py exactgeo/intervals.py tests/exactgeo/test_numbers_intervals.py
-    python tools/mutmut_run.py pathval/motion/corrective.py tests/pathval/test_corrective.py \
-        tests/pathval/test_soundness_oracles.py --max-children 1
+    python tools/mutmut_run.py pathval/motion/corrective.py tests/pathval/motion/test_corrective.py \
+        tests/pathval/evaluation/test_soundness_oracles.py --max-children 1
 
 mutmut mutates every expression of the module (operators, constants, comparisons,
 arguments...), so it reaches far more places than the curated list of tools/mutate.py,

@@ -29,7 +29,7 @@ Usage::
 Runs every task in-process through :func:`pathval.cli.main` (``verify --format json``
 and ``explain --format json``) and prints the counts. Exit status 0 when every run
 answered 0 or 1 and the oracle found nothing; 1 otherwise. The test suite runs a small
-deterministic slice (``tests/pathval/test_singular_boundaries.py``).
+deterministic slice (``tests/pathval/evaluation/test_singular_boundaries.py``).
 """
 
 from __future__ import annotations

@@ -5,13 +5,15 @@ several contacts (``joint``, its mode rule ``joint_modes``), the proof that a wi
 occurs (``witness``), the Error-Corrective margin of §3.3 (``corrective``) with the test of
 constrained motion (``constrained``) and the exact
 dual-plane construction of §4 (``decomposition``, ``dualplane``; its figure is in
-:mod:`pathval.report.dualplane_plot`).
+:mod:`pathval.report.dualplane_plot`), and the validated integration step of the reachable
+tube (``validated``: a priori enclosure, end enclosure, contraction, jam predicate).
 
 May use: :mod:`pathval.contacts`, :mod:`pathval.task`, :mod:`pathval.errors`,
 :mod:`pathval.limits`, :mod:`exactgeo`.
 """
 
-from . import regions, witness, constrained, corrective, decomposition, dualplane, joint_modes, joint
+from . import (regions, witness, constrained, corrective, decomposition, dualplane, joint_modes, joint,
+               validated)
 from .regions import (
     MotionRegion,
     motion_region,
@@ -66,6 +68,7 @@ from .dualplane import (
 )
 
 __all__ = [
+    "validated",
     "MotionRegion",
     "motion_region",
     "witnessed_region",

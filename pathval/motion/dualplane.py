@@ -49,7 +49,7 @@ sticking forces are combinations of ``±T'_r`` with the *antipodes* of FC):
 
 For a well-posed contact (``μ |⟨N, T⟩| < ⟨N, N⟩``) these seven sets partition the signed
 plane and the label equals the exact damping solution's (``proofs/dual_partition.py``,
-``tests/pathval/test_motion_oracle.py``). For an ill-posed contact the mode sets overlap;
+``tests/pathval/motion/test_motion_oracle.py``). For an ill-posed contact the mode sets overlap;
 :func:`region_by_dual_plane` then reads the valid modes off the same lines and returns the
 single valid mode's label or −1.
 """

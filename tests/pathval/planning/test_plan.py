@@ -26,7 +26,7 @@ from pathval.planning.output import write_planned_task
 from pathval.report.path_report import evaluate_path
 from pathval.task.loader import load_task
 
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
 COMPLIANT = EXAMPLES / "peg_in_hole_compliant.toml"
 TIGHT = EXAMPLES / "peg_in_hole_ambiguous.toml"  # uncertainty 0.55 > clearance 0.5
 

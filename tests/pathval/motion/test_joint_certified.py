@@ -22,7 +22,7 @@ from pathval.evaluation.evaluate import COMPLIANT, classify_configuration, evalu
 from pathval.motion.joint import certified_joint_motion, joint_rule
 from pathval.task.loader import parse_task
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[3]
 sys.path.insert(0, str(ROOT / "tools"))
 import check_joint  # noqa: E402
 

@@ -35,7 +35,7 @@ from pathval.evaluation.evaluate import AMBIGUOUS, GUARDED, discretize_path, eva
 from pathval.task.loader import load_task
 from pathval.task.model import ForceBound
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[3]
 JAM = ROOT / "examples" / "peg_in_hole_jam.toml"
 
 SIDE = "object edge 3 on vertex 6 of 'hole'"  # the hole's left lip on the peg's left edge

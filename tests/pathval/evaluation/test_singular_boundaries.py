@@ -31,10 +31,10 @@ from exactgeo.errors import DegenerateError, SingularEnclosureError
 from pathval.cli import EXIT_INTERNAL, main
 from pathval.motion.corrective import stick_determinant
 from pathval.errors import CertificationError, InputError, InternalError, TaskError
-from pathval.failures import classify_failure
+from pathval.interface.failures import classify_failure
 from pathval.contacts.mechanics import contact_forms
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[3]
 
 ISSUE_TASK = """
 name = "spike-big-step"

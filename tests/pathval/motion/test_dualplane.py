@@ -268,7 +268,7 @@ def test_plot_dual_plane(tmp_path):
     from pathval.contacts.enclosures import BasicContact
     from pathval.report.dualplane_plot import plot_dual_plane
 
-    task = load_task(Path(__file__).parent / "data" / "peg_in_hole.toml")
+    task = load_task(Path(__file__).resolve().parents[1] / "data" / "peg_in_hole.toml")
     ct = BasicContact("vertex-edge", 0, "left", 2)
     fig, axs = plt.subplots(1, 2, figsize=(10, 5))
     part = plot_dual_plane(axs[0], task, (-10, 0, 0), ct, (0, -1, F(1, 1000)))

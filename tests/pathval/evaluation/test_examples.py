@@ -22,7 +22,7 @@ from pathval import load_task
 from pathval.report.path_report import evaluate_path
 from tests.shared_reports import SLOW_EXACT, params
 
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
 
 GOLDEN = {
     "peg_in_hole_compliant.toml": "compliant",

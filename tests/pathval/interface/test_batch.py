@@ -32,7 +32,7 @@ from pathval.margin import margin
 from pathval.parallel import ClusterError, SerialRunner, open_runner, separate_loopback_cluster
 from pathval.task.loader import load_task
 
-ALL_EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+ALL_EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
 #: The bundled examples a directory run is checked on: every one but the long sliding
 #: examples of issue 12 (each is verified alone by test_examples.py); the directory is a
 #: copy, so the glob of the command itself is what is tested.

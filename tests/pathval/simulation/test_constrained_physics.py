@@ -33,7 +33,7 @@ from pathval.report.path_report import evaluate_path  # noqa: E402
 from pathval.simulation import default_tolerances, realization_rng, sample_realization  # noqa: E402
 from pathval.task.loader import parse_task  # noqa: E402
 
-_TOOL = Path(__file__).resolve().parents[2] / "tools" / "check_constrained_physics.py"
+_TOOL = Path(__file__).resolve().parents[3] / "tools" / "check_constrained_physics.py"
 _spec = importlib.util.spec_from_file_location("check_constrained_physics", _TOOL)
 check = importlib.util.module_from_spec(_spec)
 sys.modules.setdefault("check_constrained_physics", check)

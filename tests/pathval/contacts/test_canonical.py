@@ -31,7 +31,7 @@ from pathval.evaluation.evaluate import identify_samples
 from pathval.report.path_report import evaluate_path
 from pathval.task.loader import parse_task, task_to_dict
 
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
 WEDGE = EXAMPLES / "guarded_wedge_on_floor.toml"
 
 

@@ -20,7 +20,7 @@ pytest.importorskip("pymunk")
 
 from pathval.task.loader import parse_task, task_from_toml_string  # noqa: E402
 
-_PATH = Path(__file__).resolve().parents[2] / "tools" / "canonical_tasks.py"
+_PATH = Path(__file__).resolve().parents[3] / "tools" / "canonical_tasks.py"
 _spec = importlib.util.spec_from_file_location("canonical_tasks", _PATH)
 ct = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(ct)

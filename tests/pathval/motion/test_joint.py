@@ -26,7 +26,7 @@ from pathval.contacts import mechanics
 from tests.pathval.oracles.joint_exact import (ILL_POSED, ILL_POSED_REASON, UNIQUE, contact_wrenches,
                                                feasible_point, joint_motion)
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[3]
 sys.path.insert(0, str(ROOT / "tools"))
 import check_joint  # noqa: E402
 

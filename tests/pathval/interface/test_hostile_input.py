@@ -34,7 +34,7 @@ from pathval.errors import TaskError
 from pathval.evaluation.evaluate import discretize_path
 from pathval.task.loader import load_task, parse_task, task_from_toml_string
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[3]
 SMALL = ROOT / "examples" / "guarded_wedge_on_floor.toml"
 
 

@@ -19,7 +19,7 @@ from pathval.task.model import PathSpec, Pose
 from pathval.task.loader import load_task, parse_task, task_to_dict
 from pathval.task.transform import TaskTransform, transform_task
 
-DATA = Path(__file__).parent / "data"
+DATA = Path(__file__).resolve().parents[1] / "data"
 TASKS = {name: load_task(DATA / f"{name}.toml") for name in ("peg_in_hole", "l_shape")}
 
 COS = [1, 0, -1, 0]

@@ -901,7 +901,7 @@ def test_witness_needs_the_object_clear_of_other_obstacles(intruder, proven):
     import tomllib
     from pathlib import Path
 
-    d = tomllib.loads((Path(__file__).parent / "data" / "witness_friction.toml").read_text())
+    d = tomllib.loads((Path(__file__).resolve().parents[1] / "data" / "witness_friction.toml").read_text())
     if intruder is not None:
         d["obstacle"].append(_square(*intruder))
     task = parse_task(d)
@@ -939,7 +939,7 @@ def _one_label_cases():
     import json
     from pathlib import Path
 
-    path = Path(__file__).parent / "data" / "one_label_and_undecided.json"
+    path = Path(__file__).resolve().parents[1] / "data" / "one_label_and_undecided.json"
     return json.loads(path.read_text())
 
 

@@ -35,7 +35,7 @@ from pathval.contacts.identification import identify_contacts
 from pathval.contacts.scene import Samples, params_of, scene_data
 from pathval.task.loader import load_task, parse_task
 
-DATA = Path(__file__).parent / "data"
+DATA = Path(__file__).resolve().parents[1] / "data"
 
 UNC = {"gripper": {"x": "0.05", "y": "0.05", "theta": "0.001"},
        "object_in_gripper": {"x": "0.05", "y": "0.05", "theta": "0.001"},
@@ -280,7 +280,7 @@ def test_float_geometry_contains_the_exact_enclosures(name):
 
 
 def _soundness_helpers():
-    path = Path(__file__).with_name("test_contacts_soundness.py")
+    path = Path(__file__).resolve().parents[1] / "contacts" / "test_contacts_soundness.py"
     spec = importlib.util.spec_from_file_location("_contacts_soundness_helpers", path)
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)

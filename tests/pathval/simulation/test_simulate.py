@@ -23,7 +23,7 @@ from pathval.simulation.montecarlo import is_defect, simulate
 from pathval.simulation.realization import realization_rng
 from pathval.task.loader import load_task, parse_task
 
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
 COMPLIANT = EXAMPLES / "peg_in_hole_compliant.toml"
 GUARDED = EXAMPLES / "guarded_wedge_on_floor.toml"
 

@@ -23,7 +23,7 @@ from pathval.report.path_report import evaluate_path
 from pathval.task.loader import parse_task
 from tests.shared_reports import params
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[3]
 sys.path.insert(0, str(ROOT / "tools"))
 import check_continuous as oracle  # noqa: E402
 

@@ -37,7 +37,7 @@ from pathval.margin import (
 from pathval.report.path_report import evaluate_path
 from pathval.task.loader import load_task, task_from_toml_string, task_to_dict
 
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
 COMPLIANT = EXAMPLES / "peg_in_hole_compliant.toml"
 AMBIGUOUS = EXAMPLES / "peg_in_hole_ambiguous.toml"
 

@@ -17,7 +17,7 @@ import pytest
 
 from pathval.cli import main
 
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
 GUARDED = EXAMPLES / "guarded_wedge_on_floor.toml"
 FREE = EXAMPLES / "free_cluttered.toml"
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
@@ -379,7 +379,7 @@ def test_subprocess_exit_codes_and_no_traceback(tmp_path):
     assert p.returncode == 2 and "Traceback" not in p.stderr
 
 
-WITNESS = Path(__file__).resolve().parent / "data" / "witness_friction.toml"
+WITNESS = Path(__file__).resolve().parents[1] / "data" / "witness_friction.toml"
 
 
 def test_explain_proven_witness(capsys):

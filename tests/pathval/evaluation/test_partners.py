@@ -23,7 +23,7 @@ from pathval.contacts.canonical import canonical_task
 from pathval.contacts.features import BasicContact
 from pathval.evaluation.partners import lone_impossible
 
-WALL = Path(__file__).resolve().parents[2] / "examples" / "peg_along_wall.toml"
+WALL = Path(__file__).resolve().parents[3] / "examples" / "peg_along_wall.toml"
 LOW = BasicContact("vertex-edge", 0, "wall", 1)
 HIGH = BasicContact("vertex-edge", 3, "wall", 1)
 

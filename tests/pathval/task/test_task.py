@@ -26,7 +26,7 @@ from pathval.errors import PathvalError, TaskError, TaskFileNotFound, Unsupporte
 from pathval.task.model import Control, ForceBound, Pose, PoseBound
 from pathval.task.loader import load_task, parse_task, task_from_toml_string, task_to_dict
 
-DATA = Path(__file__).parent / "data"
+DATA = Path(__file__).resolve().parents[1] / "data"
 EXAMPLE = DATA / "peg_in_hole.toml"
 EXAMPLE_TEXT = EXAMPLE.read_text()
 

@@ -20,7 +20,7 @@ from pathval.evaluation import run as run_mod
 from pathval.evaluation.evaluate import ConfigurationResult, path_class_of
 from pathval.report.path_report import configuration_as_dict, evaluate_path
 
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
 CLASSES = ("free", "compliant", "guarded", "ambiguous", "colliding")
 
 

@@ -233,7 +233,7 @@ from pathval.errors import TaskError  # noqa: E402
 from pathval.motion.corrective import CORRECTIVE_METHODS  # noqa: E402
 from pathval.task.loader import CORRECTIVE_CHOICES, task_to_dict  # noqa: E402
 
-WALL = Path(__file__).resolve().parents[2] / "examples" / "peg_along_wall.toml"
+WALL = Path(__file__).resolve().parents[3] / "examples" / "peg_along_wall.toml"
 
 
 def test_the_task_key_chooses_the_test():
