@@ -180,9 +180,9 @@ def test_summary_text(scripted):
 
 
 @pytest.fixture(scope="module")
-def guarded_report():
-    task = load_task(EXAMPLES / "guarded_wedge_on_floor.toml")
-    return task, evaluate_path(task)
+def guarded_report(example_task, example_report):
+    """The wedge's task and its report, shared with every test of the session."""
+    return example_task("guarded_wedge_on_floor"), example_report("guarded_wedge_on_floor")
 
 
 def test_json_round_trip(guarded_report):
@@ -251,13 +251,12 @@ def test_stop_at_first_ambiguous_skips_the_rest_on_the_fast_path(monkeypatch):
     assert sum(seen) == min(full.total_samples, (first // 64 + 1) * 64) < full.total_samples
 
 
-def test_json_witness_proofs_only_at_the_first_blocking_configurations():
+def test_json_witness_proofs_only_at_the_first_blocking_configurations(example_task, example_report):
     """The report's JSON attempts witness proofs at the first prove_witnesses blocking
     configurations and marks the rest as not attempted (null), so a long path with many
     witnesses stays fast; with the default every blocking witness of the ambiguous peg
     is attempted (and, docs/model.md, not proven)."""
-    task = load_task(EXAMPLES / "peg_in_hole_ambiguous.toml")
-    rep = evaluate_path(task)
+    task, rep = example_task("peg_in_hole_ambiguous"), example_report("peg_in_hole_ambiguous")
 
     def proven(d):
         return [c["witness_proven"] for r in d["configurations"] for c in r["contacts"]
