@@ -2,7 +2,8 @@
 :mod:`pathval.simulation`'s).
 
 Exit codes: 0 every rollout succeeded; 1 some rollout failed (jam, penetration, goal
-missed) and none contradicts the certified verdict; 2 bad input or usage (also: pymunk
+missed; confirmed at a halved time step) or did not converge, and none contradicts the
+certified verdict; 2 bad input or usage (also: pymunk
 missing); 3 a DEFECT, a failed rollout of a path certified free or compliant (or a
 penetration on a guarded one), printed with the seed and index that reproduce it, or an
 internal failure.
@@ -14,7 +15,7 @@ import json
 
 from ..errors import InputError
 from ..simulation.engine import require_pymunk
-from ..simulation.montecarlo import simulate
+from ..simulation.montecarlo import MAX_HALVINGS, simulate
 from ..simulation.plot import plot_rollouts
 from ..task.loader import load_task
 from .files import check_plot_target, write_plot
@@ -34,9 +35,12 @@ def add_parser(sub) -> None:
         help="Monte-Carlo rollouts of the damping controller in a physics engine (pymunk)",
         description="Run N rollouts of the damping controller along TASK's nominal path in "
                     "the pymunk engine, each in a realization of the uncertainty drawn within "
-                    "the task's bounds, and set them beside the certified verdict. Exit code 0 "
-                    "every rollout succeeded, 1 some failed, 2 bad input, 3 a DEFECT (a failed "
-                    "rollout of a path certified free or compliant) or an internal failure.")
+                    "the task's bounds, and set them beside the certified verdict. A rollout's "
+                    "outcome counts once two consecutive time steps agree on it: every failure "
+                    "is re-run at dt/2, and a changing outcome at ever halved steps (up to "
+                    "--max-halvings). Exit code 0 every rollout succeeded, 1 some failed or "
+                    "did not converge, 2 bad input, 3 a DEFECT (a failed rollout of a path "
+                    "certified free or compliant) or an internal failure.")
     s.add_argument("task", metavar="TASK", help="task file")
     s.add_argument("--rollouts", type=int_option("--rollouts"), default=100, metavar="N",
                    help="number of rollouts (default 100)")
@@ -48,8 +52,15 @@ def add_parser(sub) -> None:
                    help="time step: the largest motion of a point of the object per engine "
                         "step, in the task's length unit (default: the path step / 10)")
     s.add_argument("--step-check", type=int_option("--step-check", 0), default=10, metavar="K",
-                   help="re-run the first K rollouts (and the failed ones) with dt/2 to check "
-                        "the quasi-static regime (default 10; 0: skip)")
+                   help="also re-run the K successful rollouts with the longest contact with "
+                        "dt/2 to check the quasi-static regime (default 10; 0: skip; failed "
+                        "rollouts are always re-run)")
+    s.add_argument("--max-halvings", type=int_option("--max-halvings", 1), default=MAX_HALVINGS,
+                   metavar="H",
+                   help="a rollout whose outcome changes when the step is halved is re-run at "
+                        "dt/4, dt/8, ... until two consecutive steps agree, at most H halvings "
+                        f"(default {MAX_HALVINGS}: down to dt/{2 ** MAX_HALVINGS}); beyond it the "
+                        "rollout is reported 'not converged'")
     s.add_argument("--no-verify", action="store_true",
                    help="skip the certified verification (no path class, no defect check)")
     s.add_argument("--format", choices=("text", "json"), default="text")
@@ -72,7 +83,8 @@ def run(args, out, err, ctx) -> int:
                       "rollout")
     try:
         rep = simulate(task, args.rollouts, seed=args.seed, dt=args.dt, index=args.index,
-                       step_check=args.step_check, verify=not args.no_verify, progress=bar)
+                       step_check=args.step_check, verify=not args.no_verify, progress=bar,
+                       max_halvings=args.max_halvings)
     finally:
         bar.close()
     if args.plot:
