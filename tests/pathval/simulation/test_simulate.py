@@ -230,3 +230,146 @@ def test_numbers_beyond_the_float_engines_are_bad_input(capsys, tmp_path):
     f.write_text(BOX_ON_FLOOR.format(mu="0.3", y0="0").replace("[-50, -5]", '["-1e50", -5]'))
     code, out, err = run(capsys, "simulate", f)
     assert code == 2 and "computes in floats" in err and "Traceback" not in err
+
+
+# ------------------------------------------------------------ step convergence
+
+CHAMFER = EXAMPLES / "peg_chamfer_insertion.toml"
+
+
+def _scaled_outcomes(monkeypatch, outcome_at):
+    """Make every rollout of :func:`simulate` end as ``outcome_at(k)`` (None: success) at
+    the step ``dt / 2**k`` (the engine still runs; only the outcome is replaced)."""
+    from dataclasses import replace
+
+    from pathval.simulation import montecarlo
+
+    real_rollout = montecarlo.rollout
+
+    def fake(task, realization, *, tolerances):
+        r = real_rollout(task, realization, tolerances=tolerances)
+        base = tolerances.base_dt or tolerances.dt
+        k = round(math.log2(base / tolerances.dt))
+        kind = outcome_at(k)
+        return replace(r, succeeded=kind is None, failure=kind,
+                       reason=None if kind is None else f"{kind}: forced at dt/2**{k}")
+    monkeypatch.setattr(montecarlo, "rollout", fake)
+
+
+def test_a_failure_that_a_smaller_step_removes_is_a_converged_success():
+    """Rollout 3 (seed 0) of the chamfer insertion misses the goal at the default step and
+    succeeds at dt/2, dt/4 (and finer): it is reported as a success and listed as an
+    artefact of the step, with the steps tried. Fails if a failure at dt is reported
+    without a halved-step confirmation, or if the artefact is not counted."""
+    task = load_task(CHAMFER)
+    tol = default_tolerances(task)
+    real = sample_realization(task, realization_rng(0, 3), seed=0, index=3)
+    assert rollout(task, real, tolerances=tol).failure == "goal missed"  # the case holds
+    rep = simulate(task, seed=0, index=3, verify=False, step_check=0)
+    assert rep.rollouts == rep.succeeded == 1 and rep.failures == [] and rep.exit_code == 0
+    assert rep.not_converged == [] and [a["index"] for a in rep.artefacts] == [3]
+    a = rep.artefacts[0]
+    assert a["at_dt"] == "goal missed" and a["converged_dt"] == tol.dt / 2
+    assert [o for _, o in a["steps"]] == ["goal missed", "success", "success"]
+    d = rep.as_dict()
+    assert d["failed"] == 0 and d["artefacts_removed"] == 1
+    assert d["convergence"]["steps_used"] == [{"dt": tol.dt / 4, "rollouts": 1}]
+
+
+def test_a_certain_jam_stays_a_failure_at_every_step():
+    """The box pressed into the floor with µ = 1.5 jams whatever the step: at dt, dt/2
+    (which confirms it: a converged failure) and at dt/4 … dt/16 too. Fails if a
+    genuine failure is explained away by the convergence, or if its confirmation is not
+    recorded."""
+    task = _box("1.5")
+    rep = simulate(task, 2, seed=0, verify=False, step_check=0)
+    assert rep.succeeded == 0 and len(rep.failures) == 2 and rep.exit_code == 1
+    assert rep.artefacts == [] and rep.not_converged == [] and rep.kinds == {"jam": 2}
+    dt = rep.tolerances.dt
+    assert rep.failures[0]["steps"] == [(dt, "jam"), (dt / 2, "jam")]
+    assert rep.failures[0]["dt"] == dt
+    real = sample_realization(task, realization_rng(0, 0), seed=0, index=0)
+    tol = rep.tolerances
+    for _ in range(4):
+        tol = tol.halved()
+        assert rollout(task, real, tolerances=tol).failure == "jam"
+
+
+def test_an_outcome_that_never_settles_is_not_converged(monkeypatch):
+    """Forced: every rollout fails at dt/2**k for even k and succeeds for odd k, so no two
+    consecutive steps agree. With the bound of 3 halvings each rollout is run at dt … dt/8
+    and reported "not converged": not a failure, not a success, not a defect (the path
+    is certified compliant), exit code 1. Fails if the bound is not kept (more runs), or
+    if such a rollout is counted as a failure, a success or a defect."""
+    _scaled_outcomes(monkeypatch, lambda k: "goal missed" if k % 2 == 0 else None)
+    rep = simulate(load_task(COMPLIANT), 3, seed=0, step_check=0, max_halvings=3)
+    assert rep.path_class == "compliant"
+    assert rep.succeeded == 0 and rep.failures == [] and rep.defects == []
+    assert len(rep.not_converged) == 3 and rep.exit_code == 1
+    dt = rep.tolerances.dt
+    assert [d for d, _ in rep.not_converged[0]["steps"]] == [dt, dt / 2, dt / 4, dt / 8]
+    d = rep.as_dict()
+    assert d["not_converged"] == 3 and d["failed"] == 0 and d["rollouts"] == 3
+    assert "not converged 3" in rep.summary()
+
+
+def test_an_artefact_on_a_certified_path_is_no_defect(monkeypatch):
+    """Forced: every rollout of the compliant peg misses the goal at dt only. Each is
+    re-run, succeeds at dt/2 and dt/4, and counts as a success: no failure, no DEFECT,
+    exit code 0. Fails if a defect is declared on an unconfirmed failure."""
+    _scaled_outcomes(monkeypatch, lambda k: "goal missed" if k == 0 else None)
+    rep = simulate(load_task(COMPLIANT), 4, seed=0, step_check=0)
+    assert rep.path_class == "compliant" and rep.defects == [] and rep.exit_code == 0
+    assert rep.succeeded == 4 and len(rep.artefacts) == 4 and rep.failures == []
+
+
+@pytest.mark.parametrize("later, want", [("jam", "jam"), ("once", "success")])
+def test_a_sampled_success_that_changes_at_half_the_step_is_converged(monkeypatch, later,
+                                                                      want):
+    """Forced: rollouts succeed at dt and fail (jam) at dt/2, then jam at every finer step
+    (``jam``) or succeed again (``once``). The step-check sample (2 rollouts) is converged:
+    a confirmed jam is a failure (and a defect on the compliant path), a jam only at dt/2
+    stays a success. Fails if the quasi-static check's disagreement is not followed up."""
+    _scaled_outcomes(monkeypatch, lambda k: None if k == 0 else
+                     "jam" if later == "jam" or k == 1 else None)
+    rep = simulate(load_task(COMPLIANT), 3, seed=0, step_check=2)
+    sc = rep.step_check
+    assert sc["checked"] == 2 and sc["agree"] == 0
+    assert {d["converged"] for d in sc["disagreements"]} == {want}
+    if want == "jam":
+        assert rep.succeeded == 1 and len(rep.failures) == 2 and len(rep.defects) == 2
+        assert rep.exit_code == 3
+    else:
+        assert rep.succeeded == 3 and rep.failures == [] and rep.exit_code == 0
+    assert rep.succeeded + len(rep.failures) + len(rep.not_converged) == 3
+
+
+def test_the_same_seed_gives_the_same_report():
+    """Two runs of 12 chamfer rollouts (rollout 3 among them: an artefact) with seed 0
+    give the same JSON but for the times. Fails if the convergence draws anything anew
+    or depends on the order of the work."""
+    task = load_task(CHAMFER)
+
+    def once():
+        d = simulate(task, 12, seed=0, step_check=3).as_dict()
+        d.pop("time")
+        return json.dumps(d, sort_keys=True, default=str)
+    assert once() == once()
+
+
+def test_max_halvings_is_checked(capsys):
+    code, out, err = run(capsys, "simulate", COMPLIANT, "--max-halvings", 0)
+    assert code == 2 and "--max-halvings" in err
+    code, out, err = run(capsys, "simulate", COMPLIANT, "--max-halvings", 11)
+    assert code == 2 and "--max-halvings" in err and "Traceback" not in err
+
+
+@pytest.mark.slow
+def test_the_chamfer_insertion_reports_no_artefact_as_a_failure(capsys):
+    """The issue's case: 100 rollouts of the chamfer insertion at the default step; 3 miss
+    the goal at dt and none once the step is halved. Fails if any of them is reported
+    as a failed rollout."""
+    code, out, err = run(capsys, "simulate", CHAMFER, "--rollouts", 100, "--format", "json")
+    d = json.loads(out)
+    assert d["failed"] == 0 and d["failures"] == [] and d["not_converged"] == 0
+    assert d["artefacts_removed"] == 3 and d["succeeded"] == 100 and code == 0
