@@ -124,6 +124,7 @@ class SimulationReport:
     defects: list = field(default_factory=list)
     step_check: dict = field(default_factory=dict)
     time_rollouts: float = 0.0
+    time_reruns: float = 0.0
     time_verification: float = 0.0
     kept: list = field(default_factory=list)
     engine: str = ""
@@ -175,7 +176,8 @@ class SimulationReport:
             "step_check": self.step_check,
             "convergence": self.convergence_dict(),
             "tolerances": self.tolerances.as_dict(),
-            "time": {"rollouts": self.time_rollouts, "verification": self.time_verification},
+            "time": {"rollouts": self.time_rollouts, "verification": self.time_verification,
+                     "reruns": self.time_reruns},
             "exit_code": self.exit_code,
         }
 
@@ -204,7 +206,8 @@ class SimulationReport:
             lines.append(f"DEFECT: the path is certified {self.path_class} but rollout "
                          f"{d['index']} failed: {d['reason']}; reproduce with: pathval "
                          f"simulate {t.source or 'TASK'} --seed {d['seed']} --index {d['index']}")
-        lines.append(f"time: {self.time_rollouts:.2f} s for {self.rollouts} rollouts, "
+        lines.append(f"time: {self.time_rollouts:.2f} s for {self.rollouts} rollouts ("
+                     f"{self.time_reruns:.2f} s of it re-running at smaller steps), "
                      f"{self.time_verification:.2f} s for the certified verification")
         return "\n".join(lines)
 
@@ -341,7 +344,9 @@ def simulate(task, rollouts: int = 100, *, seed: int = 0, dt: float | None = Non
         rep.with_contact += bool(r.contact_time > 0)
         runs, converged = [r], True
         if rollout_outcome(r) != SUCCESS:
+            t1 = time.perf_counter()
             runs, converged = _converge(task, runs, max_halvings)
+            rep.time_reruns += time.perf_counter() - t1
             pairs[i] = _pair(i, runs, converged, L2)
         elif step_check > 0:
             item = (r.contact_time, -i, i, r)
@@ -356,7 +361,9 @@ def simulate(task, rollouts: int = 100, *, seed: int = 0, dt: float | None = Non
         if progress is not None:
             progress(k + 1, len(indices))
     if step_check > 0:
+        t1 = time.perf_counter()
         _check_sample(task, longest, pairs, tally, max_halvings, L2)
+        rep.time_reruns += time.perf_counter() - t1
         rep.step_check = _step_check(tol, longest, pairs)
     for lst in (rep.failures, rep.defects, rep.not_converged):
         lst.sort(key=lambda e: e["index"])

@@ -1,7 +1,8 @@
 """The figure of ``pathval simulate --plot``: rollouts over the scene (matplotlib).
 
 Drawing only (floats). Two panels: the scene with the nominal path, the traces of the
-object's reference point in every kept rollout (grey: succeeded, red: failed) and the
+object's reference point in every kept rollout (grey: succeeded, red: failed; a rollout
+re-run at smaller steps is drawn at the finest step it ran) and the
 realized object outlines at the end of a few rollouts; and a zoom on the places where
 rollouts started touching an obstacle (orange dots: the contact points), with the
 realized object outlines there (or on the path's end when no rollout touched).
@@ -84,9 +85,11 @@ def plot_rollouts(report, filename, *, outlines: int = 12) -> str:
               pad_frac=0.1, min_pad=0.0)
         az.set_title("zoom on the contacts (object outlines where contact begins)", fontsize=9)
         az.legend(loc="best", fontsize=8)
-        failed = report.rollouts - report.succeeded
+        failed = len(report.failures)
+        nc = len(getattr(report, "not_converged", ()))
         fig.suptitle(f"{task.name}: {report.rollouts} rollouts, {report.succeeded} succeeded, "
-                     f"{failed} failed; certified {report.path_class}", fontsize=11)
+                     f"{failed} failed" + (f", {nc} not converged" if nc else "")
+                     + f"; certified {report.path_class}", fontsize=11)
         fig.tight_layout()
         fig.savefig(filename)
     finally:
