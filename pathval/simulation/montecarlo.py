@@ -217,9 +217,9 @@ class SimulationReport:
                                                             reverse=True))
         lines = [f"step convergence (each failure confirmed at a halved step, up to "
                  f"{self.max_halvings} halvings, dt/{2 ** self.max_halvings} = "
-                 f"{dt / 2 ** self.max_halvings:.3g}): {len(self.failures)} converged "
-                 f"failures, {len(self.artefacts)} failures at dt removed by a smaller step, "
-                 f"{len(self.not_converged)} not converged; finest step run: {used or 'none'}"]
+                 f"{dt / 2 ** self.max_halvings:.3g}): converged failures {len(self.failures)}, "
+                 f"failures at dt removed by a smaller step {len(self.artefacts)}, not "
+                 f"converged {len(self.not_converged)}; finest step run: {used or 'none'}"]
         for a in self.artefacts[:5]:
             lines.append(f"  artefact of the step: rollout {a['index']} gives {a['at_dt']} at "
                          f"dt and success from dt {a['converged_dt']:.3g}")
