@@ -412,6 +412,7 @@ def _fan_sets(seed):
     return sets
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_fan_filtered_hull_equals_exact_oracle(seed, monkeypatch):
     """convex_hull / convex_hull_indices (box, fan filter rounds, vector chain) equal the
@@ -447,6 +448,7 @@ def test_fan_filtered_hull_equals_exact_oracle(seed, monkeypatch):
             assert max(calls) > planar._FAN_PROBE, (name, calls)
 
 
+@pytest.mark.slow
 def test_inside_fan_is_sound_near_edges_and_rays():
     """_inside_fan says "inside" only for points strictly inside the polygon (exact fmpq
     test against every edge), on points within a few ulps of its edges, its vertices and

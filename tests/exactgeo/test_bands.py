@@ -569,6 +569,7 @@ def boxes(draw, P, cone):
     return (min(a[0], b[0]), max(a[0], b[0])), (min(a[1], b[1]), max(a[1], b[1]))
 
 
+@pytest.mark.slow
 @given(polygons(), maybe_cone, st.data())
 def test_box_membership_equals_complete_oracle(P, cone, data):
     """contains_box equals the oracle's complete probe analysis, every witness returned is

@@ -163,6 +163,7 @@ def test_binary_ops_enclose_the_exact_result(a, b, op):
     check_predicates(fr, ex)
 
 
+@pytest.mark.slow
 @given(st.lists(st.tuples(intervals(), intervals()), min_size=1, max_size=5),
        st.sampled_from(sorted(OPS) + ["div", "square"]), st.sampled_from([1, 120]))
 def test_array_ops_enclose_the_exact_results(pairs, op, reps):

@@ -12,6 +12,7 @@ contact point is never certainly at the corner and the old answer stays.
 
 from __future__ import annotations
 
+import pytest
 import math
 import random
 
@@ -71,6 +72,7 @@ def _convex(rng, n, radius):
             return pts
 
 
+@pytest.mark.slow
 def test_generated_corners_on_corners_match_exact_overlap():
     """Random convex integer polygons, a vertex of the object put on a vertex of the
     obstacle, no uncertainty: "free" exactly when the interiors do not meet (shapely's

@@ -103,6 +103,7 @@ def test_thin_wall_cli_exit_1(tmp_path):
 EXAMPLES = sorted(p.name for p in (ROOT / "examples").glob("*.toml"))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", params(EXAMPLES))
 def test_segments_cover_the_path_in_order(name, example_task, example_report):
     """JSON "segments": in path order, without gaps, from the first configuration to the

@@ -14,6 +14,7 @@ What makes it fail: a partner not checked against the edge's extent, a slack tha
 the placement error, the rule applied with a tolerance or an orientation error.
 """
 
+import pytest
 import random
 from fractions import Fraction as F
 from pathlib import Path
@@ -193,6 +194,7 @@ def _alone_general(task, c, ci, cj, rng, n=300):
     return found
 
 
+@pytest.mark.slow
 def test_random_flush_faces_against_sampled_realizations():
     """Random flush faces on the four faces of a box, anywhere along them (also past their
     ends): every contact lone_impossible declares has no sampled realization where it

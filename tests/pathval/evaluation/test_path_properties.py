@@ -29,6 +29,7 @@ def test_rigid_motion_changes_nothing(name, turns, shift, mirror, example_task, 
     assert a.path_class == b.path_class
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", FAST + ["peg_in_hole_ambiguous.toml"])
 def test_larger_uncertainty_never_improves_the_verdict(name, example_task, example_report):
     task = example_task(name)

@@ -290,6 +290,7 @@ BLOCK = {"name": "block", "vertices": [[0, -10], [10, -10], [10, 0], [0, 0]], "t
 CORNER_SPEC = _task(SQUARE, [BLOCK], grip={"x": "0.05", "y": "0.05", "theta": "0.02"}, tol="0.01")
 
 
+@pytest.mark.slow
 def test_collision_status_agrees_with_sampled_realizations():
     """A grid of measured configurations around the corner and the top edge of a block,
     from well apart to deep inside. At each, 24 exact realizations: 'colliding' must
@@ -514,6 +515,7 @@ def test_proper_crossing_and_strict_inside_match_exact_oracles():
                 assert got is Truth.of(want), (poly, pt)
 
 
+@pytest.mark.slow
 def test_region_label_holds_at_every_point_of_the_enclosure():
     """pathval.contacts.mechanics.region_label on interval forms (what pathval.motion.regions certifies):
     a label k >= 0 must be the exact label at every point sampled independently inside

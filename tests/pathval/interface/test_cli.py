@@ -360,6 +360,7 @@ def _cli(*argv):
                           capture_output=True, text=True, timeout=120)
 
 
+@pytest.mark.slow
 def test_subprocess_exit_codes_and_no_traceback(tmp_path):
     """As the shell sees it: 0 for a feasible path, 1 for a colliding one, 2 for a bad
     file, with exactly one error line and no traceback."""

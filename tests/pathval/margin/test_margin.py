@@ -267,6 +267,7 @@ def test_margin_of_an_example_is_reverified_independently(path):
     assert first["index"] == above.blocking[0].index
 
 
+@pytest.mark.slow
 def test_per_source_margin_holds_the_other_sources_at_their_bounds():
     task = load_task(COMPLIANT)
     r = margin(task, precision=fmpq(1, 2), per_source=True, max_scale=4, probes_per_round=1)
@@ -368,6 +369,7 @@ def test_cli_margin_bad_options_are_one_line_exit_2(capsys, argv, what):
     assert len(lines) == 1 and lines[0].startswith("pathval: error: ") and what in lines[0]
 
 
+@pytest.mark.slow
 def test_cli_margin_text_and_quiet(capsys, tmp_path):
     code, out, _ = run(capsys, "margin", AMBIGUOUS, "--jobs", "1", "--precision", "0.1", "-q")
     assert code == 1  # the task as given is not feasible: verify's exit code
@@ -380,6 +382,7 @@ def test_cli_margin_text_and_quiet(capsys, tmp_path):
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+@pytest.mark.slow
 def test_the_validity_of_the_scaled_task_limits_the_search():
     """The box stays free at every scale, so the friction interval [0.2, 0.4] can widen
     only until it reaches 0 (scale 3): above that the scaled task is invalid, which is

@@ -250,6 +250,7 @@ def test_the_task_key_chooses_the_test():
         parse_task({**base, "method": {"test": "paper"}})
 
 
+@pytest.mark.slow
 def test_cli_option_chooses_the_test(capsys, tmp_path):
     # the first eighth of the flush wall's slide (the whole slide is checked by
     # test_examples.py): compliant under the default test, ambiguous under the paper's

@@ -229,6 +229,7 @@ def test_partition_elements(d, nu, mu, b, bt):
     assert through(polar(part.T_p), part.T_r, part.N_prime)
 
 
+@pytest.mark.slow
 @given(pairs, normals, mus, bs, bts,
        st.tuples(fr_(-5, 5, max_denominator=20), fr_(-5, 5, max_denominator=20),
                  fr_(-5, 5, max_denominator=20)))

@@ -218,6 +218,7 @@ def mirror(c):
     return (-d[0], d[1]), (-nu[0], nu[1]), mu, b, bt, (-v[0], v[1], -v[2])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", list(CLASSIFIERS))
 def test_mirror_swaps_sliding_and_rotation(name, cases):
     """Mirroring swaps S+/S− and R+/R− (1↔3, 2↔4, 5↔6; 0 and −1 fixed) away from
@@ -243,6 +244,7 @@ def test_mirror_swaps_sliding_and_rotation(name, cases):
     st.tuples(st.fractions(-3, 3, max_denominator=50), st.fractions(-3, 3, max_denominator=50),
               st.fractions(-1, 1, max_denominator=50)),
 )
+@pytest.mark.slow
 def test_classifiers_match_oracle_hypothesis(d, nu, mu, b, bt, v):
     """Hypothesis-driven variant (shrinks a failure to a small case): all three
     classifiers equal the oracle on non-boundary cases."""
@@ -271,6 +273,7 @@ def _v_of(g, b, bt):
     return (g[0] / b, g[1] / b, g[2] / bt)
 
 
+@pytest.mark.slow
 def test_boundary_conventions():
     """Commands exactly on region borders, where the conventions decide: zero torque about
     p is R+ (stick on π'_f gives 6, not 5); a force on a friction-cone edge sticks (|f_t| =
@@ -414,6 +417,7 @@ def synthetic_contact(rng, kind, unc=None):
     return task, (c[0], c[1], 0), contact, d, nu, spec
 
 
+@pytest.mark.slow
 def test_motion_region_matches_oracle_without_uncertainty(record_property):
     """Synthetic exact tasks (θ = 0, rational geometry, the contact exactly in contact):
     motion_region equals the oracle for the contact's d = p − r and ν. Fails when

@@ -37,6 +37,7 @@ def run(capsys, *argv):
     return code, out, err
 
 
+@pytest.mark.slow
 def test_plan_finds_a_path_that_verify_accepts(capsys, tmp_path):
     out_file = tmp_path / "planned.toml"
     png = tmp_path / "tree.png"

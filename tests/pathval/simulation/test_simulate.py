@@ -344,6 +344,7 @@ def test_a_sampled_success_that_changes_at_half_the_step_is_converged(monkeypatc
     assert rep.succeeded + len(rep.failures) + len(rep.not_converged) == 3
 
 
+@pytest.mark.slow
 def test_the_same_seed_gives_the_same_report():
     """Two runs of 12 chamfer rollouts (rollout 3 among them: an artefact) with seed 0
     give the same JSON but for the times. Fails if the convergence draws anything anew

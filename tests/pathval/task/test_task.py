@@ -665,6 +665,7 @@ def _star(ts, radii):
     return pts
 
 
+@pytest.mark.slow
 @settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.large_base_example])
 @given(st.lists(st.integers(-32, 32), min_size=3, max_size=8, unique=True).map(sorted),
        st.lists(st.sampled_from([F(1, 2), F(1), F(3, 2), F(2)]), min_size=3, max_size=8),

@@ -105,6 +105,7 @@ def test_inverse_gives_back_the_task_and_result_is_valid(p):
         assert tr.task != task
 
 
+@pytest.mark.slow
 @given(params, configs)
 def test_world_vertices_map_exactly_at_theta_zero(p, cfgs):
     """At theta = 0, world positions are rational: fails unless g(world vertex i at q) equals
@@ -148,6 +149,7 @@ def world_interval(q, b):
     return (ci * b[0] - si * b[1] + q.x, si * b[0] + ci * b[1] + q.y)
 
 
+@pytest.mark.slow
 @given(params, configs)
 def test_world_vertices_with_certified_trig(p, cfgs):
     """With certified sin/cos at theta != 0: the image under g of the enclosure of each old
@@ -214,6 +216,7 @@ def test_index_maps_are_bijections_preserving_edges(p):
             assert all(vm[i] == i and em[i] == i for i in range(n))
 
 
+@pytest.mark.slow
 @given(params, st.tuples(rationals, rationals), st.tuples(rationals, rationals), st.sampled_from([-1, 1]),
        st.sampled_from([-1, 1]))
 def test_uncertainty_realisations_map_into_the_new_boxes(p, cs1, cs2, sx, sy):
