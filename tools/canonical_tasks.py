@@ -3,9 +3,11 @@
 
 **Generator.** :func:`generate(seed, family, index)` gives one task of a family as a
 pathval task dict (every number an exact decimal string) and its *sidecar* metadata (the
-goal region and what the task is meant to do; the loader has no ``[goal]`` table, so the
-goal is kept beside the task, not in it). Deterministic in ``(seed, family, index)``:
-``numpy.random.default_rng([seed, family number, index])``. Families (``docs/canonical.md``):
+goal region and what the task is meant to do). The task dict states its goal region too,
+as the loader's ``[goal] tolerance = {x, y, theta}`` (each bound rounded up to 6
+significant digits); the sidecar keeps it as the floats the judge reads. Deterministic in
+``(seed, family, index)``: ``numpy.random.default_rng([seed, family number, index])``.
+Families (``docs/canonical.md``):
 
 * ``chamfer``: a peg lowered into a blind hole with 45-degree chamfers, offset so that a
   lower corner may land on a chamfer and follow it in, seated on the bottom;
@@ -94,7 +96,7 @@ import math
 import os
 import sys
 import time
-from decimal import Decimal
+from decimal import ROUND_CEILING, Decimal
 
 import numpy as np
 
@@ -477,7 +479,21 @@ def generate(seed: int, family: str, index: int) -> tuple[dict, dict]:
     rng = np.random.default_rng([int(seed), FAMILIES.index(family), int(index)])
     task, meta = _GENERATORS[family](rng, seed, index)
     meta = {"family": family, "seed": seed, "index": index, **meta}
+    parsed = parse_task(task, source=f"{task['name']}.toml")
+    goal = goal_tolerance(parsed, rollout_dt(parsed))
+    task["goal"] = {"tolerance": {k: _dec_up(goal[k]) for k in ("x", "y", "theta")}}
     return task, meta
+
+
+def _dec_up(x: float, digits: int = 6) -> str:
+    """``x >= 0`` (its shortest repr) rounded up to ``digits`` significant digits, as a
+    plain exact decimal string ("0.000123457", "12.5"): the goal a task file states is
+    never tighter than the float computed (``float(_dec_up(x)) >= x``)."""
+    d = Decimal(repr(float(x)))
+    if d <= 0:
+        return "0"
+    q = d.quantize(Decimal(1).scaleb(d.adjusted() - digits + 1), rounding=ROUND_CEILING)
+    return format(q.normalize(), "f")
 
 
 # ------------------------------------------------------------------ goal region
@@ -828,7 +844,7 @@ def task_toml(d: dict) -> str:
     lines += [f"{k} = {val(v)}" for k, v in d["object"].items()]
     for ob in d.get("obstacle", []):
         lines += ["", "[[obstacle]]"] + [f"{k} = {val(v)}" for k, v in ob.items()]
-    for sec in ("uncertainty", "control", "path", "method"):
+    for sec in ("uncertainty", "control", "path", "method", "goal"):
         if sec in d:
             lines += ["", f"[{sec}]"] + [f"{k} = {val(v)}" for k, v in d[sec].items()]
     return "\n".join(lines) + "\n"

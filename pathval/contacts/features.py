@@ -12,7 +12,11 @@ arrays of any arithmetic (:mod:`exactgeo.arithmetics`), in Kleene int8 codes:
 possible) and :func:`compatible_code` (can the contact occur: also applicable).
 :meth:`ContactGeometry.compatible` and :func:`in_edge` are their scalar forms.
 
-May use: :mod:`exactgeo`, :mod:`pathval.contacts.geometry`, :mod:`pathval.errors`.
+:func:`goal_tolerance` is a task's goal region (``[goal] tolerance``), the initial domain
+(:func:`body_pose_error_bound`) when the task does not state one.
+
+May use: :mod:`exactgeo`, :mod:`pathval.contacts.geometry`, :mod:`pathval.task.model`,
+:mod:`pathval.errors`.
 """
 
 from __future__ import annotations
@@ -25,6 +29,7 @@ from exactgeo import ExactIntervals, Interval, Truth
 from exactgeo.floatintervals import as_truth, truth_and
 from flint import fmpq
 
+from ..task.model import PoseBound
 from .geometry import Box
 
 __all__ = [
@@ -32,6 +37,7 @@ __all__ = [
     "ParameterBox",
     "ContactGeometry",
     "body_pose_error_bound",
+    "goal_tolerance",
     "parameter_box",
     "realized_as_nominal",
     "candidate_contacts",
@@ -146,6 +152,17 @@ def body_pose_error_bound(task) -> tuple[fmpq, fmpq, fmpq]:
         gc.y + gd.y + gd.x * gc.theta,
         gc.theta + gd.theta,
     )
+
+
+def goal_tolerance(task) -> PoseBound:
+    """The task's goal region: bounds on the deviation of the final configuration (x, y in
+    the task's length unit, theta in radians, world frame of the reference point) from
+    where the zero-error realization ends. ``task.goal`` when the task states one
+    (``[goal] tolerance``), else the default, the initial domain: the composed
+    gripper/grasp error box :func:`body_pose_error_bound`. Exact."""
+    if task.goal is not None:
+        return task.goal
+    return PoseBound(*body_pose_error_bound(task))
 
 
 def realized_as_nominal(task, obstacle) -> bool:

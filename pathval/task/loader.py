@@ -4,11 +4,11 @@
 
 A task (``docs/model.md``, "Task file format") is the manipulated object, the static
 obstacles, the bounds of the uncertainty sources (a)-(e), the damping controller, the
-friction coefficient and the nominal path. :func:`load_task` reads a TOML (or JSON) file,
-:func:`parse_task` a dict of the same structure; both validate everything once and raise
-:class:`~pathval.errors.TaskError` -- one line ``"<source>: <field>: <reason>"`` -- on the
-first problem found. Everything downstream may rely on the invariants below without
-checking them again.
+friction coefficient, the nominal path and (optional) the goal region.
+:func:`load_task` reads a TOML (or JSON) file, :func:`parse_task` a dict of the same
+structure; both validate everything once and raise :class:`~pathval.errors.TaskError` --
+one line ``"<source>: <field>: <reason>"`` -- on the first problem found. Everything
+downstream may rely on the invariants below without checking them again.
 
 Invariants of a :class:`Task` built by the loader (exact, no tolerance):
 
@@ -17,8 +17,9 @@ Invariants of a :class:`Task` built by the loader (exact, no tolerance):
   clockwise polygon is rejected, not reversed: reversing would renumber the vertices and
   edges that reports refer to); vertex i is ``vertices[i]``, edge j runs from vertex j to
   vertex j+1 (cyclically), interior on its left (``docs/conventions.md``);
-* every uncertainty bound is >= 0; ``0 <= mu_lo <= mu_hi``; ``b > 0``, ``b_theta > 0``;
-  ``step > 0``; at least one configuration; obstacle names are unique, non-empty strings.
+* every uncertainty bound and every goal bound is >= 0; ``0 <= mu_lo <= mu_hi``;
+  ``b > 0``, ``b_theta > 0``; ``step > 0``; at least one configuration; obstacle names
+  are unique, non-empty strings.
 
 The data classes are frozen; numbers given to their constructors are converted with
 :func:`exactgeo.Q` (which refuses NaN, infinities and bools). The constructors do not
@@ -59,7 +60,7 @@ __all__ = [
 ]
 
 
-_TOP_KEYS = ("name", "object", "obstacle", "uncertainty", "control", "path", "method")
+_TOP_KEYS = ("name", "object", "obstacle", "uncertainty", "control", "path", "method", "goal")
 
 #: The values of ``[method] corrective`` (as :data:`pathval.motion.corrective.CORRECTIVE_METHODS`;
 #: the task stage may not import the motion stage).
@@ -82,6 +83,7 @@ def parse_task(data: dict, source: str = "<dict>", *, default_name: str = "task"
     control = _parse_control(c, top["control"], source)
     path = _parse_path(c, top["path"])
     corrective = _parse_method(c, top["method"]) if "method" in top else "constrained"
+    goal = _parse_goal(c, top["goal"]) if "goal" in top else None
     return Task(
         name=name,
         object=obj,
@@ -91,6 +93,7 @@ def parse_task(data: dict, source: str = "<dict>", *, default_name: str = "task"
         path=path,
         source=source,
         corrective=corrective,
+        goal=goal,
     )
 
 
@@ -233,6 +236,15 @@ def _parse_method(c: _Checker, raw) -> str:
                                         f"got {_short(corrective)}")
     return corrective
 
+
+def _parse_goal(c: _Checker, raw) -> PoseBound:
+    """The ``[goal]`` table: its one key ``tolerance``, a pose bound ``{x, y, theta}``
+    (all required, each >= 0), the bounds on the deviation of the final configuration
+    from where the zero-error realization ends."""
+    gt = c.table(raw, "goal", ("tolerance",), ("tolerance",))
+    return c.pose_bound(gt["tolerance"], "goal.tolerance")[0]
+
+
 class _DuplicateKey(Exception):
     pass
 
@@ -356,13 +368,14 @@ def _pb_dict(pb: PoseBound) -> dict:
 def task_to_dict(task: Task) -> dict:
     """The task as a plain dict (JSON-serialisable; every number an exact string such as
     ``"-26/5"``) with the structure of a task file: ``parse_task(task_to_dict(t)) == t``.
-    Every optional key is written out (zero bounds, origin, the name)."""
+    Every optional key is written out (zero bounds, origin, the name), except ``goal``:
+    written only when the task states one (None, the default, has no table)."""
     mu = (
         _s(task.control.mu_lo)
         if task.control.mu_lo == task.control.mu_hi
         else [_s(task.control.mu_lo), _s(task.control.mu_hi)]
     )
-    return {
+    out = {
         "name": task.name,
         "object": {
             "vertices": [[_s(x), _s(y)] for x, y in task.object.vertices],
@@ -395,3 +408,6 @@ def task_to_dict(task: Task) -> dict:
         },
         "method": {"corrective": task.corrective},
     }
+    if task.goal is not None:
+        out["goal"] = {"tolerance": _pb_dict(task.goal)}
+    return out

@@ -229,7 +229,8 @@ class PathSpec:
 
 @dataclass(frozen=True)
 class Task:
-    """A whole task. ``source`` (the file it came from) takes no part in equality."""
+    """A whole task. ``source`` (the file it came from) takes no part in equality; ``goal``
+    does (a task with the default goal, None, differs from one that states it)."""
 
     name: str
     object: ObjectModel
@@ -241,6 +242,13 @@ class Task:
     #: the error-corrective test (``[method] corrective``): "constrained" or "paper"
     #: (:data:`pathval.motion.corrective.CORRECTIVE_METHODS`)
     corrective: str = "constrained"
+    #: the goal region (``[goal] tolerance``): bounds on the deviation of the final
+    #: configuration (x, y in the task's length unit, theta in radians, world frame of the
+    #: reference point) from where the zero-error realization ends. None: the default, the
+    #: initial domain (the composed gripper/grasp error box,
+    #: :func:`pathval.contacts.features.body_pose_error_bound`); read it with
+    #: :func:`pathval.contacts.features.goal_tolerance`, which supplies the default
+    goal: PoseBound | None = None
 
     def __post_init__(self):
         object.__setattr__(self, "obstacles", tuple(self.obstacles))

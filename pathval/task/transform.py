@@ -24,6 +24,11 @@ box for the force (invariant under ``A``) and a symmetric torque bound (invarian
 sign). Damping ``diag(b, b, b_theta)``, friction and the path step (measured in
 ``|(dx, dy, L dtheta)|``) are invariant.
 
+**Goal.** The goal region (``Task.goal``, when stated) bounds the world-frame deviation
+``(d, dtheta)`` of the final configuration, which becomes ``(A d, s dtheta)``: its x and
+y bounds swap for odd ``k``, like the gripper's. The default (None) stays None: it is
+computed from (c) and (d), which are mapped already.
+
 **Numbering.** A mirror makes CCW polygons clockwise, so their vertex lists are reversed:
 old vertex ``i`` becomes new vertex ``n-1-i``; old edge ``j`` (from ``v_j`` to ``v_{j+1}``)
 becomes new edge ``(n-2-j) mod n`` (from the image of ``v_{j+1}`` to the image of
@@ -116,8 +121,12 @@ class TaskTransform:
             tuple(self.map_configuration(c) for c in original.path.configurations),
             original.path.step,
         )
+        goal = original.goal
+        if goal is not None and odd:
+            goal = goal.swapped_xy()
         self.task = dataclasses.replace(
-            original, object=obj, obstacles=tuple(obstacles), uncertainty=unc, path=path
+            original, object=obj, obstacles=tuple(obstacles), uncertainty=unc, path=path,
+            goal=goal,
         )
 
     def _polygon(self, mapped: Iterable[Point]) -> tuple[Point, ...]:
