@@ -16,7 +16,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 
 #: The stages of the pipeline, lowest first: a module may import its own stage or a lower one.
-STAGES = ['task', 'contacts', 'motion', 'evaluation', 'report']
+STAGES = ['task', 'contacts', 'motion', 'evaluation', 'tube', 'report']
 #: Top-level modules of pathval every stage may use.
 FOUNDATION = ['errors', 'limits']
 

@@ -184,7 +184,8 @@ class Identified:
         self.ident, self.pairs = ident, pairs
 
 
-def identify_block(td, ch, *, certified=True, robust=None, stats=None, keep=None):
+def identify_block(td, ch, *, certified=True, robust=None, stats=None, keep=None,
+                   distinguish=True):
     """The Contact Identification of every sample of ``ch`` in ``td``'s arithmetic: a list
     of :class:`Identified` (``pairs``: (BasicContact, item tuple) of S).
 
@@ -192,7 +193,9 @@ def identify_block(td, ch, *, certified=True, robust=None, stats=None, keep=None
     arithmetic through the same code (a nominal overlap the floats leave undecided; a
     collision status that hangs on a pair touching only within rounding). ``robust``:
     ``(margin, touch_robust(G))`` of that test (pathval.evaluation.escalation). ``keep(s,
-    contact)``: None to keep a contact in S, or the note that removes it."""
+    contact)``: None to keep a contact in S, or the note that removes it.
+    ``distinguish=False``: d is not computed (reported False for two or more contacts;
+    the reachable tube needs S and the collision status only)."""
     margin, touch_robust = robust if robust is not None else (None, None)
     near, items, rob_box = candidate_pairs(td, ch, margin)
     smp, kind, f_obj, obs, g = items
@@ -225,8 +228,9 @@ def identify_block(td, ch, *, certified=True, robust=None, stats=None, keep=None
             per[s][2].append((c, k))
     counts = np.bincount(smp, minlength=ch.S) if smp.size else np.zeros(ch.S, dtype=np.int64)
     overlap = _nominal_overlap_table(td, ch, near, per, certified, stats)
-    told = distinguishable_samples(td, ch, [[k for _, k in p[2]] for p in per], items,
-                                   certified=certified)
+    told = (distinguishable_samples(td, ch, [[k for _, k in p[2]] for p in per], items,
+                                    certified=certified) if distinguish else
+            {s: False for s in range(ch.S)})
     out = []
     anything_near = near.any(axis=1) if near.size else np.zeros(ch.S, dtype=bool)
     for s in range(ch.S):

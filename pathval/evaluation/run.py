@@ -105,14 +105,27 @@ class PathEvaluation:
     step: fmpq | None = None
     segments: tuple = ()
     continuous: bool = False
+    #: the reachable tube (:class:`pathval.tube.Tube`) when asked for, else None
+    tube: object = None
+    #: the class from the samples and pieces alone (the paper's question), before the
+    #: tube's verdict; equal to ``path_class`` when no tube was run or it did not certify
+    sampled_class: str | None = None
 
     # ---------------------------------------------------------------- derived facts
     @property
     def feasible(self) -> bool:
         """Free, compliant or guarded, and no sample or piece where every realization
         collides."""
+        if self.tube_certified:
+            return True
         return (self.path_class in FEASIBLE_PATH_CLASSES and not self.colliding
                 and not any(p.result.collision == "colliding" for p in self.segments))
+
+    @property
+    def tube_certified(self) -> bool:
+        """The reachable tube was run and proves that every realization ends in the goal
+        region (``pathval.tube``)."""
+        return self.tube is not None and self.tube.reaches_goal
 
     @property
     def segment_counts(self) -> dict[str, int]:
@@ -196,6 +209,9 @@ def evaluate_path(task, *, progress: Callable[[int, int], None] | None = None,
     the table of §3.1 over the samples and the pieces. ``continuous=False`` gives the
     sampled verdict of the paper (it certifies the samples only). A report stopped early
     has no pieces.
+
+    The reachable tube is added above this stage (:func:`pathval.report.path_report.evaluate_path`
+    with ``tube=True``); here ``tube`` is None and ``sampled_class`` the path class.
     """
     t0 = time.perf_counter()
     if mode == "certified" and not fits_float_path(task):
@@ -225,11 +241,13 @@ def evaluate_path(task, *, progress: Callable[[int, int], None] | None = None,
     if continuous and not stopped:
         segments = tuple(evaluate_pieces(task, mode=mode, samples=samples,
                                          sample_results=results))
+    sampled = path_class_of([r.cls for r in results] + [p.cls for p in segments])
     seconds = time.perf_counter() - t0
     return PathEvaluation(
+        sampled_class=sampled,
         task_name=task.name,
         source=task.source,
-        path_class=path_class_of([r.cls for r in results] + [p.cls for p in segments]),
+        path_class=sampled,
         configurations=tuple(results),
         total_samples=total,
         seconds=seconds,

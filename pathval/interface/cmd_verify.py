@@ -62,6 +62,9 @@ def add_parser(sub) -> None:
                    help="refuse a path that needs more than N samples at its step, counted "
                         f"exactly before sampling (default {limits.MAX_SAMPLES})")
     v.add_argument("--corrective", choices=CORRECTIVE_CHOICES, help="the error-corrective test")
+    v.add_argument("--tube", action="store_true",
+                   help="also propagate the reachable tube: does every realization reach "
+                        "the goal region? (certifies the motion, not only the samples)")
     add_parallel_options(v, "; used only with several tasks")
 
 
@@ -121,7 +124,7 @@ def _evaluate(task, args, err, ctx):
     try:
         return evaluate_path(task, progress=progress,
                              stop_at_first_ambiguous=args.stop_at_first_ambiguous,
-                             max_samples=args.max_samples)
+                             max_samples=args.max_samples, tube=args.tube)
     except Exception as e:
         if classify_failure(e) == EXIT_INTERNAL:
             found = locate_failure(task, progress.done)

@@ -10,6 +10,8 @@ the JSON of one configuration (``pathval explain --format json``); :func:`format
 
 from __future__ import annotations
 
+import dataclasses
+
 import os
 import shlex
 from dataclasses import dataclass, fields
@@ -19,6 +21,7 @@ from exactgeo.numbers import format_number as _format_exact
 from exactgeo.numbers import to_float_or_none
 
 from ..evaluation import run
+from ..tube import reachable_tube
 from ..evaluation.evaluate import (
     AMBIGUOUS,
     COLLIDING,
@@ -205,6 +208,9 @@ class PathReport(PathEvaluation):
             "continuous": self.continuous,
             "segment_counts": self.segment_counts,
             "segments": [segment_as_dict(p) for p in self.segments],
+            "sampled_class": self.sampled_class,
+            "tube": None if self.tube is None else self.tube.as_dict(),
+            "tube_summary": None if self.tube is None else tube_summary_dict(self.tube),
         }
 
     def _pieces_text(self, max_blocking: int) -> list[str]:
@@ -239,7 +245,11 @@ class PathReport(PathEvaluation):
             AMBIGUOUS: "NOT feasible: success cannot be guaranteed and no sure recovery "
                        "can be planned",
         }[self.path_class]
-        if self.colliding:
+        if self.tube_certified:
+            meaning = ("feasible: the reachable tube proves every realization ends in the "
+                       "goal region" + (", complying at the contacts"
+                                        if self.path_class == COMPLIANT else ""))
+        elif self.colliding:
             meaning = "NOT feasible: the nominal path penetrates an obstacle"
         lines.append(f"path class: {self.path_class.upper()} ({meaning})")
         counts = self.counts
@@ -273,9 +283,66 @@ class PathReport(PathEvaluation):
                              f"{_shell_word(self.source)} --at {_csv(r.configuration)} "
                              f"--velocity {_csv(r.velocity)}")
         lines.extend(self._pieces_text(max_blocking))
+        if self.tube is not None:
+            lines.extend(tube_text(self.tube, self.sampled_class))
         lines.append(f"time: {self.seconds:.2f} s ({_rate(self.configurations_per_second)} "
                      "configurations/s)")
         return "\n".join(lines)
+
+
+_COORD = ("x", "y", "theta")
+
+
+def _box_dict(b):
+    return None if b is None else [[str(d.lo), str(d.hi)] for d in b]
+
+
+def tube_summary_dict(tube) -> dict:
+    """The JSON ``"tube_summary"``: ``reaches_goal``, ``complete``, ``end`` and ``goal``
+    (deviation boxes, exact strings), ``failure`` ({at, kind, reason} or null),
+    ``widest`` ({coordinate, width, start, end}), ``possible_jam`` (path points of the
+    pieces where a jam is not excluded), ``notes`` and ``seconds``."""
+    w = tube.widest()
+    return {
+        "reaches_goal": tube.reaches_goal,
+        "complete": tube.complete,
+        "end": _box_dict(tube.end),
+        "goal": _box_dict(tube.goal),
+        "failure": None if tube.failure is None else {
+            "at": tube.failure.at.as_str(), "kind": tube.failure.kind,
+            "reason": tube.failure.reason},
+        "widest": None if w is None else {
+            "coordinate": _COORD[w[0]], "width": str(w[1].width()[w[0]]),
+            "start": w[1].start.as_str(), "end": w[1].end.as_str()},
+        "possible_jam": [p.start.as_str() for p in tube.pieces if p.possible_jam],
+        "notes": list(tube.notes),
+        "seconds": tube.seconds,
+    }
+
+
+def tube_text(tube, sampled_class) -> list[str]:
+    """The text lines of the reachable tube."""
+    lines = [f"reachable tube: {len(tube.pieces)} pieces"
+             + ("" if tube.complete else " (incomplete)")]
+    w = tube.widest()
+    if w is not None:
+        k, p = w
+        lines.append(f"  widest deviation: {_COORD[k]} {float(p.width()[k]):.4g} on the piece "
+                     f"{p.start.as_str()} to {p.end.as_str()}")
+    if tube.end is not None:
+        lines.append("  final deviation: " + ", ".join(
+            f"{c} [{float(d.lo):.4g}, {float(d.hi):.4g}]" for c, d in zip(_COORD, tube.end)))
+    if tube.reaches_goal:
+        lines.append("  every realization ends in the goal region: certified "
+                     f"(the samples alone: {sampled_class})")
+    else:
+        why = tube.failure.reason if tube.failure else "; ".join(tube.notes) or "not certified"
+        at = f" at {tube.failure.at.as_str()}" if tube.failure else ""
+        lines.append(f"  goal not certified{at}: {why}")
+    jams = sum(p.possible_jam for p in tube.pieces)
+    if jams:
+        lines.append(f"  a jam is not excluded on {jams} pieces")
+    return lines
 
 
 def _piece_line(p) -> str:
@@ -317,11 +384,26 @@ def _contact_text(cr) -> str:
     return s
 
 
-def evaluate_path(task, **options) -> PathReport:
+def evaluate_path(task, *, tube: bool = False, tube_progress=None, **options) -> PathReport:
     """:func:`pathval.evaluation.run.evaluate_path` (the same options: ``progress``,
     ``stop_at_first_ambiguous``, ``mode``, ``continuous``, ``max_samples``) with its
-    report."""
-    return PathReport.of(run.evaluate_path(task, **options))
+    report.
+
+    ``tube`` (default False): also propagate the reachable tube
+    (:func:`pathval.tube.reachable_tube`; not with the paper's corrective test,
+    ``task.corrective == "paper"``, nor for a report stopped early). When it proves that
+    every realization ends in the goal region, the path class is ``compliant`` (``free``
+    when no realization can touch anything) whatever the samples say;
+    ``sampled_class`` keeps the class of the samples and pieces."""
+    ev = run.evaluate_path(task, **options)
+    if not tube or ev.stopped_early or task.corrective == "paper":
+        return PathReport.of(ev)
+    tb = reachable_tube(task, progress=tube_progress)
+    cls = ev.path_class
+    if tb.reaches_goal:
+        cls = COMPLIANT if tb.touches else FREE
+    return PathReport.of(dataclasses.replace(ev, tube=tb, path_class=cls,
+                                             seconds=ev.seconds + tb.seconds))
 
 
 def exact_text(q) -> str:

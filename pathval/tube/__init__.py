@@ -1,0 +1,132 @@
+"""The reachable tube of the compliant motion (issue 23): does every realization succeed?
+
+:func:`reachable_tube` propagates, along the nominal path, a certified enclosure of the
+deviation ``δ = q_A − q_nom`` of the actual configuration from the nominal one, for every
+realization of the static uncertainty (shapes, placements, friction, gripper and grasp),
+under the quasi-static damping law with contact (:mod:`pathval.tube.propagate`). It starts
+from the initial domain (the composed gripper/grasp error box, world frame at the first
+nominal angle) and ends with an enclosure of the final deviation, which is compared with
+the goal region: the task's ``[goal] tolerance`` (default: the initial domain at the final
+angle, its orientation bound at least the angle ``max(X, Y) / R`` that turns the farthest
+vertex, at distance R, by the translational bound) about where the zero-error realization ends, itself enclosed by the same
+propagation of the zero-error task (:func:`pathval.tube.effective.zero_error_task`). The
+goal box is every deviation within the tolerance of *every* point of that enclosure.
+
+Guarantee: for every realization, at every configuration of every piece of a complete
+tube, the deviation lies in that piece's box, and at the end in ``Tube.end``; when
+``Tube.reaches_goal`` every realization ends inside the goal region.
+
+May use: :mod:`exactgeo`, :mod:`pathval.contacts`, :mod:`pathval.motion`,
+:mod:`pathval.evaluation`, :mod:`pathval.task`.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Callable
+
+from exactgeo import Interval, Q
+
+from ..contacts.features import body_pose_error_bound
+from ..evaluation.evaluate import Piece, path_pieces
+from .effective import world_box_of_body, zero_error_task
+from .model import PathPoint, Tube, TubeFailure, TubePiece
+from .propagate import TubeState, advance
+from .shave import shave
+from .velocity import sqrt_upper
+
+__all__ = ["reachable_tube", "goal_box", "Tube", "TubePiece", "TubeFailure", "PathPoint"]
+
+
+#: Consecutive pieces of :func:`pathval.evaluation.evaluate.path_pieces` merged into one
+#: tube piece (a piece that does not close is halved again).
+PIECE_MERGE = 4
+
+
+def _pieces(task, merge=PIECE_MERGE):
+    base = path_pieces(task)
+    out, k = [], 0
+    while k < len(base):
+        run = [base[k]]
+        while (len(run) < merge and k + len(run) < len(base)
+               and base[k + len(run)].segment == run[0].segment):
+            run.append(base[k + len(run)])
+        a, b = run[0], run[-1]
+        out.append(Piece(a.segment, a.t0, b.t1, a.start, b.end, a.velocity))
+        k += len(run)
+    return out
+
+
+def _propagate(task, progress=None, max_depth=4):
+    """``(pieces, end box or None, failure)`` of the propagation of ``task``."""
+    cs = [tuple(p) for p in task.path.configurations]
+    D0 = world_box_of_body(body_pose_error_bound(task), cs[0][2])
+    D0 = shave(task, D0, cs[0]) or D0
+    st = TubeState(D0, None)
+    out: list[TubePiece] = []
+    pieces = _pieces(task)
+    for k, piece in enumerate(pieces):
+        if len(cs) == 1:
+            break
+        a, b = cs[piece.segment], cs[piece.segment + 1]
+        v = tuple(Q(b[i]) - Q(a[i]) for i in range(3))
+        st2, tps, failure = advance(task, st, piece, v, max_depth=max_depth)
+        out.extend(tps)
+        if failure is not None:
+            return out, None, failure
+        st = st2
+        if progress is not None:
+            progress(k + 1, len(pieces))
+    return out, st.box(), None
+
+
+def _object_reach(task):
+    """The largest distance of an object vertex from the reference point, rounded up to
+    a rational (> 0)."""
+    return max(sqrt_upper(x * x + y * y) for x, y in task.object.vertices) or Q(1)
+
+
+def goal_box(task, zero_end) -> tuple | None:
+    """The goal region as a deviation box about the nominal end (module docstring), or
+    None when the zero-error end is known too loosely for any deviation to be within the
+    tolerance of all of it."""
+    tol = getattr(task, "goal", None)
+    theta_end = task.path.configurations[-1][2]
+    if tol is None:
+        X, Y, T = body_pose_error_bound(task)
+        T = max(T, max(X, Y) / _object_reach(task))
+        g = world_box_of_body((X, Y, T), theta_end)
+    else:
+        g = (Interval(-tol.x, tol.x), Interval(-tol.y, tol.y), Interval(-tol.theta, tol.theta))
+    out = []
+    for z, gi in zip(zero_end, g):
+        lo, hi = z.hi + gi.lo, z.lo + gi.hi
+        if lo > hi:
+            return None
+        out.append(Interval(lo, hi))
+    return tuple(out)
+
+
+def reachable_tube(task, *, progress: Callable[[int, int], None] | None = None,
+                   max_depth: int = 4) -> Tube:
+    """The certified reachable tube of ``task`` (module docstring)."""
+    t0 = time.perf_counter()
+    pieces, end, failure = _propagate(task, progress, max_depth)
+    goal, notes = None, []
+    if failure is None:
+        zpieces, zend, zfail = _propagate(zero_error_task(task), None, max_depth)
+        if zfail is not None or zend is None:
+            notes.append("the zero-error realization's end could not be enclosed: "
+                         f"{zfail.reason if zfail else 'no end'}")
+        else:
+            goal = goal_box(task, zend)
+            if goal is None:
+                notes.append("the zero-error realization's end is enclosed too loosely "
+                             "for the goal tolerance")
+        if end is not None and goal is not None and not all(
+                g.lo <= e.lo and e.hi <= g.hi for e, g in zip(end, goal)):
+            last = pieces[-1].end if pieces else PathPoint(0, Q(0))
+            failure = TubeFailure(last, "leaves goal",
+                                  "the tube's end is not inside the goal region")
+    return Tube(tuple(pieces), failure is None or failure.kind == "leaves goal", end, goal,
+                failure, time.perf_counter() - t0, tuple(notes))

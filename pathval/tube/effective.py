@@ -1,0 +1,129 @@
+"""The task the method analyses on a piece of the tube: the tube's box as the pose error.
+
+The contact identification, the collision status and the motion analysis of
+:mod:`pathval.contacts` and :mod:`pathval.motion` hold for every realization of a task's
+uncertainty around a measured configuration: actual pose ``c ∘ δ`` with the body-frame
+error δ in the composed gripper/grasp box. :func:`effective` turns a world-frame box of
+deviations ``E`` over a piece of path into such a task: the configurations are shifted to
+the box's centre and its half-widths become the gripper error (grasp error zero), the
+shapes, placements, friction and sensor of the task unchanged. Then every actual
+configuration ``q_nom(s) + δ`` (δ ∈ E, s on the piece) is a realization of the effective
+task at the shifted piece, so whatever the method proves there holds for it.
+
+Guarantee (:func:`effective`): for every s in [0, 1] and δ ∈ E, with
+``c(s) = (1 − s)·c_a + s·c_b``, the configuration ``q_a + s (q_b − q_a) + δ`` equals
+``c(s) ∘ ε`` for a body-frame error ε within the effective task's gripper bound
+(``|ε_x| <= C w_x + S w_y``, ``|ε_y| <= S w_x + C w_y``, ``|ε_θ| <= w_θ``, C and S upper
+bounds of ``|cos|`` and ``|sin|`` over the piece's angles; ``proofs/tube_velocity.py``).
+
+May use: :mod:`exactgeo`, :mod:`pathval.task`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+from flint import fmpq
+
+from exactgeo import Interval, Q
+
+from ..task.model import PoseBound
+
+__all__ = ["round_up", "effective", "zero_error_task", "world_box_of_body"]
+
+_CACHE: dict = {}
+
+
+def round_up(x: fmpq, bits: int = 5) -> fmpq:
+    """The smallest dyadic ``>= x`` with ``bits`` significant bits (x >= 0): keeps the
+    effective tasks few and their numbers short (at most 2^(1-bits) wider)."""
+    x = Q(x)
+    if x <= 0:
+        return fmpq(0)
+    e = math.floor(math.log2(float(x))) - bits + 1
+    unit = fmpq(2) ** e if e >= 0 else fmpq(1, 2 ** (-e))
+    k = math.ceil(x / unit)
+    r = unit * k
+    while r < x:
+        r += unit
+    return r
+
+
+def _round_near(x: fmpq, unit: fmpq) -> fmpq:
+    return unit * math.floor(Q(x) / unit + fmpq(1, 2)) if unit > 0 else Q(x)
+
+
+def _trig_max(lo: float, hi: float) -> tuple[fmpq, fmpq]:
+    """Upper bounds of ``|cos|`` and ``|sin|`` over ``[lo, hi]`` (radians), rational."""
+    eps = 1e-9
+    a, b = lo - eps, hi + eps
+
+    def contains(offset):  # a point offset + kπ in [a, b]?
+        k = math.ceil((a - offset) / math.pi)
+        return offset + k * math.pi <= b
+
+    c = 1.0 if contains(0.0) else max(abs(math.cos(a)), abs(math.cos(b)))
+    s = 1.0 if contains(math.pi / 2) else max(abs(math.sin(a)), abs(math.sin(b)))
+    return (min(Q(1), Q(repr(min(1.0, c + 1e-9)))), min(Q(1), Q(repr(min(1.0, s + 1e-9)))))
+
+
+def effective(task, box, qa, qb=None):
+    """``(task_E, c_a, c_b)``: the effective task of the world deviation box ``box`` (3
+    Intervals) over the piece from nominal ``qa`` to ``qb`` (None: a point), with the
+    shifted piece ends (module docstring). The tasks are cached by their half-widths."""
+    qb = qa if qb is None else qb
+    w = [(iv.hi - iv.lo) / 2 for iv in box]
+    m = [(iv.hi + iv.lo) / 2 for iv in box]
+    mr, wr = [], []
+    for mi, wi in zip(m, w):
+        unit = round_up(wi, 5) / 64 if wi > 0 else fmpq(0)
+        mm = _round_near(mi, unit) if unit > 0 else mi
+        mr.append(mm)
+        wr.append(wi + abs(mi - mm))
+    ca = tuple(Q(qa[i]) + mr[i] for i in range(3))
+    cb = tuple(Q(qb[i]) + mr[i] for i in range(3))
+    th = sorted((float(ca[2]), float(cb[2])))
+    C, S = _trig_max(th[0], th[1])
+    hx = round_up(C * wr[0] + S * wr[1])
+    hy = round_up(S * wr[0] + C * wr[1])
+    ht = round_up(wr[2])
+    return _task_with(task, hx, hy, ht), ca, cb
+
+
+def _task_with(task, hx, hy, ht):
+    key = (id(task), hx, hy, ht)
+    hit = _CACHE.get(key)
+    if hit is not None and hit[0] is task:
+        return hit[1]
+    u = task.uncertainty
+    eff = dataclasses.replace(task, uncertainty=dataclasses.replace(
+        u, gripper=PoseBound(hx, hy, ht), object_in_gripper=PoseBound.zero()))
+    if len(_CACHE) > 256:
+        _CACHE.clear()
+    _CACHE[key] = (task, eff)
+    return eff
+
+
+def zero_error_task(task):
+    """The task of the zero-error realization: no pose, placement or shape error and the
+    friction coefficient at the middle of its interval (as in
+    :meth:`pathval.simulation.realization.Realization.zero`)."""
+    c = task.control
+    mid = (c.mu_lo + c.mu_hi) / 2
+    obs = tuple(dataclasses.replace(o, tolerance=fmpq(0), placement=PoseBound.zero())
+                for o in task.obstacles)
+    return dataclasses.replace(
+        task, object=dataclasses.replace(task.object, tolerance=fmpq(0)), obstacles=obs,
+        uncertainty=dataclasses.replace(task.uncertainty, gripper=PoseBound.zero(),
+                                        object_in_gripper=PoseBound.zero()),
+        control=dataclasses.replace(c, mu_lo=mid, mu_hi=mid))
+
+
+def world_box_of_body(bound, theta) -> tuple:
+    """A world-frame deviation box containing ``R(θ)·ε`` for every body-frame error ε
+    within ``bound = (X, Y, Θ)`` at the nominal angle ``theta`` (exact rational bounds)."""
+    X, Y, T = (Q(b) for b in bound)
+    C, S = _trig_max(float(theta), float(theta))
+    wx, wy = C * X + S * Y, S * X + C * Y
+    return (Interval(-wx, wx), Interval(-wy, wy), Interval(-T, T))

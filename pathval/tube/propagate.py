@@ -1,0 +1,197 @@
+"""Propagation of the reachable tube along the path, piece by piece.
+
+The realizations are kept as two boxes of deviations ``δ = q_A − q_nom`` (world frame):
+
+* ``U`` — the realizations that have touched nothing yet. Their deviation is the initial
+  one, unchanged (free space: ``δ̇ = 0``), so ``U`` is the initial domain cut down by
+  non-penetration at the current configuration (:func:`pathval.tube.shave.shave`).
+* ``C`` — the realizations that have touched something. Over a piece of length ``h`` they
+  move with a velocity in ``F(E)`` (:mod:`pathval.tube.velocity`) for an a priori box E
+  of the piece (:func:`pathval.motion.validated.a_priori_enclosure`: ``X0 + [0, h]·F(E)
+  ⊆ int E``, Picard–Lindelöf), where ``X0`` holds ``C`` and the part of ``U`` that may
+  touch on the piece (entering at any time of it, hence ``[0, h]``). ``F(E)``: 0 where no
+  contact is possible, the hull of the contact's modes for one possible contact, the
+  passive bound otherwise, always within the passive bound.
+
+When the a priori box does not close, the piece is halved (up to ``max_depth`` times);
+then the tube stops there and says so.
+
+Guarantee: for every realization and every configuration of a piece, the deviation lies
+in the piece's box (:class:`pathval.tube.model.TubePiece`), and at the end of the last
+piece in the returned end box.
+
+May use: :mod:`exactgeo`, :mod:`pathval.contacts`, :mod:`pathval.motion`,
+:mod:`pathval.tube`.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+
+import numpy as np
+from flint import fmpq
+
+from exactgeo import Interval, Q
+
+from ..contacts.collision import COLLIDING
+from ..motion.validated import APriori, a_priori_enclosure, autonomous, box_add, box_scale
+from .model import PathPoint, TubeFailure, TubePiece
+from .shave import identify_box, shave
+from .velocity import box_hull, box_meet, contact_velocities, joint_velocities, passive_box
+
+__all__ = ["TubeState", "advance", "velocity_enclosure"]
+
+_ZERO = (Interval(0), Interval(0), Interval(0))
+#: Relative and absolute inflation of the a priori candidates.
+_INFLATE = (fmpq(1, 8), fmpq(1, 2**40))
+
+
+@dataclass
+class TubeState:
+    """The two sets of realizations (module docstring) at one point of the path."""
+
+    U: tuple | None
+    C: tuple | None
+    #: every realization of C is in contact (with a contact possible there)
+    in_contact: bool = False
+
+    def box(self):
+        return box_hull(self.U, self.C)
+
+
+@dataclass
+class _Velocity:
+    box: tuple
+    contacts: tuple
+    exact: bool  # decided from the contact modes (not only the passive bound)
+    in_contact: bool = False  # every touched realization stays in contact (0 left out)
+
+
+def velocity_enclosure(task, E, qa, qb, v, in_contact=False) -> _Velocity:
+    """``F(E)``: an enclosure of the deviation velocity of every realization whose
+    deviation is in ``E`` somewhere on the piece ``q_a → q_b`` (command ``v``), of every
+    touched realization. ``in_contact``: every such realization is in contact with one of
+    the contacts possible in E at the start of the piece (or touches one during it); then
+    0 (no contact) is left out when no contact can break, slide off its edge or be
+    joined by another (:attr:`_Velocity.in_contact` of the result)."""
+    ctl = task.control
+    pas = passive_box(v, ctl.b, ctl.b_theta)
+    E2 = shave(task, E, qa, qb, v)
+    if E2 is None:
+        return _Velocity(_ZERO, (), True)
+    (idf, td, ch), = identify_box(task, [E2], [(qa, qb)], v)
+    names = tuple(ct.describe() for ct, _ in idf.pairs)
+    # an actual realization never overlaps an obstacle: its contacts are touching basic
+    # contacts applicable there, all in S, whatever the collision status of the box
+    if not idf.pairs or idf.ident.collision == COLLIDING:
+        return _Velocity(_ZERO, (), True)
+    if len(idf.pairs) > _MAX_JOINT:
+        return _Velocity(pas, names, False)
+    box, breaks, within = _subsets_velocity(td, ch, [item for _, item in idf.pairs])
+    if box is None and not breaks:
+        return _Velocity(_ZERO, names, True)
+    if box is None:
+        return _Velocity(pas, names, False)
+    keeps = in_contact and not breaks and within
+    if not keeps:
+        box = box_hull(box, _ZERO)
+    met = box_meet(box, pas)
+    return _Velocity(met if met is not None else box, names, True, keeps)
+
+
+#: Most contacts whose joint motion is enclosed (beyond: the passive bound).
+_MAX_JOINT = 3
+
+
+def _subsets_velocity(td, ch, items):
+    """``(box, breaks, within)`` over every non-empty subset of the possible contacts
+    ``items`` acting together (one realization closes some subset): ``box`` the hull of
+    their velocities other than every contact breaking (None: unbounded, or no such
+    motion), ``breaks``: some subset may break entirely (u = 0 then), ``within``: every
+    contact point is certainly inside its edge."""
+    arrays = tuple(np.array([it[i] for it in items], dtype=np.int64) for i in range(4))
+    box, breaks, within = None, False, True
+    for cm in contact_velocities(td, ch, [0] * len(items), arrays):
+        if not cm.bounded:
+            return None, True, False
+        box = box_hull(box, cm.box)
+        breaks = breaks or 0 in cm.modes
+        within = within and cm.within
+    for r in range(2, len(items) + 1):
+        for sub in itertools.combinations(items, r):
+            res = joint_velocities(td, ch, 0, list(sub))
+            if res is None:
+                return None, True, False
+            box = box_hull(box, res[0])
+            breaks = breaks or res[1]
+    return box, breaks, within
+
+
+def _jam_possible(v, u, L2) -> bool:
+    """Can the actual velocity ``v + u`` have a non-positive component along the command
+    (in the damping metric)? False when the command is zero (nothing to jam)."""
+    vx, vy, w = (Q(c) for c in v)
+    if vx == 0 and vy == 0 and w == 0:
+        return False
+    V = (Interval(vx) * (u[0] + Interval(vx)) + Interval(vy) * (u[1] + Interval(vy))
+         + Interval(L2 * w) * (u[2] + Interval(w)))
+    return not V.lo > 0
+
+
+def _point(piece, t) -> PathPoint:
+    return PathPoint(piece.segment, t)
+
+
+def advance(task, st: TubeState, piece, v, *, max_depth=4, depth=0):
+    """Advance ``st`` over ``piece`` (a :class:`pathval.evaluation.evaluate.Piece`; ``v``
+    its segment's displacement, time = parameter). Returns ``(state, [TubePiece],
+    failure)``; with a failure the state is None."""
+    qa, qb = piece.start, piece.end
+    h = piece.t1 - piece.t0
+    newU, enter = st.U, None
+    if st.U is not None:
+        (idf, _, _), = identify_box(task, [st.U], [(qa, qb)], v)
+        if idf.pairs:  # someone may touch: S holds every contact an actual one makes
+            enter = st.U
+            newU = shave(task, st.U, qb, None, v)
+    X0 = box_hull(st.C, enter)
+    if X0 is None:
+        tp = TubePiece(_point(piece, piece.t0), _point(piece, piece.t1), st.U)
+        return TubeState(newU, None), [tp], None
+    seen: dict = {}
+
+    assume = st.C is None or st.in_contact
+
+    def F(E):
+        vel = velocity_enclosure(task, E, qa, qb, v, in_contact=assume)
+        seen["last"] = vel
+        return vel.box
+
+    A = a_priori_enclosure(X0, h, autonomous(F), inflate=_INFLATE, bits=48)
+    if not isinstance(A, APriori):
+        if depth < max_depth:
+            first, second = piece.halves()
+            s1, p1, f1 = advance(task, st, first, v, max_depth=max_depth, depth=depth + 1)
+            if f1 is not None:
+                return None, p1, f1
+            s2, p2, f2 = advance(task, s1, second, v, max_depth=max_depth, depth=depth + 1)
+            return s2, p1 + p2, f2
+        return None, [], TubeFailure(_point(piece, piece.t0), "not closed",
+                                     f"no a priori enclosure of the contact motion closes "
+                                     f"on this piece ({A.reason})")
+    vel = seen["last"]
+    FE = A.velocity
+    end_C = box_add(st.C, box_scale(Interval(h), FE)) if st.C is not None else None
+    end_E = box_add(enter, box_scale(Interval(0, h), FE)) if enter is not None else None
+    D1 = box_hull(end_C, end_E)
+    D1 = shave(task, D1, qb, None, v, touching=vel.in_contact)
+    if D1 is None:
+        return None, [], TubeFailure(_point(piece, piece.t1), "motion undetermined",
+                                     "no configuration of the tube's end is possible "
+                                     "(an enclosure is inconsistent)")
+    dev = box_hull(st.U, A.tube)
+    L2 = task.control.b_theta / task.control.b
+    tp = TubePiece(_point(piece, piece.t0), _point(piece, piece.t1), dev, vel.contacts,
+                   possible_jam=_jam_possible(v, FE, L2))
+    return TubeState(newU, D1, vel.in_contact), [tp], None

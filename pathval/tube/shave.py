@@ -1,0 +1,80 @@
+"""Contraction of a tube box by non-penetration: slices where every realization collides.
+
+No realization penetrates an obstacle (the contacts are rigid), so a part of a deviation
+box where *every* configuration overlaps an obstacle for every realization of the static
+uncertainty holds no actual configuration and can be cut away. :func:`shave` cuts the box
+into equal slices along each coordinate in turn and keeps the hull of the slices whose
+certified collision status (:func:`pathval.contacts.identification.identify_block`, run on
+the effective task of the slice, :mod:`pathval.tube.effective`) is not "colliding".
+
+With ``touching`` (every actual configuration in the box is in contact), slices where no
+contact is possible go too: this is what absorbs the error normal to a surface the part
+is held against (Mason's funnel, as a set operation).
+
+Guarantee: every actual configuration ``q_nom(s) + δ`` with δ in ``box`` (s on the piece)
+has δ in the returned box; None means no actual configuration lies in the box.
+
+May use: :mod:`exactgeo`, :mod:`pathval.contacts`, :mod:`pathval.tube.effective`.
+"""
+
+from __future__ import annotations
+
+from exactgeo import CertifiedFloats, Interval
+
+from ..contacts.collision import COLLIDING
+from ..contacts.identification import identify_block
+from ..contacts.scene import Samples, scene_data
+from .effective import effective
+
+__all__ = ["shave", "identify_box"]
+
+
+def identify_box(task, boxes, pieces, v):
+    """The certified identification (:class:`pathval.contacts.identification.Identified`)
+    of each world deviation box ``boxes[k]`` over the piece ``pieces[k] = (q_a, q_b)``
+    (q_b None: a point) with command ``v``, grouped by effective task."""
+    groups: dict = {}
+    for k, (box, (qa, qb)) in enumerate(zip(boxes, pieces)):
+        eff, ca, cb = effective(task, box, qa, qb)
+        groups.setdefault(id(eff), (eff, []))[1].append((k, ca, cb, qb is not None))
+    out = [None] * len(boxes)
+    for eff, members in groups.values():
+        td = scene_data(eff, CertifiedFloats)
+        ch = Samples(CertifiedFloats, [(ca, v) for _, ca, _, _ in members], 0,
+                     [cb if piece else None for _, _, cb, piece in members])
+        for (k, _, _, _), idf in zip(members, identify_block(td, ch, certified=True, distinguish=False)):
+            out[k] = (idf, td, ch)
+    return out
+
+
+def _slices(box, axis, n):
+    iv = box[axis]
+    w = (iv.hi - iv.lo) / n
+    out = []
+    for j in range(n):
+        lo = iv.lo + w * j
+        hi = iv.hi if j == n - 1 else lo + w
+        out.append(tuple(Interval(lo, hi) if i == axis else box[i] for i in range(3)))
+    return out
+
+
+def shave(task, box, qa, qb=None, v=(0, 0, 0), *, slices=6, axes=(0, 1, 2), touching=False):
+    """The contracted box (module docstring), or None when every slice collides.
+    ``touching``: every actual configuration of the box is known to be in contact, so a
+    slice where no contact is possible is cut away too (the C-surface contraction)."""
+    (idf, _, _), = identify_box(task, [box], [(qa, qb)], v)
+    if idf.ident.collision == COLLIDING or (touching and not idf.pairs):
+        return None
+    for axis in axes:
+        if box[axis].hi == box[axis].lo:
+            continue
+        parts = _slices(box, axis, slices)
+        ids = identify_box(task, parts, [(qa, qb)] * len(parts), v)
+        keep = [p for p, (idf, _, _) in zip(parts, ids) if idf.ident.collision != COLLIDING
+                and not (touching and not idf.pairs)]
+        if not keep:
+            return None
+        lo = min(p[axis].lo for p in keep)
+        hi = max(p[axis].hi for p in keep)
+        box = tuple(Interval(lo, hi) if i == axis else box[i] for i in range(3))
+    return box
