@@ -32,7 +32,6 @@ from ..evaluation.evaluate import Piece, path_pieces
 from .effective import world_box_of_body, zero_error_task
 from .model import PathPoint, Tube, TubeFailure, TubePiece
 from .propagate import TubeState, advance
-from .shave import shave
 from .velocity import sqrt_upper
 
 __all__ = ["reachable_tube", "goal_box", "Tube", "TubePiece", "TubeFailure", "PathPoint"]
@@ -61,7 +60,6 @@ def _propagate(task, progress=None, max_depth=4):
     """``(pieces, end box or None, failure)`` of the propagation of ``task``."""
     cs = [tuple(p) for p in task.path.configurations]
     D0 = world_box_of_body(body_pose_error_bound(task), cs[0][2])
-    D0 = shave(task, D0, cs[0]) or D0
     st = TubeState(D0, None)
     out: list[TubePiece] = []
     pieces = _pieces(task)

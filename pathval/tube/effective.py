@@ -120,10 +120,12 @@ def zero_error_task(task):
         control=dataclasses.replace(c, mu_lo=mid, mu_hi=mid))
 
 
-def world_box_of_body(bound, theta) -> tuple:
+def world_box_of_body(bound, theta, theta_hi=None) -> tuple:
     """A world-frame deviation box containing ``R(θ)·ε`` for every body-frame error ε
-    within ``bound = (X, Y, Θ)`` at the nominal angle ``theta`` (exact rational bounds)."""
+    within ``bound = (X, Y, Θ)`` at every nominal angle θ in ``[theta, theta_hi]``
+    (default: the one angle ``theta``; exact rational bounds)."""
     X, Y, T = (Q(b) for b in bound)
-    C, S = _trig_max(float(theta), float(theta))
+    hi = theta if theta_hi is None else theta_hi
+    C, S = _trig_max(float(theta), float(hi))
     wx, wy = C * X + S * Y, S * X + C * Y
     return (Interval(-wx, wx), Interval(-wy, wy), Interval(-T, T))

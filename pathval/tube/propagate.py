@@ -2,8 +2,10 @@
 
 The realizations are kept as two boxes of deviations ``δ = q_A − q_nom`` (world frame):
 
-* ``U`` — the realizations that have touched nothing yet. Their deviation is the initial
-  one, unchanged (free space: ``δ̇ = 0``), so ``U`` is the initial domain cut down by
+* ``U`` — the realizations that have touched nothing yet. The gripper and grasp errors
+  are fixed in the part's body frame, so in free space the world deviation is carried
+  unchanged under a translating command (``δ̇ = 0``) and turns with the part under a
+  rotating one (``δ̇ = ω × δ``, enclosed by a validated step); ``U`` is that, cut down by
   non-penetration at the current configuration (:func:`pathval.tube.shave.shave`).
 * ``C`` — the realizations that have touched something. Over a piece of length ``h`` they
   move with a velocity in ``F(E)`` (:mod:`pathval.tube.velocity`) for an a priori box E
@@ -13,7 +15,8 @@ The realizations are kept as two boxes of deviations ``δ = q_A − q_nom`` (wor
   contact is possible, the hull of the contact's modes for one possible contact, the
   passive bound otherwise, always within the passive bound.
 
-When the a priori box does not close, the piece is halved (up to ``max_depth`` times);
+A contact under a rotating command is not supported yet: the tube stops there and says
+so. When the a priori box does not close, the piece is halved (up to ``max_depth`` times);
 then the tube stops there and says so.
 
 Guarantee: for every realization and every configuration of a piece, the deviation lies
@@ -32,10 +35,14 @@ from dataclasses import dataclass
 import numpy as np
 from flint import fmpq
 
-from exactgeo import Interval, Q
+from exactgeo import CertifiedFloats, Interval, Q
 
 from ..contacts.collision import COLLIDING
 from ..motion.validated import APriori, a_priori_enclosure, autonomous, box_add, box_scale
+from ..contacts.features import body_pose_error_bound
+from ..contacts.identification import identify_block
+from ..contacts.scene import Samples, scene_data
+from .effective import world_box_of_body
 from .model import PathPoint, TubeFailure, TubePiece
 from .shave import identify_box, shave
 from .velocity import box_hull, box_meet, contact_velocities, joint_velocities, passive_box
@@ -55,6 +62,9 @@ class TubeState:
     C: tuple | None
     #: every realization of C is in contact (with a contact possible there)
     in_contact: bool = False
+    #: U is the whole initial domain (no contact was possible so far): its body-frame box
+    #: is the task's own gripper/grasp bound, so it is rebuilt at each angle exactly
+    U_initial: bool = True
 
     def box(self):
         return box_hull(self.U, self.C)
@@ -139,6 +149,37 @@ def _jam_possible(v, u, L2) -> bool:
     return not V.lo > 0
 
 
+def _turning(task, st, piece, v, depth=0, max_depth=4):
+    """A piece whose command rotates the part: supported while no realization has touched
+    anything and none can touch here (the task's own piece identification); the
+    deviation box is the initial domain turned over the piece's angles."""
+    if st.C is not None or not st.U_initial:
+        return None, [], _rotating(piece)
+    td = scene_data(task, CertifiedFloats)
+    ch = Samples(CertifiedFloats, [(piece.start, v)], 0, [piece.end])
+    (idf,) = identify_block(td, ch, certified=True, distinguish=False)
+    if idf.pairs:
+        if depth < max_depth:
+            out = []
+            for half in piece.halves():
+                st, tps, fail = _turning(task, st, half, v, depth + 1, max_depth)
+                out += tps
+                if fail is not None:
+                    return None, out, fail
+            return st, out, None
+        return None, [], _rotating(piece)
+    lo, hi = sorted((piece.start[2], piece.end[2]))
+    box = world_box_of_body(body_pose_error_bound(task), lo, hi)
+    tp = TubePiece(_point(piece, piece.t0), _point(piece, piece.t1), box)
+    return TubeState(box, None, False, True), [tp], None
+
+
+def _rotating(piece) -> TubeFailure:
+    return TubeFailure(_point(piece, piece.t0), "motion undetermined",
+                       "a contact is possible while the command rotates the part: the tube "
+                       "supports contact motions under translating commands only")
+
+
 def _point(piece, t) -> PathPoint:
     return PathPoint(piece.segment, t)
 
@@ -149,16 +190,24 @@ def advance(task, st: TubeState, piece, v, *, max_depth=4, depth=0):
     failure)``; with a failure the state is None."""
     qa, qb = piece.start, piece.end
     h = piece.t1 - piece.t0
-    newU, enter = st.U, None
-    if st.U is not None:
-        (idf, _, _), = identify_box(task, [st.U], [(qa, qb)], v)
+    omega = Q(v[2])
+    if omega != 0:
+        return _turning(task, st, piece, v, depth, max_depth)
+    U = st.U
+    if st.U_initial and U is not None:  # the initial domain at this (constant) angle
+        U = world_box_of_body(body_pose_error_bound(task), qa[2])
+    newU, enter, initial = U, None, st.U_initial
+    if U is not None:
+        (idf, _, _), = identify_box(task, [U], [(qa, qb)], v)
         if idf.pairs:  # someone may touch: S holds every contact an actual one makes
-            enter = st.U
-            newU = shave(task, st.U, qb, None, v)
+            enter = U
+            newU = shave(task, U, qb, None, v)
+            initial = False
+    st = TubeState(U, st.C, st.in_contact, initial)
     X0 = box_hull(st.C, enter)
     if X0 is None:
-        tp = TubePiece(_point(piece, piece.t0), _point(piece, piece.t1), st.U)
-        return TubeState(newU, None), [tp], None
+        tp = TubePiece(_point(piece, piece.t0), _point(piece, piece.t1), U)
+        return TubeState(newU, None, False, initial), [tp], None
     seen: dict = {}
 
     assume = st.C is None or st.in_contact
@@ -185,13 +234,11 @@ def advance(task, st: TubeState, piece, v, *, max_depth=4, depth=0):
     end_C = box_add(st.C, box_scale(Interval(h), FE)) if st.C is not None else None
     end_E = box_add(enter, box_scale(Interval(0, h), FE)) if enter is not None else None
     D1 = box_hull(end_C, end_E)
+    # None: no touched realization exists at the end (the part of U that might have
+    # entered did not touch after all; those are in newU)
     D1 = shave(task, D1, qb, None, v, touching=vel.in_contact)
-    if D1 is None:
-        return None, [], TubeFailure(_point(piece, piece.t1), "motion undetermined",
-                                     "no configuration of the tube's end is possible "
-                                     "(an enclosure is inconsistent)")
     dev = box_hull(st.U, A.tube)
     L2 = task.control.b_theta / task.control.b
     tp = TubePiece(_point(piece, piece.t0), _point(piece, piece.t1), dev, vel.contacts,
                    possible_jam=_jam_possible(v, FE, L2))
-    return TubeState(newU, D1, vel.in_contact), [tp], None
+    return TubeState(newU, D1, vel.in_contact and D1 is not None, initial), [tp], None
