@@ -5,8 +5,13 @@ Exit codes: 0 every rollout succeeded; 1 some rollout failed (jam, penetration, 
 missed; confirmed at a halved time step) or did not converge, and none contradicts the
 certified verdict; 2 bad input or usage (also: pymunk
 missing); 3 a DEFECT, a failed rollout of a path certified free or compliant (or a
-penetration on a guarded one), printed with the seed and index that reproduce it, or an
-internal failure.
+penetration on a guarded one), or a rollout outside a reachable tube that certifies the
+path, printed with the seed and index that reproduce it, or an internal failure.
+
+The reachable tube: when the certified verification provides one (its evaluation's
+``tube``), :func:`~pathval.simulation.montecarlo.simulate` checks every rollout against it
+(counts in the text, ``"tube_check"`` in the JSON) and ``--plot`` draws it; without one,
+nothing changes.
 """
 
 from __future__ import annotations
@@ -40,7 +45,8 @@ def add_parser(sub) -> None:
                     "is re-run at dt/2, and a changing outcome at ever halved steps (up to "
                     "--max-halvings). Exit code 0 every rollout succeeded, 1 some failed or "
                     "did not converge, 2 bad input, 3 a DEFECT (a failed rollout of a path "
-                    "certified free or compliant) or an internal failure.")
+                    "certified free or compliant, or a rollout outside a reachable tube that "
+                    "certifies the path) or an internal failure.")
     s.add_argument("task", metavar="TASK", help="task file")
     s.add_argument("--rollouts", type=int_option("--rollouts"), default=100, metavar="N",
                    help="number of rollouts (default 100)")
@@ -102,6 +108,10 @@ def run(args, out, err, ctx) -> int:
             out.write(f"plot written to {args.plot}\n")
     if rep.defects and args.format == "json":
         for d in rep.defects:
-            err.write(f"pathval: DEFECT: path certified {rep.path_class} but rollout "
-                      f"{d['index']} (seed {d['seed']}) failed: {d['reason']}\n")
+            if d.get("defect") == "outside tube":
+                what, verb = "the tube certifies the path but rollout", "leaves it"
+            else:
+                what, verb = f"path certified {rep.path_class} but rollout", "failed"
+            err.write(f"pathval: DEFECT: {what} {d['index']} (seed {d['seed']}) {verb}: "
+                      f"{d['reason']}\n")
     return rep.exit_code

@@ -58,7 +58,7 @@ from .world import World, triangulate
 
 __all__ = ["Rollout", "Event", "Tolerances", "default_tolerances", "rollout",
            "SimulatorUnavailable", "require_pymunk", "triangulate", "check_float_task",
-           "FLOAT_TASK_MAGNITUDE"]
+           "FLOAT_TASK_MAGNITUDE", "timed_segments"]
 
 #: Largest magnitude of a length or angle the float engines (pymunk, OMPL) are given.
 FLOAT_TASK_MAGNITUDE = 10 ** 9
@@ -221,16 +221,26 @@ class Rollout:
 # ------------------------------------------------------------------ the rollout
 
 
-def _segments(task):
+def timed_segments(task) -> tuple[list, list]:
+    """The nominal path as the rollout follows it: the configurations (floats) and, in
+    path order, ``(k, a, v, T)`` for each segment ``k`` (from configuration ``k`` to
+    ``k + 1``) along which the object moves: its start ``a``, the commanded twist ``v`` and
+    its duration ``T`` (time in units of the motion bound). Segments with ``T = 0`` (no
+    motion) take no time and are left out."""
     cs = [tuple(float(v) for v in p) for p in task.path.configurations]
     reach = object_reach(task)
     segs = []
-    for a, b in zip(cs, cs[1:]):
+    for k, (a, b) in enumerate(zip(cs, cs[1:])):
         d = tuple(bi - ai for ai, bi in zip(a, b))
         T = motion_bound(d, reach)
         if T > 0:
-            segs.append((a, tuple(di / T for di in d), T))
+            segs.append((k, a, tuple(di / T for di in d), T))
     return cs, segs
+
+
+def _segments(task):
+    cs, segs = timed_segments(task)
+    return cs, [(a, v, T) for _, a, v, T in segs]
 
 
 def rollout(task, realization: Realization, *, tolerances: Tolerances | None = None,

@@ -30,6 +30,15 @@ blocking contact is known with certainty, so a jam or a missed goal there is the
 contact, not a defect. An ambiguous path promises nothing: its failures are findings. A
 not-converged rollout is never a defect.
 
+**The reachable tube.** When a tube is given (or the certified verification provides one:
+its evaluation's ``tube``), every rollout's converged run is held against it
+(:func:`pathval.simulation.tube_check.check_rollout`: each recorded sample's deviation from
+the nominal configuration in the box of the tube's pieces at its path point, within the
+engine's slack). The report counts the rollouts inside and outside and lists each outside
+one with its first outside sample. When the tube certifies the path (``reaches_goal``: it
+is complete and every realization ends in the goal) a rollout outside it contradicts the
+certificate: a defect (``"defect": "outside tube"``), except a not-converged rollout.
+
 **Quasi-static check.** The ``step_check`` rollouts with the longest contact, and every
 failing one, are compared with their run at half the time step; the report gives how
 many agree on the outcome and the largest difference of their final configurations. A
@@ -50,6 +59,7 @@ from ..report.path_report import evaluate_path
 from .engine import (Rollout, Tolerances, check_float_task, default_tolerances,
                      require_pymunk, rollout)
 from .realization import realization_rng, sample_realization
+from .tube_check import TubeChecker, outside_text
 
 __all__ = ["SimulationReport", "simulate", "is_defect", "rollout_outcome", "MAX_HALVINGS",
            "HALVINGS_LIMIT", "NOT_CONVERGED"]
@@ -107,7 +117,11 @@ class SimulationReport:
     ones and every failure); ``step_check``: the halved-step comparison; ``artefacts``:
     the rollouts that failed at ``dt`` and succeed at a smaller step; ``not_converged``:
     the rollouts whose outcome did not settle within ``max_halvings``; ``steps_used``:
-    how many rollouts settled at each time step."""
+    how many rollouts settled at each time step. ``tube``: the reachable tube the
+    rollouts were checked against (None: no check); ``tube_inside``: how many stayed in
+    it; ``tube_outside``: the others, each with its first outside sample;
+    ``tube_samples``, ``tube_uncovered``, ``tube_skipped``: the samples checked, beyond
+    the tube's pieces, after a penetration (:class:`~pathval.simulation.tube_check.TubeCheck`)."""
 
     task: object
     seed: int
@@ -133,6 +147,12 @@ class SimulationReport:
     not_converged: list = field(default_factory=list)
     steps_used: dict = field(default_factory=dict)
     reruns: int = 0
+    tube: object = None
+    tube_inside: int = 0
+    tube_outside: list = field(default_factory=list)
+    tube_samples: int = 0
+    tube_uncovered: int = 0
+    tube_skipped: int = 0
 
     @property
     def exit_code(self) -> int:
@@ -153,6 +173,22 @@ class SimulationReport:
                 "reruns": self.reruns,
                 "steps_used": [{"dt": d, "rollouts": n}
                                for d, n in sorted(self.steps_used.items(), reverse=True)]}
+
+    def tube_dict(self) -> dict | None:
+        """The JSON ``"tube_check"``: None without a tube; else the tube's ``complete``,
+        ``reaches_goal``, ``pieces``, ``failure``, and the counts of the check."""
+        tb = self.tube
+        if tb is None:
+            return None
+        f = tb.failure
+        return {"complete": tb.complete, "reaches_goal": tb.reaches_goal,
+                "pieces": len(tb.pieces),
+                "failure": {"at": f.at.as_str(), "kind": f.kind, "reason": f.reason} if f else None,
+                "checked": self.tube_inside + len(self.tube_outside),
+                "inside": self.tube_inside, "outside": len(self.tube_outside),
+                "outside_rollouts": self.tube_outside, "samples": self.tube_samples,
+                "uncovered_samples": self.tube_uncovered,
+                "skipped_samples": self.tube_skipped}
 
     def as_dict(self) -> dict:
         return {
@@ -175,6 +211,7 @@ class SimulationReport:
             "defects": self.defects,
             "step_check": self.step_check,
             "convergence": self.convergence_dict(),
+            "tube_check": self.tube_dict(),
             "tolerances": self.tolerances.as_dict(),
             "time": {"rollouts": self.time_rollouts, "verification": self.time_verification,
                      "reruns": self.time_reruns},
@@ -197,14 +234,17 @@ class SimulationReport:
                  f"{self.tolerances.penetration:.3g})"]
         lines += self._convergence_lines()
         lines += self._step_check_lines()
+        lines += self._tube_lines()
         for f in self.failures[:5]:
             lines.append(f"  failed rollout {f['index']} (seed {f['seed']}): {f['reason']}")
         if len(self.failures) > 5:
             lines.append(f"  ... {len(self.failures) - 5} more failed rollouts (--format json "
                          "lists them)")
         for d in self.defects:
-            lines.append(f"DEFECT: the path is certified {self.path_class} but rollout "
-                         f"{d['index']} failed: {d['reason']}; reproduce with: pathval "
+            what = (f"the tube certifies the path but rollout {d['index']} leaves it"
+                    if d.get("defect") == "outside tube" else
+                    f"the path is certified {self.path_class} but rollout {d['index']} failed")
+            lines.append(f"DEFECT: {what}: {d['reason']}; reproduce with: pathval "
                          f"simulate {t.source or 'TASK'} --seed {d['seed']} --index {d['index']}")
         lines.append(f"time: {self.time_rollouts:.2f} s for {self.rollouts} rollouts ("
                      f"{self.time_reruns:.2f} s of it re-running at smaller steps), "
@@ -226,6 +266,34 @@ class SimulationReport:
         for a in self.not_converged[:5]:
             lines.append(f"  not converged: rollout {a['index']} (seed {a['seed']}) gives "
                          + ", ".join(f"{o} at {d:.3g}" for d, o in a["steps"]))
+        return lines
+
+    def _tube_lines(self) -> list:
+        tb = self.tube
+        if tb is None:
+            return []
+        if tb.reaches_goal:
+            what = "certifies the path: every realization ends in the goal"
+        elif tb.complete:
+            what = "complete, does not certify the goal"
+        else:
+            f = tb.failure
+            what = "incomplete" + (f", stops at {f.at.as_str()} ({f.kind})" if f else "")
+        out = len(self.tube_outside)
+        lines = [f"reachable tube ({len(tb.pieces)} pieces, {what}): "
+                 f"{self.tube_inside + out} rollouts checked, inside {self.tube_inside}, "
+                 f"outside {out}; {self.tube_samples} samples checked, "
+                 f"{self.tube_uncovered} beyond the tube's pieces, {self.tube_skipped} after "
+                 "a penetration"]
+        # the outside rollouts that are defects get their DEFECT line instead
+        listed = [e for e in self.tube_outside
+                  if not tb.reaches_goal or e["outcome"] == NOT_CONVERGED]
+        for e in listed[:5]:
+            lines.append(f"  outside the tube: rollout {e['index']} (seed {e['seed']}, "
+                         f"{e['outcome']}) {e['reason']}")
+        if len(listed) > 5:
+            lines.append(f"  ... {len(listed) - 5} more rollouts outside the tube (--format "
+                         "json lists them)")
         return lines
 
     def _step_check_lines(self) -> list:
@@ -257,8 +325,9 @@ def _pair(i, runs, converged, L2) -> tuple:
 class _Tally:
     """The accounting of converged rollouts into a :class:`SimulationReport`."""
 
-    def __init__(self, rep: SimulationReport, seed: int):
-        self.rep, self.seed = rep, seed
+    def __init__(self, rep: SimulationReport, seed: int, checker: TubeChecker | None = None):
+        self.rep, self.seed, self.checker = rep, seed, checker
+        self.tube_checks: dict = {}  # index -> (TubeCheck, outcome, entry when outside)
 
     def stats(self, final: Rollout) -> None:
         rep = self.rep
@@ -266,7 +335,41 @@ class _Tally:
         rep.max_growth = max(rep.max_growth, final.deviation_growth)
 
     def add(self, i: int, runs: list, converged: bool) -> str:
-        """Count rollout ``i`` by its converged outcome; the outcome."""
+        """Count rollout ``i`` by its converged outcome (and check its final run against
+        the tube); the outcome."""
+        o = self._count(i, runs, converged)
+        if self.checker is not None:
+            self.tube_checks[i] = self._tube_check(i, runs[-1], o)
+        return o
+
+    def _tube_check(self, i: int, final: Rollout, o: str) -> tuple:
+        check = self.checker.check(final)
+        if check.inside:
+            return check, o, None
+        first = check.first_outside.as_dict()
+        return check, o, {"index": i, "seed": self.seed, "outcome": o,
+                          "failure": final.failure, "dt": final.tolerances.dt,
+                          "samples": check.samples, "samples_outside": check.outside,
+                          "first_outside": first, "reason": outside_text(first),
+                          "realization": final.realization.as_dict()}
+
+    def record_tube(self) -> None:
+        """The tube checks into the report: counts, outside rollouts, and a defect for
+        each (converged) rollout outside a tube that certifies the path."""
+        rep = self.rep
+        for i in sorted(self.tube_checks):
+            check, o, entry = self.tube_checks[i]
+            rep.tube_samples += check.samples
+            rep.tube_uncovered += check.uncovered
+            rep.tube_skipped += check.skipped
+            if entry is None:
+                rep.tube_inside += 1
+                continue
+            rep.tube_outside.append(entry)
+            if rep.tube.reaches_goal and o != NOT_CONVERGED:
+                rep.defects.append({**entry, "defect": "outside tube"})
+
+    def _count(self, i: int, runs: list, converged: bool) -> str:
         rep = self.rep
         final = runs[-1]
         rep.reruns += len(runs) - 1
@@ -289,7 +392,7 @@ class _Tally:
         rep.kinds[o] = rep.kinds.get(o, 0) + 1
         rep.failures.append(entry)
         if rep.path_class is not None and _outcome_is_defect(rep.path_class, o):
-            rep.defects.append(entry)
+            rep.defects.append({**entry, "defect": "failure"})
         return o
 
     def remove_success(self, i: int, dt: float) -> None:
@@ -305,14 +408,16 @@ class _Tally:
 def simulate(task, rollouts: int = 100, *, seed: int = 0, dt: float | None = None,
              index: int | None = None, step_check: int = 10, keep: int = 40,
              verify: bool = True, progress=None,
-             max_halvings: int = MAX_HALVINGS) -> SimulationReport:
+             max_halvings: int = MAX_HALVINGS, tube=None) -> SimulationReport:
     """Run ``rollouts`` Monte-Carlo rollouts of ``task`` (or only rollout ``index``) and
     set them beside the certified verdict (module docstring). ``dt``: the time step
     (default :func:`default_tolerances`); ``step_check``: how many rollouts (the longest
     in contact) are compared with half the step besides the failing ones; ``keep``: how
     many trajectories to keep for the figure; ``verify``: also run the certified
     verification (``path_class``); ``progress``: a callable ``progress(done, total)``;
-    ``max_halvings``: the bound of the step convergence (at least 1)."""
+    ``max_halvings``: the bound of the step convergence (at least 1); ``tube``: a
+    :class:`~pathval.tube.model.Tube` of ``task`` to check every rollout against (module
+    docstring; default: the certified verification's tube when it provides one)."""
     require_pymunk()
     import pymunk
 
@@ -331,9 +436,11 @@ def simulate(task, rollouts: int = 100, *, seed: int = 0, dt: float | None = Non
         pr = evaluate_path(task)
         rep.time_verification = time.perf_counter() - t0
         rep.path_class, rep.feasible = pr.path_class, pr.feasible
+        tube = tube if tube is not None else getattr(pr, "tube", None)
+    rep.tube = tube
     L2 = float(task.control.b_theta / task.control.b)
     indices = [index] if index is not None else range(rollouts)
-    tally = _Tally(rep, seed)
+    tally = _Tally(rep, seed, TubeChecker(task, tube) if tube is not None else None)
     longest: list = []   # heap of the step_check rollouts with the longest contact
     pairs: dict = {}     # index -> the quasi-static check's record of a re-run rollout
     t0 = time.perf_counter()
@@ -365,6 +472,7 @@ def simulate(task, rollouts: int = 100, *, seed: int = 0, dt: float | None = Non
         _check_sample(task, longest, pairs, tally, max_halvings, L2)
         rep.time_reruns += time.perf_counter() - t1
         rep.step_check = _step_check(tol, longest, pairs)
+    tally.record_tube()
     for lst in (rep.failures, rep.defects, rep.not_converged):
         lst.sort(key=lambda e: e["index"])
     rep.time_rollouts = time.perf_counter() - t0
