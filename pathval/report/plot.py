@@ -8,7 +8,9 @@ exit code 2).
 
 * :func:`plot_path` -- the scene, the sampled path coloured by configuration class, the
   object outline at the blocking configurations, legend, equal axes, the path class in the
-  title; written to a file.
+  title; written to a file. When the evaluation carries a reachable tube (a non-None
+  ``tube`` attribute), its swept region and outlines are drawn under the path
+  (:func:`pathval.report.tube_plot.draw_tube`).
 * the drawing tools of every figure (here and in :mod:`pathval.report.contact_plot`, the
   figures of one contact, and the figures of ``margin``, ``plan`` and ``simulate``):
   :func:`require_matplotlib`, :func:`check_drawable`, :func:`object_outline`,
@@ -22,6 +24,7 @@ import math
 from exactgeo.numbers import format_number
 
 from ..errors import InputError
+from .tube_plot import draw_tube, tube_points
 
 __all__ = [
     "PlotUnavailable",
@@ -222,6 +225,9 @@ def _spread(items, k):
 def _draw_path_panel(ax, report, task, *, max_outlines, max_ghosts, legend):
     results = report.configurations
     draw_obstacles(ax, task)
+    tube = getattr(report, "tube", None)
+    if tube is not None:  # the reachable tube, when the evaluation provides it
+        draw_tube(ax, task, tube)
     xs = [float(r.configuration[0]) for r in results]
     ys = [float(r.configuration[1]) for r in results]
     if len(results) > 2 and max_ghosts > 0:
@@ -332,6 +338,8 @@ def plot_path(report, task, filename, *, max_outlines: int = 8, max_ghosts: int 
         view_pts.extend(object_outline(task, r.configuration))
     if not view_pts:
         view_pts = [float_point(v) for ob in task.obstacles for v in ob.vertices] or [(0, 0), (1, 1)]
+    if getattr(report, "tube", None) is not None:
+        view_pts.extend(tube_points(task, report.tube))
     zoom_pts = _zoom_points(report, task) if results else []
     zoom = bool(zoom_pts) and extent(zoom_pts) < 0.4 * extent(view_pts)
     if zoom:

@@ -5,12 +5,17 @@ object's reference point in every kept rollout (grey: succeeded, red: failed; a 
 re-run at smaller steps is drawn at the finest step it ran) and the
 realized object outlines at the end of a few rollouts; and a zoom on the places where
 rollouts started touching an obstacle (orange dots: the contact points), with the
-realized object outlines there (or on the path's end when no rollout touched).
+realized object outlines there (or on the path's end when no rollout touched). When the
+rollouts were checked against a reachable tube (``report.tube``), both panels show its
+swept region under the traces (:func:`pathval.report.tube_plot.draw_swept`: the nominal
+reference point plus each piece's ``(dx, dy)`` box, light; a piece with a possible jam or
+past the tube's failure in another colour).
 """
 
 from __future__ import annotations
 
 from ..report.plot import outline_bbox, require_matplotlib, set_view
+from ..report.tube_plot import draw_swept, tube_points
 from .realization import compose_pose, place_points
 
 __all__ = ["plot_rollouts"]
@@ -22,6 +27,9 @@ def _panel(ax, task, report, outlines, dots=False, at_contact=False):
     for ob in task.obstacles:
         ax.add_patch(Polygon([(float(x), float(y)) for x, y in ob.vertices], closed=True,
                              facecolor="#c8c8c8", edgecolor="#505050", lw=1.0, zorder=1))
+    tube = getattr(report, "tube", None)
+    if tube is not None:
+        draw_swept(ax, task, tube)
     nominal = [(float(c[0]), float(c[1])) for c in task.path.configurations]
     ax.plot([p[0] for p in nominal], [p[1] for p in nominal], "--", color="#1f77b4", lw=1.2,
             zorder=4, label="nominal path (reference point)")
@@ -66,6 +74,8 @@ def plot_rollouts(report, filename, *, outlines: int = 12) -> str:
     scene = [(float(x), float(y)) for c in task.path.configurations
              for x, y in place_points(tuple(float(v) for v in c),
                                       [(float(a), float(b)) for a, b in task.object.vertices])]
+    if getattr(report, "tube", None) is not None:
+        scene += tube_points(task, report.tube)
     focus = [ev.point for r in report.kept for ev in r.events
              if ev.kind in ("contact", "penetration") and ev.point]
     if not focus:
