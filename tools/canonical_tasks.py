@@ -780,7 +780,7 @@ def verdict(task) -> dict:
     from pathval.report.path_report import evaluate_path
 
     t0 = time.perf_counter()
-    pr = evaluate_path(task)
+    pr = evaluate_path(task, tube=os.environ.get("CANONICAL_TUBE", "1") != "0")
     first = None
     for kind, items in (("piece", pr.segments), ("sample", pr.configurations)):
         for j, item in enumerate(items):
@@ -797,6 +797,11 @@ def verdict(task) -> dict:
     return {"class": pr.path_class, "feasible": bool(pr.feasible), "samples": pr.counts,
             "colliding_samples": colliding,
             "pieces": pr.segment_counts, "first_not_compliant": first,
+            "sampled_class": pr.sampled_class,
+            "tube": None if pr.tube is None else {
+                "reaches_goal": pr.tube.reaches_goal,
+                "failure": None if pr.tube.failure is None else pr.tube.failure.kind,
+                "seconds": pr.tube.seconds},
             "seconds": time.perf_counter() - t0}
 
 

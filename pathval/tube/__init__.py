@@ -56,7 +56,7 @@ def _pieces(task, merge=PIECE_MERGE):
     return out
 
 
-def _propagate(task, progress=None, max_depth=4):
+def _propagate(task, progress=None, max_depth=8):
     """``(pieces, end box or None, failure)`` of the propagation of ``task``."""
     cs = [tuple(p) for p in task.path.configurations]
     D0 = world_box_of_body(body_pose_error_bound(task), cs[0][2])
@@ -106,7 +106,7 @@ def goal_box(task, zero_end) -> tuple | None:
 
 
 def reachable_tube(task, *, progress: Callable[[int, int], None] | None = None,
-                   max_depth: int = 4) -> Tube:
+                   max_depth: int = 8) -> Tube:
     """The certified reachable tube of ``task`` (module docstring)."""
     t0 = time.perf_counter()
     pieces, end, failure = _propagate(task, progress, max_depth)

@@ -87,7 +87,7 @@ def velocity_enclosure(task, E, qa, qb, v, in_contact=False) -> _Velocity:
     joined by another (:attr:`_Velocity.in_contact` of the result)."""
     ctl = task.control
     pas = passive_box(v, ctl.b, ctl.b_theta)
-    E2 = shave(task, E, qa, qb, v)
+    E2 = shave(task, E, qa, qb, v) if SHAVE_IN_F else E
     if E2 is None:
         return _Velocity(_ZERO, (), True)
     (idf, td, ch), = identify_box(task, [E2], [(qa, qb)], v)
@@ -109,6 +109,9 @@ def velocity_enclosure(task, E, qa, qb, v, in_contact=False) -> _Velocity:
     met = box_meet(box, pas)
     return _Velocity(met if met is not None else box, names, True, keeps)
 
+
+#: Cut the a priori candidates by non-penetration before their velocity is enclosed.
+SHAVE_IN_F = False
 
 #: Most contacts whose joint motion is enclosed (beyond: the passive bound).
 _MAX_JOINT = 3
@@ -147,6 +150,25 @@ def _jam_possible(v, u, L2) -> bool:
     V = (Interval(vx) * (u[0] + Interval(vx)) + Interval(vy) * (u[1] + Interval(vy))
          + Interval(L2 * w) * (u[2] + Interval(w)))
     return not V.lo > 0
+
+
+def _halved(task, st, piece, v, max_depth, depth):
+    first, second = piece.halves()
+    s1, p1, f1 = advance(task, st, first, v, max_depth=max_depth, depth=depth + 1)
+    if f1 is not None:
+        return None, p1, f1
+    s2, p2, f2 = advance(task, s1, second, v, max_depth=max_depth, depth=depth + 1)
+    return s2, p1 + p2, f2
+
+
+def _long(task, piece) -> bool:
+    """Does the piece move the part by more than the larger translational bound of the
+    initial domain (then a contact piece is halved first: the a priori box of a long
+    piece holds configurations far apart, and their contact motions together)?"""
+    X, Y, _ = body_pose_error_bound(task)
+    limit = max(X, Y, task.object.tolerance, Q(1) / 10**6)
+    d = [Q(b) - Q(a) for a, b in zip(piece.start, piece.end)]
+    return d[0] * d[0] + d[1] * d[1] > limit * limit
 
 
 def _turning(task, st, piece, v, depth=0, max_depth=4):
@@ -208,37 +230,79 @@ def advance(task, st: TubeState, piece, v, *, max_depth=4, depth=0):
     if X0 is None:
         tp = TubePiece(_point(piece, piece.t0), _point(piece, piece.t1), U)
         return TubeState(newU, None, False, initial), [tp], None
+    if depth < max_depth and _long(task, piece):  # contact pieces no longer than the error
+        return _halved(task, st, piece, v, max_depth, depth)
     seen: dict = {}
 
     assume = st.C is None or st.in_contact
+    parts = []
+    for C_j, E_j in _theta_slices(st.C, enter, THETA_SLICES):
+        res = _contact_step(task, C_j, E_j, piece, v, assume)
+        if res is None:
+            if depth < max_depth:
+                return _halved(task, st, piece, v, max_depth, depth)
+            return None, [], TubeFailure(_point(piece, piece.t0), "not closed",
+                                         "no a priori enclosure of the contact motion "
+                                         "closes on this piece")
+        parts.append(res)
+    tube = D1 = None
+    contacts, in_contact, jam = [], True, False
+    for A_tube, end, vel, FE in parts:
+        tube, D1 = box_hull(tube, A_tube), box_hull(D1, end)
+        contacts += [c for c in vel.contacts if c not in contacts]
+        in_contact = in_contact and vel.in_contact
+        jam = jam or _jam_possible(v, FE, task.control.b_theta / task.control.b)
+    # None: no touched realization exists at the end (the part of U that might have
+    # entered did not touch after all; those are in newU)
+    D1 = shave(task, D1, qb, None, v, touching=in_contact)
+    dev = box_hull(st.U, tube)
+    tp = TubePiece(_point(piece, piece.t0), _point(piece, piece.t1), dev, tuple(contacts),
+                   possible_jam=jam)
+    return TubeState(newU, D1, in_contact and D1 is not None, initial), [tp], None
+
+
+#: Slices of the touched set along θ, each stepped with its own velocity enclosure: a
+#: part turned one way touches with one corner and turns back, which the hull of both
+#: corners' motions would lose.
+THETA_SLICES = 3
+
+
+def _theta_slices(C, enter, k):
+    """``[(C_j, enter_j)]``: the touched and entering boxes cut by k equal slices of θ of
+    their hull (one slice when θ is a point); empty parts are None."""
+    X0 = box_hull(C, enter)
+    th = X0[2]
+    if k <= 1 or th.hi == th.lo:
+        return [(C, enter)]
+    w = (th.hi - th.lo) / k
+    out = []
+    for j in range(k):
+        lo = th.lo + w * j
+        hi = th.hi if j == k - 1 else lo + w
+        cut = (X0[0], X0[1], Interval(lo, hi))
+        Cj = box_meet(C, cut) if C is not None else None
+        Ej = box_meet(enter, cut) if enter is not None else None
+        if Cj is not None or Ej is not None:
+            out.append((Cj, Ej))
+    return out
+
+
+def _contact_step(task, C, enter, piece, v, assume):
+    """One validated step of the touched set ``C`` and the entering part ``enter`` of U
+    over ``piece``: ``(tube, end, velocity, F(E))``, or None when no a priori box closes."""
+    qa, qb = piece.start, piece.end
+    h = piece.t1 - piece.t0
+    seen: dict = {}
 
     def F(E):
         vel = velocity_enclosure(task, E, qa, qb, v, in_contact=assume)
         seen["last"] = vel
         return vel.box
 
-    A = a_priori_enclosure(X0, h, autonomous(F), inflate=_INFLATE, bits=48)
+    A = a_priori_enclosure(box_hull(C, enter), h, autonomous(F), inflate=_INFLATE, bits=48)
     if not isinstance(A, APriori):
-        if depth < max_depth:
-            first, second = piece.halves()
-            s1, p1, f1 = advance(task, st, first, v, max_depth=max_depth, depth=depth + 1)
-            if f1 is not None:
-                return None, p1, f1
-            s2, p2, f2 = advance(task, s1, second, v, max_depth=max_depth, depth=depth + 1)
-            return s2, p1 + p2, f2
-        return None, [], TubeFailure(_point(piece, piece.t0), "not closed",
-                                     f"no a priori enclosure of the contact motion closes "
-                                     f"on this piece ({A.reason})")
-    vel = seen["last"]
+        return None
     FE = A.velocity
-    end_C = box_add(st.C, box_scale(Interval(h), FE)) if st.C is not None else None
+    end_C = box_add(C, box_scale(Interval(h), FE)) if C is not None else None
     end_E = box_add(enter, box_scale(Interval(0, h), FE)) if enter is not None else None
-    D1 = box_hull(end_C, end_E)
-    # None: no touched realization exists at the end (the part of U that might have
-    # entered did not touch after all; those are in newU)
-    D1 = shave(task, D1, qb, None, v, touching=vel.in_contact)
-    dev = box_hull(st.U, A.tube)
-    L2 = task.control.b_theta / task.control.b
-    tp = TubePiece(_point(piece, piece.t0), _point(piece, piece.t1), dev, vel.contacts,
-                   possible_jam=_jam_possible(v, FE, L2))
-    return TubeState(newU, D1, vel.in_contact and D1 is not None, initial), [tp], None
+    return A.tube, box_hull(end_C, end_E), seen["last"], FE
