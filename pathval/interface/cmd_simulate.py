@@ -69,6 +69,9 @@ def add_parser(sub) -> None:
                         "rollout is reported 'not converged'")
     s.add_argument("--no-verify", action="store_true",
                    help="skip the certified verification (no path class, no defect check)")
+    s.add_argument("--tube", action="store_true",
+                   help="propagate the reachable tube too (as verify --tube) and check every "
+                        "rollout against it")
     s.add_argument("--format", choices=("text", "json"), default="text")
     s.add_argument("--plot", metavar="FILE.png", help="draw the rollouts over the scene")
     s.add_argument("--progress", action="store_true",
@@ -90,7 +93,7 @@ def run(args, out, err, ctx) -> int:
     try:
         rep = simulate(task, args.rollouts, seed=args.seed, dt=args.dt, index=args.index,
                        step_check=args.step_check, verify=not args.no_verify, progress=bar,
-                       max_halvings=args.max_halvings)
+                       max_halvings=args.max_halvings, with_tube=args.tube)
     finally:
         bar.close()
     if args.plot:

@@ -408,7 +408,8 @@ class _Tally:
 def simulate(task, rollouts: int = 100, *, seed: int = 0, dt: float | None = None,
              index: int | None = None, step_check: int = 10, keep: int = 40,
              verify: bool = True, progress=None,
-             max_halvings: int = MAX_HALVINGS, tube=None) -> SimulationReport:
+             max_halvings: int = MAX_HALVINGS, tube=None,
+             with_tube: bool = False) -> SimulationReport:
     """Run ``rollouts`` Monte-Carlo rollouts of ``task`` (or only rollout ``index``) and
     set them beside the certified verdict (module docstring). ``dt``: the time step
     (default :func:`default_tolerances`); ``step_check``: how many rollouts (the longest
@@ -417,7 +418,8 @@ def simulate(task, rollouts: int = 100, *, seed: int = 0, dt: float | None = Non
     verification (``path_class``); ``progress``: a callable ``progress(done, total)``;
     ``max_halvings``: the bound of the step convergence (at least 1); ``tube``: a
     :class:`~pathval.tube.model.Tube` of ``task`` to check every rollout against (module
-    docstring; default: the certified verification's tube when it provides one)."""
+    docstring; default: the certified verification's tube when it provides one);
+    ``with_tube``: the verification also propagates the reachable tube (``verify --tube``)."""
     require_pymunk()
     import pymunk
 
@@ -433,7 +435,7 @@ def simulate(task, rollouts: int = 100, *, seed: int = 0, dt: float | None = Non
                            max_halvings=max_halvings)
     if verify:
         t0 = time.perf_counter()
-        pr = evaluate_path(task)
+        pr = evaluate_path(task, tube=with_tube and tube is None)
         rep.time_verification = time.perf_counter() - t0
         rep.path_class, rep.feasible = pr.path_class, pr.feasible
         tube = tube if tube is not None else getattr(pr, "tube", None)

@@ -56,7 +56,7 @@ def _pieces(task, merge=PIECE_MERGE):
     return out
 
 
-def _propagate(task, progress=None, max_depth=8):
+def _propagate(task, progress=None, max_depth=8, scale=None):
     """``(pieces, end box or None, failure)`` of the propagation of ``task``."""
     cs = [tuple(p) for p in task.path.configurations]
     D0 = world_box_of_body(body_pose_error_bound(task), cs[0][2])
@@ -68,7 +68,7 @@ def _propagate(task, progress=None, max_depth=8):
             break
         a, b = cs[piece.segment], cs[piece.segment + 1]
         v = tuple(Q(b[i]) - Q(a[i]) for i in range(3))
-        st2, tps, failure = advance(task, st, piece, v, max_depth=max_depth)
+        st2, tps, failure = advance(task, st, piece, v, max_depth=max_depth, scale=scale)
         out.extend(tps)
         if failure is not None:
             return out, None, failure
@@ -112,7 +112,9 @@ def reachable_tube(task, *, progress: Callable[[int, int], None] | None = None,
     pieces, end, failure = _propagate(task, progress, max_depth)
     goal, notes = None, []
     if failure is None:
-        zpieces, zend, zfail = _propagate(zero_error_task(task), None, max_depth)
+        X, Y, _ = body_pose_error_bound(task)
+        scale = max(X, Y, task.object.tolerance, Q(1) / 10**6)
+        zpieces, zend, zfail = _propagate(zero_error_task(task), None, max_depth, scale)
         if zfail is not None or zend is None:
             notes.append("the zero-error realization's end could not be enclosed: "
                          f"{zfail.reason if zfail else 'no end'}")

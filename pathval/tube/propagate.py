@@ -152,23 +152,32 @@ def _jam_possible(v, u, L2) -> bool:
     return not V.lo > 0
 
 
-def _halved(task, st, piece, v, max_depth, depth):
+def _halved(task, st, piece, v, max_depth, depth, scale=None):
     first, second = piece.halves()
-    s1, p1, f1 = advance(task, st, first, v, max_depth=max_depth, depth=depth + 1)
+    s1, p1, f1 = advance(task, st, first, v, max_depth=max_depth, depth=depth + 1, scale=scale)
     if f1 is not None:
         return None, p1, f1
-    s2, p2, f2 = advance(task, s1, second, v, max_depth=max_depth, depth=depth + 1)
+    s2, p2, f2 = advance(task, s1, second, v, max_depth=max_depth, depth=depth + 1, scale=scale)
     return s2, p1 + p2, f2
 
 
-def _long(task, piece) -> bool:
-    """Does the piece move the part by more than the larger translational bound of the
-    initial domain (then a contact piece is halved first: the a priori box of a long
-    piece holds configurations far apart, and their contact motions together)?"""
-    X, Y, _ = body_pose_error_bound(task)
-    limit = max(X, Y, task.object.tolerance, Q(1) / 10**6)
-    d = [Q(b) - Q(a) for a, b in zip(piece.start, piece.end)]
-    return d[0] * d[0] + d[1] * d[1] > limit * limit
+def _grows(X0, ends, piece, task, scale=None) -> bool:
+    """Does one step widen the set by more than a quarter of ``scale`` (default: the
+    larger translational error bound) in x or y (or its angle equivalent in θ)? Then the piece is halved: the a
+    priori box of a long piece holds configurations far apart, and their contact motions
+    together. A piece shorter than a thousandth of its segment is not halved."""
+    if piece.t1 - piece.t0 < fmpq(1, 1000):
+        return False
+    if scale is None:
+        X, Y, T = body_pose_error_bound(task)
+        scale = max(X, Y, task.object.tolerance, Q(1) / 10**6)
+    lim = scale / 4
+    end = None
+    for e in ends:
+        end = box_hull(end, e)
+    grow = [(e.hi - e.lo) - (x.hi - x.lo) for e, x in zip(end, X0)]
+    R = max(abs(Q(c)) for p in task.object.vertices for c in p) or Q(1)
+    return grow[0] > lim or grow[1] > lim or grow[2] * R > lim
 
 
 def _turning(task, st, piece, v, depth=0, max_depth=4):
@@ -206,7 +215,7 @@ def _point(piece, t) -> PathPoint:
     return PathPoint(piece.segment, t)
 
 
-def advance(task, st: TubeState, piece, v, *, max_depth=4, depth=0):
+def advance(task, st: TubeState, piece, v, *, max_depth=4, depth=0, scale=None):
     """Advance ``st`` over ``piece`` (a :class:`pathval.evaluation.evaluate.Piece`; ``v``
     its segment's displacement, time = parameter). Returns ``(state, [TubePiece],
     failure)``; with a failure the state is None."""
@@ -230,8 +239,6 @@ def advance(task, st: TubeState, piece, v, *, max_depth=4, depth=0):
     if X0 is None:
         tp = TubePiece(_point(piece, piece.t0), _point(piece, piece.t1), U)
         return TubeState(newU, None, False, initial), [tp], None
-    if depth < max_depth and _long(task, piece):  # contact pieces no longer than the error
-        return _halved(task, st, piece, v, max_depth, depth)
     seen: dict = {}
 
     assume = st.C is None or st.in_contact
@@ -240,13 +247,15 @@ def advance(task, st: TubeState, piece, v, *, max_depth=4, depth=0):
         res = _contact_step(task, C_j, E_j, piece, v, assume)
         if res is None:
             if depth < max_depth:
-                return _halved(task, st, piece, v, max_depth, depth)
+                return _halved(task, st, piece, v, max_depth, depth, scale)
             return None, [], TubeFailure(_point(piece, piece.t0), "not closed",
                                          "no a priori enclosure of the contact motion "
                                          "closes on this piece")
         parts.append(res)
     tube = D1 = None
     contacts, in_contact, jam = [], True, False
+    if depth < GROWTH_DEPTH and _grows(X0, [end for _, end, _, _ in parts], piece, task, scale):
+        return _halved(task, st, piece, v, max_depth, depth, scale)
     for A_tube, end, vel, FE in parts:
         tube, D1 = box_hull(tube, A_tube), box_hull(D1, end)
         contacts += [c for c in vel.contacts if c not in contacts]
@@ -260,6 +269,9 @@ def advance(task, st: TubeState, piece, v, *, max_depth=4, depth=0):
                    possible_jam=jam)
     return TubeState(newU, D1, in_contact and D1 is not None, initial), [tp], None
 
+
+#: Most halvings of a piece whose one step widens the set too much (:func:`_grows`).
+GROWTH_DEPTH = 4
 
 #: Slices of the touched set along θ, each stepped with its own velocity enclosure: a
 #: part turned one way touches with one corner and turns back, which the hull of both

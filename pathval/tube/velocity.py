@@ -157,8 +157,10 @@ def joint_velocities(td, ch, s, items):
     """For the basic contacts ``items`` (a list of (kind, f_obj, obs, g) tuples, 2 or 3 of
     them) of sample ``s`` acting together: ``(box, all_break)``, ``box`` enclosing
     B⁻¹w_R = v − v_c over every mode assignment other than "all break" the joint mode
-    rule (:mod:`pathval.motion.joint_modes`) does not prove inconsistent (None: none),
-    ``all_break``: that assignment (u = 0) is not excluded; or None when some assignment's
+    rule (:mod:`pathval.motion.joint_modes`) does not prove inconsistent among those in
+    which every contact acts (None: none; one with a break moves as a smaller subset, which
+    the caller encloses too), ``all_break`` False (kept for the signature: the single
+    contacts' break modes tell the caller when u = 0 is possible); or None when some assignment's
     velocity is unbounded or not determined by its constraints. Each contact over its obstacle's root parameter box. Certified:
     every realization in which these contacts are all closed moves with one of the
     consistent assignments."""
@@ -172,12 +174,12 @@ def joint_velocities(td, ch, s, items):
     mu = G.mu[0:1].hull(G.mu[k - 1:k]) if k > 1 else G.mu[0:1]
     box, all_break = None, False
     vc = [x.interval_at(0) for x in v]
-    for alpha in itertools.product(MODES, repeat=k):
+    # an assignment in which some contact breaks moves as the smaller subset without it
+    # (the caller encloses every subset), and "all break" is u = 0: only the assignments
+    # where every contact acts are solved here
+    for alpha in itertools.product([m for m in MODES if m != BREAK], repeat=k):
         code, fz, det, vdet = assignment_code(C, v, td.inv_L2, mu, alpha)
         if code[0] == TRUTH_FALSE:
-            continue
-        if all(m == BREAK for m in alpha):
-            all_break = True
             continue
         if fz[0]:
             box = box_hull(box, tuple(Interval(-c.hi, -c.lo) for c in vc))

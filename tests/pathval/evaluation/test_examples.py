@@ -34,6 +34,7 @@ GOLDEN = {
     "peg_chamfer_insertion.toml": "ambiguous",
     "peg_in_hole_jam.toml": "guarded",
     "peg_in_hole_slide.toml": "compliant",
+    "wall_slide_certified.toml": "ambiguous",
 }
 
 @pytest.fixture

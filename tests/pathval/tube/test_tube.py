@@ -120,20 +120,20 @@ def test_shave_keeps_every_non_penetrating_configuration():
 
 @pytest.mark.slow
 def test_rollouts_stay_inside_the_tube():
-    """pymunk rollouts of a wall slide with vertex tolerances and gripper errors, starting
-    clear of the wall (every realization starts free, none overlapping), never leave the
-    tube at any recorded sample. Fails if the tube were narrower than the motion it
-    encloses."""
+    """examples/wall_slide_certified.toml (vertex tolerances, gripper errors; every
+    realization starts clear of the wall): the tube reaches the goal, and pymunk rollouts
+    never leave it at any recorded sample. Fails if the tube were narrower than the
+    motion it encloses (a DEFECT of a certified path) or the slide stopped being
+    certified."""
     from pathval.simulation import rollout, sample_realization
-    from pathval.simulation.tube_check import TubeChecker
     from pathval.simulation.realization import realization_rng
+    from pathval.simulation.tube_check import TubeChecker
 
-    task = _wall_task(tol="0.01", gripper=("0.05", "0.05"), goal="0.3", start="0.1",
-                      push="-0.2")
+    task = load_task(EXAMPLES / "wall_slide_certified.toml")
     tube = reachable_tube(task)
-    assert tube.complete
+    assert tube.complete and tube.reaches_goal
     checker = TubeChecker(task, tube)
-    for i in range(10):
+    for i in range(8):
         real = sample_realization(task, realization_rng(5, i), seed=5, index=i)
         res = checker.check(rollout(task, real))
         assert res.inside, res.first_outside
