@@ -31,7 +31,7 @@ from ..contacts.features import body_pose_error_bound
 from ..evaluation.evaluate import Piece, path_pieces
 from .effective import world_box_of_body, zero_error_task
 from .model import PathPoint, Tube, TubeFailure, TubePiece
-from .propagate import TubeState, advance
+from .propagate import TubeState, advance, error_scale
 from .velocity import sqrt_upper
 
 __all__ = ["reachable_tube", "goal_box", "Tube", "TubePiece", "TubeFailure", "PathPoint"]
@@ -112,8 +112,7 @@ def reachable_tube(task, *, progress: Callable[[int, int], None] | None = None,
     pieces, end, failure = _propagate(task, progress, max_depth)
     goal, notes = None, []
     if failure is None:
-        X, Y, _ = body_pose_error_bound(task)
-        scale = max(X, Y, task.object.tolerance, Q(1) / 10**6)
+        scale = error_scale(task)
         zpieces, zend, zfail = _propagate(zero_error_task(task), None, max_depth, scale)
         if zfail is not None or zend is None:
             notes.append("the zero-error realization's end could not be enclosed: "

@@ -161,6 +161,14 @@ def _halved(task, st, piece, v, max_depth, depth, scale=None):
     return s2, p1 + p2, f2
 
 
+def error_scale(task):
+    """The length the tube's growth is measured against: the larger translational error
+    bound, at least the vertex tolerance and a thousandth of the object's size."""
+    X, Y, _ = body_pose_error_bound(task)
+    size = max(abs(Q(c)) for p in task.object.vertices for c in p)
+    return max(X, Y, task.object.tolerance, size / 1000, Q(1) / 10**9)
+
+
 def _grows(X0, ends, piece, task, scale=None) -> bool:
     """Does one step widen the set by more than a quarter of ``scale`` (default: the
     larger translational error bound) in x or y (or its angle equivalent in θ)? Then the piece is halved: the a
@@ -169,8 +177,7 @@ def _grows(X0, ends, piece, task, scale=None) -> bool:
     if piece.t1 - piece.t0 < fmpq(1, 1000):
         return False
     if scale is None:
-        X, Y, T = body_pose_error_bound(task)
-        scale = max(X, Y, task.object.tolerance, Q(1) / 10**6)
+        scale = error_scale(task)
     lim = scale / 4
     end = None
     for e in ends:

@@ -57,6 +57,7 @@ def test_free_path_tube_is_the_initial_domain():
     assert rep.as_dict()["tube_summary"]["reaches_goal"] is True
 
 
+@pytest.mark.slow
 def test_zero_uncertainty_wall_slide_matches_the_closed_form():
     """A flush block slid up a wall while commanded 0.05 into it, μ = 0.3, no uncertainty:
     the wall holds it (x deviation +0.05 at the end) and the friction of the pressing force
