@@ -35,21 +35,22 @@ from dataclasses import dataclass
 import numpy as np
 from flint import fmpq
 
-from exactgeo import CertifiedFloats, Interval, Q
+from exactgeo import CertifiedFloats, Interval, Q, Truth
 
 from ..contacts.collision import COLLIDING
-from ..motion.validated import APriori, a_priori_enclosure, autonomous, box_add, box_scale
+from ..motion.validated import (APriori, a_priori_enclosure, autonomous, box_add, box_scale,
+                                certainly_moving)
 from ..contacts.features import body_pose_error_bound
 from ..contacts.identification import identify_block
 from ..contacts.scene import Samples, scene_data
 from .effective import world_box_of_body
 from .model import PathPoint, TubeFailure, TubePiece
 from .shave import identify_box, shave
-from .velocity import box_hull, box_meet, contact_velocities, joint_velocities, passive_box
+from .velocity import (ZERO_BOX as _ZERO, box_hull, box_meet, contact_velocities,
+                       joint_velocities, passive_box)
 
 __all__ = ["TubeState", "advance", "velocity_enclosure"]
 
-_ZERO = (Interval(0), Interval(0), Interval(0))
 #: Relative and absolute inflation of the a priori candidates.
 _INFLATE = (fmpq(1, 8), fmpq(1, 2**40))
 
@@ -149,7 +150,7 @@ def _jam_possible(v, u, L2) -> bool:
         return False
     V = (Interval(vx) * (u[0] + Interval(vx)) + Interval(vy) * (u[1] + Interval(vy))
          + Interval(L2 * w) * (u[2] + Interval(w)))
-    return not V.lo > 0
+    return certainly_moving(V) != Truth.TRUE
 
 
 def _halved(task, st, piece, v, max_depth, depth, scale=None):

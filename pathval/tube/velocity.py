@@ -44,7 +44,7 @@ from ..contacts.reactions import slide_forces, stick_forces, wrench
 from ..contacts.scene import params_of
 
 __all__ = ["sqrt_upper", "passive_box", "contact_velocities", "joint_velocities",
-           "solve_linear", "ContactMotion", "box_hull", "box_meet"]
+           "solve_linear", "ContactMotion", "box_hull", "box_meet", "ZERO_BOX"]
 
 
 def sqrt_upper(x: fmpq) -> fmpq:
@@ -91,7 +91,8 @@ def box_meet(a, b):
     return tuple(out)
 
 
-_ZERO = (Interval(0), Interval(0), Interval(0))
+#: The zero deviation velocity (no contact acts).
+ZERO_BOX = _ZERO = (Interval(0), Interval(0), Interval(0))
 
 
 def _mode_velocities(td, f, mu):
