@@ -29,10 +29,10 @@ from exactgeo import Interval, Q
 
 from ..contacts.features import body_pose_error_bound
 from ..evaluation.evaluate import Piece, path_pieces
-from .effective import world_box_of_body, zero_error_task
+from .effective import rotate_box, zero_error_task
 from .model import PathPoint, Tube, TubeFailure, TubePiece
 from .propagate import TubeState, advance, error_scale
-from .velocity import sqrt_upper
+from .velocity import box_meet, sqrt_upper
 
 __all__ = ["reachable_tube", "goal_box", "Tube", "TubePiece", "TubeFailure", "PathPoint"]
 
@@ -57,9 +57,11 @@ def _pieces(task, merge=PIECE_MERGE):
 
 
 def _propagate(task, progress=None, max_depth=8, scale=None):
-    """``(pieces, end box or None, failure)`` of the propagation of ``task``."""
+    """``(pieces, end box or None, failure)`` of the propagation of ``task``; the end
+    box in the body frame of the nominal end."""
     cs = [tuple(p) for p in task.path.configurations]
-    D0 = world_box_of_body(body_pose_error_bound(task), cs[0][2])
+    X, Y, T = body_pose_error_bound(task)
+    D0 = (Interval(-X, X), Interval(-Y, Y), Interval(-T, T))  # body frame
     st = TubeState(D0, None)
     out: list[TubePiece] = []
     pieces = _pieces(task)
@@ -84,25 +86,46 @@ def _object_reach(task):
     return max(sqrt_upper(x * x + y * y) for x, y in task.object.vertices) or Q(1)
 
 
-def goal_box(task, zero_end) -> tuple | None:
-    """The goal region as a deviation box about the nominal end (module docstring), or
-    None when the zero-error end is known too loosely for any deviation to be within the
-    tolerance of all of it."""
+def _tolerance(task):
+    """``(box, world)``: the goal tolerance as a box of deviations about 0, and whether it
+    bounds world-frame deviations (the task's ``[goal] tolerance``) or body-frame ones
+    (the default: the initial domain, its orientation bound at least ``max(X, Y) / R``)."""
     tol = getattr(task, "goal", None)
-    theta_end = task.path.configurations[-1][2]
     if tol is None:
         X, Y, T = body_pose_error_bound(task)
         T = max(T, max(X, Y) / _object_reach(task))
-        g = world_box_of_body((X, Y, T), theta_end)
-    else:
-        g = (Interval(-tol.x, tol.x), Interval(-tol.y, tol.y), Interval(-tol.theta, tol.theta))
+        return (Interval(-X, X), Interval(-Y, Y), Interval(-T, T)), False
+    return (Interval(-tol.x, tol.x), Interval(-tol.y, tol.y),
+            Interval(-tol.theta, tol.theta)), True
+
+
+def goal_box(task, zero_end) -> tuple | None:
+    """The goal region as a world deviation box about the nominal end (module
+    docstring), for the body-frame enclosure ``zero_end`` of the zero-error end; None when
+    that is known too loosely for any deviation to be within the tolerance of all of it."""
+    g, world = _tolerance(task)
+    theta_end = task.path.configurations[-1][2]
+    if not world:
+        g = rotate_box(g, theta_end)
+    z = rotate_box(zero_end, theta_end)
     out = []
-    for z, gi in zip(zero_end, g):
-        lo, hi = z.hi + gi.lo, z.lo + gi.hi
+    for zi, gi in zip(z, g):
+        lo, hi = zi.hi + gi.lo, zi.lo + gi.hi
         if lo > hi:
             return None
         out.append(Interval(lo, hi))
     return tuple(out)
+
+
+def in_goal(task, end, zero_end) -> bool:
+    """Is every deviation of the body-frame box ``end`` within the goal tolerance of every
+    point of ``zero_end`` (both about the nominal end)? The difference ``end − zero_end``
+    is taken in the body frame and turned to the world frame for a world tolerance."""
+    g, world = _tolerance(task)
+    D = tuple(e - z for e, z in zip(end, zero_end))
+    if world:
+        D = rotate_box(D, task.path.configurations[-1][2])
+    return all(t.lo <= d.lo and d.hi <= t.hi for d, t in zip(D, g))
 
 
 def reachable_tube(task, *, progress: Callable[[int, int], None] | None = None,
@@ -114,18 +137,24 @@ def reachable_tube(task, *, progress: Callable[[int, int], None] | None = None,
     if failure is None:
         scale = error_scale(task)
         zpieces, zend, zfail = _propagate(zero_error_task(task), None, max_depth, scale)
+        # the zero-error realization is one of the task's: its end is in ``end`` too
         if zfail is not None or zend is None:
-            notes.append("the zero-error realization's end could not be enclosed: "
-                         f"{zfail.reason if zfail else 'no end'}")
-        else:
+            notes.append("the zero-error realization's end could not be enclosed on its "
+                         f"own ({zfail.reason if zfail else 'no end'}): the tube's end "
+                         "encloses it")
+            zend = end
+        elif end is not None:
+            zend = box_meet(zend, end) or zend
+        if zend is not None:
             goal = goal_box(task, zend)
             if goal is None:
                 notes.append("the zero-error realization's end is enclosed too loosely "
                              "for the goal tolerance")
-        if end is not None and goal is not None and not all(
-                g.lo <= e.lo and e.hi <= g.hi for e, g in zip(end, goal)):
+        if end is not None and (zend is None or not in_goal(task, end, zend)):
             last = pieces[-1].end if pieces else PathPoint(0, Q(0))
             failure = TubeFailure(last, "leaves goal",
                                   "the tube's end is not inside the goal region")
-    return Tube(tuple(pieces), failure is None or failure.kind == "leaves goal", end, goal,
-                failure, time.perf_counter() - t0, tuple(notes))
+    world_end = None if end is None else rotate_box(end, task.path.configurations[-1][2])
+    return Tube(tuple(pieces), failure is None or failure.kind == "leaves goal", world_end,
+                goal, failure, time.perf_counter() - t0, tuple(notes),
+                in_goal=failure is None and end is not None and goal is not None)

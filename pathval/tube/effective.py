@@ -27,10 +27,12 @@ import math
 from flint import fmpq
 
 from exactgeo import Interval, Q
+from exactgeo.intervals import cos_interval, sin_interval
 
 from ..task.model import PoseBound
 
-__all__ = ["round_up", "effective", "zero_error_task", "world_box_of_body"]
+__all__ = ["round_up", "effective", "zero_error_task", "world_box_of_body", "rotate_box",
+           "rotate_point"]
 
 _CACHE: dict = {}
 
@@ -69,8 +71,8 @@ def _trig_max(lo: float, hi: float) -> tuple[fmpq, fmpq]:
 
 
 def effective(task, box, qa, qb=None):
-    """``(task_E, c_a, c_b)``: the effective task of the world deviation box ``box`` (3
-    Intervals) over the piece from nominal ``qa`` to ``qb`` (None: a point), with the
+    """``(task_E, c_a, c_b)``: the effective task of the body-frame deviation box ``box``
+    (3 Intervals) over the piece from nominal ``qa`` to ``qb`` (None: a point), with the
     shifted piece ends (module docstring). The tasks are cached by their half-widths."""
     qb = qa if qb is None else qb
     w = [(iv.hi - iv.lo) / 2 for iv in box]
@@ -81,14 +83,60 @@ def effective(task, box, qa, qb=None):
         mm = _round_near(mi, unit) if unit > 0 else mi
         mr.append(mm)
         wr.append(wi + abs(mi - mm))
-    ca = tuple(Q(qa[i]) + mr[i] for i in range(3))
-    cb = tuple(Q(qb[i]) + mr[i] for i in range(3))
-    th = sorted((float(ca[2]), float(cb[2])))
-    C, S = _trig_max(th[0], th[1])
-    hx = round_up(C * wr[0] + S * wr[1])
-    hy = round_up(S * wr[0] + C * wr[1])
+    ta, tb = Q(qa[2]), Q(qb[2])
+    # the world offsets R(θ_a) m, R(θ_b) m, rounded to rationals (error rho)
+    ends, rho = [], fmpq(0)
+    for th in (ta, tb):
+        M, err = rotate_point((mr[0], mr[1]), th, unit_of=max(wr[0], wr[1]))
+        ends.append(M)
+        rho = max(rho, err)
+    if ta != tb:  # the chord of the turning offset: |R(θ(s)) m − M(s)| <= |m| Δ² / 8
+        d = tb - ta
+        rho += (abs(mr[0]) + abs(mr[1])) * d * d / 8
+    ca = (Q(qa[0]) + ends[0][0], Q(qa[1]) + ends[0][1], ta + mr[2])
+    cb = (Q(qb[0]) + ends[1][0], Q(qb[1]) + ends[1][1], tb + mr[2])
+    sm = min(abs(mr[2]), Q(1))  # |sin m_θ| <= |m_θ|
+    hx = round_up(wr[0] + rho + sm * (wr[1] + rho))
+    hy = round_up(sm * (wr[0] + rho) + wr[1] + rho)
     ht = round_up(wr[2])
     return _task_with(task, hx, hy, ht), ca, cb
+
+
+def rotate_point(p, theta, unit_of=None) -> tuple[tuple, fmpq]:
+    """``(M, err)``: a rational point M within Euclidean distance ``err`` of ``R(θ)·p``
+    (θ rational, radians; exact and ``err = 0`` when θ = 0). ``unit_of``: a length whose
+    2^-20 is fine enough a grid for M (keeps the numbers short); default exact midpoints."""
+    x, y = Q(p[0]), Q(p[1])
+    theta = Q(theta)
+    if theta == 0 or (x == 0 and y == 0):
+        return (x, y), fmpq(0)
+    c, s = cos_interval(Interval(theta)), sin_interval(Interval(theta))
+    X = Interval(x) * c - Interval(y) * s
+    Y = Interval(x) * s + Interval(y) * c
+    out, err = [], fmpq(0)
+    for iv in (X, Y):
+        mid = (iv.lo + iv.hi) / 2
+        if unit_of is not None and unit_of > 0:
+            mid = _round_near(mid, round_up(unit_of) / 2**20)
+        out.append(mid)
+        err += max(iv.hi - mid, mid - iv.lo)
+    return tuple(out), err
+
+
+def rotate_box(box, theta_lo, theta_hi=None) -> tuple:
+    """A box containing ``(R(θ)·(x, y), t)`` for every ``(x, y, t)`` in ``box`` and every
+    θ in ``[theta_lo, theta_hi]`` (default the one angle): body-frame deviations to world
+    (and, with ``-θ``, world velocities to body). Exact (the identity) at θ = 0."""
+    lo = Q(theta_lo)
+    hi = lo if theta_hi is None else Q(theta_hi)
+    if lo > hi:
+        lo, hi = hi, lo
+    if lo == 0 and hi == 0:
+        return tuple(box)
+    th = Interval(lo, hi)
+    c, s = cos_interval(th), sin_interval(th)
+    x, y, t = box
+    return (x * c - y * s, x * s + y * c, t)
 
 
 def _task_with(task, hx, hy, ht):

@@ -84,12 +84,17 @@ class Tube:
     failure: TubeFailure | None = None
     seconds: float = 0.0
     notes: tuple[str, ...] = field(default_factory=tuple)
+    #: every realization ends within the goal tolerance of the zero-error end (proven on
+    #: the body-frame ends; :func:`pathval.tube.in_goal`), or None: judge by the boxes
+    in_goal: bool | None = None
 
     @property
     def reaches_goal(self) -> bool:
         """Every realization ends inside the goal region (certified)."""
         if not self.complete or self.end is None or self.goal is None:
             return False
+        if self.in_goal is not None:
+            return self.in_goal
         return all(g.lo <= e.lo and e.hi <= g.hi for e, g in zip(self.end, self.goal))
 
     @property

@@ -41,9 +41,7 @@ from ..contacts.collision import COLLIDING
 from ..motion.validated import (APriori, a_priori_enclosure, autonomous, box_add, box_scale,
                                 certainly_moving)
 from ..contacts.features import body_pose_error_bound
-from ..contacts.identification import identify_block
-from ..contacts.scene import Samples, scene_data
-from .effective import world_box_of_body
+from .effective import rotate_box
 from .model import PathPoint, TubeFailure, TubePiece
 from .shave import identify_box, shave
 from .velocity import (ZERO_BOX as _ZERO, box_hull, box_meet, contact_velocities,
@@ -87,7 +85,8 @@ def velocity_enclosure(task, E, qa, qb, v, in_contact=False) -> _Velocity:
     0 (no contact) is left out when no contact can break, slide off its edge or be
     joined by another (:attr:`_Velocity.in_contact` of the result)."""
     ctl = task.control
-    pas = passive_box(v, ctl.b, ctl.b_theta)
+    theta = Q(qa[2])
+    pas = rotate_box(passive_box(v, ctl.b, ctl.b_theta), -theta)
     E2 = shave(task, E, qa, qb, v) if SHAVE_IN_F else E
     if E2 is None:
         return _Velocity(_ZERO, (), True)
@@ -105,6 +104,7 @@ def velocity_enclosure(task, E, qa, qb, v, in_contact=False) -> _Velocity:
     if box is None:
         return _Velocity(pas, names, False)
     keeps = in_contact and not breaks and within
+    box = rotate_box(box, -theta)  # world deviation velocities to the body frame
     if not keeps:
         box = box_hull(box, _ZERO)
     met = box_meet(box, pas)
@@ -142,14 +142,14 @@ def _subsets_velocity(td, ch, items):
     return box, breaks, within
 
 
-def _jam_possible(v, u, L2) -> bool:
+def _jam_possible(v, u, L2, theta=0) -> bool:
     """Can the actual velocity ``v + u`` have a non-positive component along the command
-    (in the damping metric)? False when the command is zero (nothing to jam)."""
-    vx, vy, w = (Q(c) for c in v)
-    if vx == 0 and vy == 0 and w == 0:
+    (in the damping metric)? ``u`` in the body frame of the nominal angle ``theta``, ``v``
+    in the world frame. False when the command is zero (nothing to jam)."""
+    if all(Q(c) == 0 for c in v):
         return False
-    V = (Interval(vx) * (u[0] + Interval(vx)) + Interval(vy) * (u[1] + Interval(vy))
-         + Interval(L2 * w) * (u[2] + Interval(w)))
+    vx, vy, w = rotate_box(tuple(Interval(Q(c)) for c in v), -Q(theta))
+    V = vx * (u[0] + vx) + vy * (u[1] + vy) + Interval(L2) * w * (u[2] + w)
     return certainly_moving(V) != Truth.TRUE
 
 
@@ -190,13 +190,12 @@ def _grows(X0, ends, piece, task, scale=None) -> bool:
 
 def _turning(task, st, piece, v, depth=0, max_depth=4):
     """A piece whose command rotates the part: supported while no realization has touched
-    anything and none can touch here (the task's own piece identification); the
-    deviation box is the initial domain turned over the piece's angles."""
-    if st.C is not None or not st.U_initial:
+    anything and none can touch here (the identification of U over the piece, halved up
+    to ``max_depth`` times to prove it); in the body frame the deviation of an untouched
+    realization is then constant."""
+    if st.C is not None or st.U is None:
         return None, [], _rotating(piece)
-    td = scene_data(task, CertifiedFloats)
-    ch = Samples(CertifiedFloats, [(piece.start, v)], 0, [piece.end])
-    (idf,) = identify_block(td, ch, certified=True, distinguish=False)
+    (idf, _, _), = identify_box(task, [st.U], [(piece.start, piece.end)], v)
     if idf.pairs:
         if depth < max_depth:
             out = []
@@ -207,10 +206,14 @@ def _turning(task, st, piece, v, depth=0, max_depth=4):
                     return None, out, fail
             return st, out, None
         return None, [], _rotating(piece)
-    lo, hi = sorted((piece.start[2], piece.end[2]))
-    box = world_box_of_body(body_pose_error_bound(task), lo, hi)
-    tp = TubePiece(_point(piece, piece.t0), _point(piece, piece.t1), box)
-    return TubeState(box, None, False, True), [tp], None
+    tp = TubePiece(_point(piece, piece.t0), _point(piece, piece.t1), _world(st.U, piece))
+    return TubeState(st.U, None, False, st.U_initial), [tp], None
+
+
+def _world(box, piece) -> tuple:
+    """The world-frame deviation box of the body-frame ``box`` over the piece's nominal
+    angles."""
+    return rotate_box(box, piece.start[2], piece.end[2])
 
 
 def _rotating(piece) -> TubeFailure:
@@ -233,8 +236,6 @@ def advance(task, st: TubeState, piece, v, *, max_depth=4, depth=0, scale=None):
     if omega != 0:
         return _turning(task, st, piece, v, depth, max_depth)
     U = st.U
-    if st.U_initial and U is not None:  # the initial domain at this (constant) angle
-        U = world_box_of_body(body_pose_error_bound(task), qa[2])
     newU, enter, initial = U, None, st.U_initial
     if U is not None:
         (idf, _, _), = identify_box(task, [U], [(qa, qb)], v)
@@ -245,7 +246,7 @@ def advance(task, st: TubeState, piece, v, *, max_depth=4, depth=0, scale=None):
     st = TubeState(U, st.C, st.in_contact, initial)
     X0 = box_hull(st.C, enter)
     if X0 is None:
-        tp = TubePiece(_point(piece, piece.t0), _point(piece, piece.t1), U)
+        tp = TubePiece(_point(piece, piece.t0), _point(piece, piece.t1), _world(U, piece))
         return TubeState(newU, None, False, initial), [tp], None
     seen: dict = {}
 
@@ -268,12 +269,13 @@ def advance(task, st: TubeState, piece, v, *, max_depth=4, depth=0, scale=None):
         tube, D1 = box_hull(tube, A_tube), box_hull(D1, end)
         contacts += [c for c in vel.contacts if c not in contacts]
         in_contact = in_contact and vel.in_contact
-        jam = jam or _jam_possible(v, FE, task.control.b_theta / task.control.b)
+        jam = jam or _jam_possible(v, FE, task.control.b_theta / task.control.b, qa[2])
     # None: no touched realization exists at the end (the part of U that might have
     # entered did not touch after all; those are in newU)
     D1 = shave(task, D1, qb, None, v, touching=in_contact)
     dev = box_hull(st.U, tube)
-    tp = TubePiece(_point(piece, piece.t0), _point(piece, piece.t1), dev, tuple(contacts),
+    tp = TubePiece(_point(piece, piece.t0), _point(piece, piece.t1), _world(dev, piece),
+                   tuple(contacts),
                    possible_jam=jam)
     return TubeState(newU, D1, in_contact and D1 is not None, initial), [tp], None
 
@@ -322,7 +324,67 @@ def _contact_step(task, C, enter, piece, v, assume):
     A = a_priori_enclosure(box_hull(C, enter), h, autonomous(F), inflate=_INFLATE, bits=48)
     if not isinstance(A, APriori):
         return None
-    FE = A.velocity
+    FE, vel = A.velocity, seen["last"]
     end_C = box_add(C, box_scale(Interval(h), FE)) if C is not None else None
     end_E = box_add(enter, box_scale(Interval(0, h), FE)) if enter is not None else None
-    return A.tube, box_hull(end_C, end_E), seen["last"], FE
+    if FACE_LIFTING:
+        end_C, end_E = _lift_faces(task, A.tube, C, enter, end_C, end_E, piece, v, assume)
+    return A.tube, box_hull(end_C, end_E), vel, FE
+
+
+#: Tighten each face of the end box by the velocity over a slab of the tube next to it
+#: (:func:`_lift_faces`).
+FACE_LIFTING = True
+
+#: Slab thicknesses tried at each face, as fractions of the start box's width.
+FACE_SLABS = (fmpq(1, 4),)
+
+
+def _lift_faces(task, T, C, enter, end_C, end_E, piece, v, assume):
+    """Face lifting: tighter ends of ``C`` and ``enter`` from the velocity over the slabs
+    of the tube ``T`` next to each face of the start box (``proofs/tube_velocity.py``).
+
+    For the upper face of coordinate i: with ``hi0`` the start's upper bound, ``c = hi0 −
+    d`` and ``m`` the upper bound of the velocity's i-th component over ``S = T ∩ {x_i >=
+    c}``, every trajectory that stays in ``T`` over the piece has ``x_i(h) <= max(c, hi0 +
+    m h)``: x_i can only rise inside S, by at most m per unit time, and when ``m <= 0`` a
+    trajectory that is below c never comes back above it. A realization of ``enter``
+    moves with velocity 0 until it touches, so ``max(m, 0)`` bounds it. The lower faces
+    are the mirror image."""
+    X0 = box_hull(C, enter)
+    h = piece.t1 - piece.t0
+    qa, qb = piece.start, piece.end
+    C_end = list(end_C) if end_C is not None else None
+    E_end = list(end_E) if end_E is not None else None
+    for i in range(3):
+        w = X0[i].hi - X0[i].lo
+        if w <= 0:
+            continue
+        for frac in FACE_SLABS:
+            d = w * frac
+            for upper in (True, False):
+                if upper:
+                    c = X0[i].hi - d
+                    if c >= T[i].hi:
+                        continue
+                    cut = Interval(max(c, T[i].lo), T[i].hi)
+                else:
+                    c = X0[i].lo + d
+                    if c <= T[i].lo:
+                        continue
+                    cut = Interval(T[i].lo, min(c, T[i].hi))
+                S = tuple(cut if j == i else T[j] for j in range(3))
+                F = velocity_enclosure(task, S, qa, qb, v, in_contact=assume).box[i]
+                for end, start, zero in ((C_end, C, False), (E_end, enter, True)):
+                    if end is None:
+                        continue
+                    if upper:
+                        m = max(F.hi, Q(0)) if zero else F.hi
+                        b = max(c, start[i].hi + m * h)
+                        end[i] = Interval(min(end[i].lo, b), min(end[i].hi, b))
+                    else:
+                        m = min(F.lo, Q(0)) if zero else F.lo
+                        b = min(c, start[i].lo + m * h)
+                        end[i] = Interval(max(end[i].lo, b), max(end[i].hi, b))
+    return (tuple(C_end) if C_end is not None else None,
+            tuple(E_end) if E_end is not None else None)

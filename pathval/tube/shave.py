@@ -19,7 +19,7 @@ May use: :mod:`exactgeo`, :mod:`pathval.contacts`, :mod:`pathval.tube.effective`
 
 from __future__ import annotations
 
-from exactgeo import CertifiedFloats, Interval
+from exactgeo import CertifiedFloats, Interval, Q
 
 from ..contacts.collision import COLLIDING
 from ..contacts.identification import identify_block
@@ -58,23 +58,74 @@ def _slices(box, axis, n):
     return out
 
 
-def shave(task, box, qa, qb=None, v=(0, 0, 0), *, slices=6, axes=(0, 1, 2), touching=False):
+#: Most passes of :func:`shave` over the axes.
+SHAVE_PASSES = 3
+
+#: Bisection steps of the search for the empty slab at each end of each axis.
+SHAVE_SEARCH = 3
+
+
+def shave(task, box, qa, qb=None, v=(0, 0, 0), *, slices=6, axes=(0, 1, 2), touching=False,
+          passes=SHAVE_PASSES, search=SHAVE_SEARCH):
     """The contracted box (module docstring), or None when every slice collides.
     ``touching``: every actual configuration of the box is known to be in contact, so a
-    slice where no contact is possible is cut away too (the C-surface contraction)."""
-    (idf, _, _), = identify_box(task, [box], [(qa, qb)], v)
-    if idf.ident.collision == COLLIDING or (touching and not idf.pairs):
+    slice where no contact is possible is cut away too (the C-surface contraction).
+
+    Each pass cuts, along each axis in turn, the equal slices that are certainly empty,
+    then (``search`` > 0) searches from each end for the thickest slab that is: bisection
+    over its thickness, ``search`` steps (a slab inside an empty one is empty, so the
+    thickness proven is a lower bound of the empty end). A new pass runs while the last
+    one narrowed some coordinate by more than a tenth of its width, at most ``passes``."""
+    def empty(b):
+        (idf, _, _), = identify_box(task, [b], [(qa, qb)], v)
+        return idf.ident.collision == COLLIDING or (touching and not idf.pairs)
+
+    if empty(box):
         return None
-    for axis in axes:
-        if box[axis].hi == box[axis].lo:
-            continue
-        parts = _slices(box, axis, slices)
-        ids = identify_box(task, parts, [(qa, qb)] * len(parts), v)
-        keep = [p for p, (idf, _, _) in zip(parts, ids) if idf.ident.collision != COLLIDING
-                and not (touching and not idf.pairs)]
-        if not keep:
-            return None
-        lo = min(p[axis].lo for p in keep)
-        hi = max(p[axis].hi for p in keep)
-        box = tuple(Interval(lo, hi) if i == axis else box[i] for i in range(3))
+    for _ in range(max(1, passes)):
+        before = box
+        for axis in axes:
+            if box[axis].hi == box[axis].lo:
+                continue
+            parts = _slices(box, axis, slices)
+            ids = identify_box(task, parts, [(qa, qb)] * len(parts), v)
+            keep = [p for p, (idf, _, _) in zip(parts, ids) if idf.ident.collision != COLLIDING
+                    and not (touching and not idf.pairs)]
+            if not keep:
+                return None
+            lo = min(p[axis].lo for p in keep)
+            hi = max(p[axis].hi for p in keep)
+            box = _with(box, axis, Interval(lo, hi))
+            if search > 0 and len(keep) > 0:
+                box = _search_ends(box, axis, search, empty, box[axis].width / slices)
+        if not any(_narrowed(a, b) for a, b in zip(before, box)):
+            break
+    return box
+
+
+def _with(box, axis, iv):
+    return tuple(iv if i == axis else box[i] for i in range(3))
+
+
+def _narrowed(before, after) -> bool:
+    w = before.hi - before.lo
+    return w > 0 and (w - (after.hi - after.lo)) * 10 > w
+
+
+def _search_ends(box, axis, steps, empty, span):
+    """``box`` with the thickest slab proven empty (by ``empty``) cut from each end of
+    ``axis``, the thickness bisected ``steps`` times over ``[0, span]``."""
+    iv = box[axis]
+    for upper in (False, True):
+        good, bad = Q(0), min(span, iv.hi - iv.lo)
+        for _ in range(steps):
+            mid = (good + bad) / 2
+            slab = Interval(iv.hi - mid, iv.hi) if upper else Interval(iv.lo, iv.lo + mid)
+            if empty(_with(box, axis, slab)):
+                good = mid
+            else:
+                bad = mid
+        if good > 0:
+            iv = Interval(iv.lo, iv.hi - good) if upper else Interval(iv.lo + good, iv.hi)
+            box = _with(box, axis, iv)
     return box
