@@ -780,7 +780,8 @@ def verdict(task) -> dict:
     from pathval.report.path_report import evaluate_path
 
     t0 = time.perf_counter()
-    pr = evaluate_path(task, tube=os.environ.get("CANONICAL_TUBE", "1") != "0")
+    pr = evaluate_path(task, tube=os.environ.get("CANONICAL_TUBE", "1") != "0",
+                       tube_seconds=float(os.environ.get("CANONICAL_TUBE_SECONDS", "120")))
     first = None
     for kind, items in (("piece", pr.segments), ("sample", pr.configurations)):
         for j, item in enumerate(items):

@@ -23,7 +23,7 @@ from ..task.loader import CORRECTIVE_CHOICES, load_task
 from .exits import EXIT_INTERNAL, UsageError, feasibility_code
 from .failures import classify_failure, locate_failure
 from .files import check_plot_target, write_plot
-from .options import add_parallel_options, int_option
+from .options import add_parallel_options, int_option, seconds
 from .progress import ProgressLine, progress_wanted
 
 __all__ = ["BUNDLED_EXAMPLE", "add_parser", "run", "run_many"]
@@ -65,6 +65,9 @@ def add_parser(sub) -> None:
     v.add_argument("--tube", action="store_true",
                    help="also propagate the reachable tube: does every realization reach "
                         "the goal region? (certifies the motion, not only the samples)")
+    v.add_argument("--tube-seconds", type=seconds, default=None, metavar="S",
+                   help="stop the tube after S seconds of wall clock (checked between its "
+                        "pieces; a stopped tube certifies nothing)")
     add_parallel_options(v, "; used only with several tasks")
 
 
@@ -124,7 +127,8 @@ def _evaluate(task, args, err, ctx):
     try:
         return evaluate_path(task, progress=progress,
                              stop_at_first_ambiguous=args.stop_at_first_ambiguous,
-                             max_samples=args.max_samples, tube=args.tube)
+                             max_samples=args.max_samples, tube=args.tube,
+                             tube_seconds=args.tube_seconds)
     except Exception as e:
         if classify_failure(e) == EXIT_INTERNAL:
             found = locate_failure(task, progress.done)

@@ -384,7 +384,8 @@ def _contact_text(cr) -> str:
     return s
 
 
-def evaluate_path(task, *, tube: bool = False, tube_progress=None, **options) -> PathReport:
+def evaluate_path(task, *, tube: bool = False, tube_progress=None, tube_seconds=None,
+                  **options) -> PathReport:
     """:func:`pathval.evaluation.run.evaluate_path` (the same options: ``progress``,
     ``stop_at_first_ambiguous``, ``mode``, ``continuous``, ``max_samples``) with its
     report.
@@ -398,7 +399,7 @@ def evaluate_path(task, *, tube: bool = False, tube_progress=None, **options) ->
     ev = run.evaluate_path(task, **options)
     if not tube or ev.stopped_early or task.corrective == "paper":
         return PathReport.of(ev)
-    tb = reachable_tube(task, progress=tube_progress)
+    tb = reachable_tube(task, progress=tube_progress, max_seconds=tube_seconds)
     cls = ev.path_class
     if tb.reaches_goal:
         cls = COMPLIANT if tb.touches else FREE

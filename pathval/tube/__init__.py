@@ -56,7 +56,7 @@ def _pieces(task, merge=PIECE_MERGE):
     return out
 
 
-def _propagate(task, progress=None, max_depth=8, scale=None):
+def _propagate(task, progress=None, max_depth=8, scale=None, deadline=None):
     """``(pieces, end box or None, failure)`` of the propagation of ``task``; the end
     box in the body frame of the nominal end."""
     cs = [tuple(p) for p in task.path.configurations]
@@ -77,6 +77,10 @@ def _propagate(task, progress=None, max_depth=8, scale=None):
         st = st2
         if progress is not None:
             progress(k + 1, len(pieces))
+        if deadline is not None and time.perf_counter() > deadline and k + 1 < len(pieces):
+            nxt = pieces[k + 1]
+            return out, None, TubeFailure(PathPoint(nxt.segment, nxt.t0), "time limit",
+                                          "the time limit for the tube was reached here")
     return out, st.box(), None
 
 
@@ -129,10 +133,13 @@ def in_goal(task, end, zero_end) -> bool:
 
 
 def reachable_tube(task, *, progress: Callable[[int, int], None] | None = None,
-                   max_depth: int = 8) -> Tube:
-    """The certified reachable tube of ``task`` (module docstring)."""
+                   max_depth: int = 8, max_seconds: float | None = None) -> Tube:
+    """The certified reachable tube of ``task`` (module docstring). ``max_seconds``: stop
+    after the first piece that ends past this wall-clock budget (failure "time limit",
+    nothing certified); checked between pieces, so a run may exceed it by one piece."""
     t0 = time.perf_counter()
-    pieces, end, failure = _propagate(task, progress, max_depth)
+    deadline = None if max_seconds is None else t0 + max_seconds
+    pieces, end, failure = _propagate(task, progress, max_depth, deadline=deadline)
     goal, notes = None, []
     if failure is None:
         scale = error_scale(task)

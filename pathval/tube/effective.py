@@ -2,19 +2,22 @@
 
 The contact identification, the collision status and the motion analysis of
 :mod:`pathval.contacts` and :mod:`pathval.motion` hold for every realization of a task's
-uncertainty around a measured configuration: actual pose ``c ∘ δ`` with the body-frame
-error δ in the composed gripper/grasp box. :func:`effective` turns a world-frame box of
-deviations ``E`` over a piece of path into such a task: the configurations are shifted to
-the box's centre and its half-widths become the gripper error (grasp error zero), the
-shapes, placements, friction and sensor of the task unchanged. Then every actual
-configuration ``q_nom(s) + δ`` (δ ∈ E, s on the piece) is a realization of the effective
-task at the shifted piece, so whatever the method proves there holds for it.
+uncertainty around a measured configuration: actual pose ``c ∘ ε = (c_xy + R(c_θ) ε_xy,
+c_θ + ε_θ)`` with the body-frame error ε in the composed gripper/grasp box.
+:func:`effective` turns a box ``E`` of body-frame deviations over a piece of path into such
+a task: with ``m`` the box's centre (rounded) and ``w`` its half-widths, the piece is
+shifted by ``(R(θ) m_xy, m_θ)`` at each end and the half-widths become the gripper error
+(grasp error zero), the shapes, placements, friction and sensor of the task unchanged.
+Then every actual configuration ``(p(s) + R(θ(s)) δ_xy, θ(s) + δ_θ)`` (δ ∈ E, s on the
+piece) is a realization of the effective task at the shifted piece, so whatever the
+method proves there holds for it.
 
-Guarantee (:func:`effective`): for every s in [0, 1] and δ ∈ E, with
-``c(s) = (1 − s)·c_a + s·c_b``, the configuration ``q_a + s (q_b − q_a) + δ`` equals
-``c(s) ∘ ε`` for a body-frame error ε within the effective task's gripper bound
-(``|ε_x| <= C w_x + S w_y``, ``|ε_y| <= S w_x + C w_y``, ``|ε_θ| <= w_θ``, C and S upper
-bounds of ``|cos|`` and ``|sin|`` over the piece's angles; ``proofs/tube_velocity.py``).
+Guarantee (:func:`effective`): for every s in [0, 1] and δ ∈ E, with ``c(s) = (1 − s)·c_a
++ s·c_b``, that configuration equals ``c(s) ∘ ε`` for an ε within the effective task's
+gripper bound: ``ε = R(−m_θ)(e + R(−θ(s)) r(s))`` with ``e = δ − m`` and ``r(s)`` the
+error of the rounded, interpolated offset (``|r| <= ρ``: the rounding, plus ``|m| Δ²/8``
+when the piece turns by Δ), so ``|ε_x| <= w_x + ρ + |m_θ| (w_y + ρ)`` and ``|ε_y| <=
+|m_θ| (w_x + ρ) + w_y + ρ``, ``|ε_θ| <= w_θ`` (``proofs/tube_velocity.py``).
 
 May use: :mod:`exactgeo`, :mod:`pathval.task`.
 """

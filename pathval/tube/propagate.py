@@ -1,19 +1,22 @@
 """Propagation of the reachable tube along the path, piece by piece.
 
-The realizations are kept as two boxes of deviations ``δ = q_A − q_nom`` (world frame):
+The realizations are kept as two boxes of deviations in the body frame of the nominal
+configuration, ``δ = (R(−θ_nom)(p_A − p_nom), θ_A − θ_nom)`` (the world-frame boxes of the
+report are turned from them, :func:`_world`):
 
 * ``U`` — the realizations that have touched nothing yet. The gripper and grasp errors
-  are fixed in the part's body frame, so in free space the world deviation is carried
-  unchanged under a translating command (``δ̇ = 0``) and turns with the part under a
-  rotating one (``δ̇ = ω × δ``, enclosed by a validated step); ``U`` is that, cut down by
-  non-penetration at the current configuration (:func:`pathval.tube.shave.shave`).
+  are fixed in the part's body frame, so in free space δ is carried unchanged under any
+  command (``δ̇ = 0``); ``U`` is that, cut down by non-penetration at the current
+  configuration (:func:`pathval.tube.shave.shave`).
 * ``C`` — the realizations that have touched something. Over a piece of length ``h`` they
   move with a velocity in ``F(E)`` (:mod:`pathval.tube.velocity`) for an a priori box E
   of the piece (:func:`pathval.motion.validated.a_priori_enclosure`: ``X0 + [0, h]·F(E)
   ⊆ int E``, Picard–Lindelöf), where ``X0`` holds ``C`` and the part of ``U`` that may
   touch on the piece (entering at any time of it, hence ``[0, h]``). ``F(E)``: 0 where no
   contact is possible, the hull of the contact's modes for one possible contact, the
-  passive bound otherwise, always within the passive bound.
+  passive bound otherwise, always within the passive bound; computed in the world frame
+  and turned to the body frame (``δ̇ = R(−θ_nom) u`` under a translating command). The
+  end box is then tightened face by face (:func:`_lift_faces`).
 
 A contact under a rotating command is not supported yet: the tube stops there and says
 so. When the a priori box does not close, the piece is halved (up to ``max_depth`` times);
