@@ -97,19 +97,29 @@ def _frame(td, poses, params, obs, dt_body, shift):
     K = cx.size
     theta_obj = obj_rot + cth
     theta_rel = theta_obj - obs_rot
-    c_all, s_all = rotation(cls.concatenate([cth, theta_obj, obs_rot, theta_rel]))
+    c_all, s_all = rotation(cls.concatenate([cth, theta_obj, obs_rot, theta_rel,
+                                             cth - obs_rot, obj_rot]))
     F = {}
     F["rot_c"] = (c_all[:K], s_all[:K])
     F["rot_obj"] = (c_all[K:2 * K], s_all[K:2 * K])
     F["rot_obs"] = (c_all[2 * K:3 * K], s_all[2 * K:3 * K])
-    F["rot_rel"] = (c_all[3 * K:], s_all[3 * K:])
+    F["rot_rel"] = (c_all[3 * K:4 * K], s_all[3 * K:4 * K])
+    F["rot_psi"] = (c_all[4 * K:5 * K], s_all[4 * K:5 * K])  # R(θ_c − φ_obs)
+    F["rot_err"] = (c_all[5 * K:], s_all[5 * K:])  # R(orientation error)
     XB, YB = dt_body if dt_body is not None else (td.XB, td.YB)
+    zero = cls.zeros(K)
+    F["eps"] = (XB + zero, YB + zero)  # per item (the bound may be one for all)
     dtx, dty = rotate(F["rot_c"], XB, YB)
     F["twx"], F["twy"] = cx + dtx, cy + dty
     sx, sy = shift if shift is not None else (td.pxB[obs], td.pyB[obs])
     ox, oy = td.orx[obs], td.ory[obs]
     rx, ry = rotate(inverse(F["rot_obs"]), ((cx - ox) + dtx) - sx, ((cy - oy) + dty) - sy)
     F["trx"], F["try"] = rx + ox, ry + oy
+    # the same without the body-frame translation error ε: trx = trx0 + R(θ_c − φ_obs) ε.
+    # The gaps take ε through one rotation of the edge instead of the rotated box of ε
+    # (a box turned twice grows by up to 2x; proofs/enclosure_frames.py)
+    r0x, r0y = rotate(inverse(F["rot_obs"]), (cx - ox) - sx, (cy - oy) - sy)
+    F["trx0"], F["try0"] = r0x + ox, r0y + oy
     # Δt = trx − c, written so that the pose c enters only through the small factor
     # (R(−φ_obs) − I) (c − origin): for a piece of path (an interval c) this is Δ against
     # the nominal configuration of the *same* path parameter, not the piece's hull
@@ -176,8 +186,13 @@ def _vertex_edge(td, G, F, poses, items, I, tolerances, want):
     rr = _sub(F["rot_rel"], I)
     px, py = rotate(rr, Pbx, Pby)
     relx, rely = (F["trx"][I] + px) - Mx, (F["try"][I] + py) - My
-    G.gap[I] = -cross(ax, ay, relx, rely)
-    G.along[I] = dot(relx, rely, ax, ay)
+    # rel = rel0 + R(ψ) ε, ψ = θ_c − φ_obs: cross(a, R(ψ) ε) = cross(R(−ψ) a, ε) and
+    # dot(R(ψ) ε, a) = dot(ε, R(−ψ) a) (rotations keep both)
+    r0x, r0y = (F["trx0"][I] + px) - Mx, (F["try0"][I] + py) - My
+    bx, by = rotate(inverse(_sub(F["rot_psi"], I)), ax, ay)
+    ex, ey = F["eps"][0][I], F["eps"][1][I]
+    G.gap[I] = -(cross(ax, ay, r0x, r0y) + cross(bx, by, ex, ey))
+    G.along[I] = dot(r0x, r0y, ax, ay) + dot(ex, ey, bx, by)
     G.along_max[I] = norm2(ax, ay)
     nox, noy = ay, -ax  # outward normal of the obstacle edge (obstacle frame)
     app = np.full(I.size, TRUTH_TRUE, dtype=np.int8)
@@ -233,7 +248,12 @@ def _edge_vertex(td, G, F, poses, items, I, tolerances, want):
     Wx = with_tolerance(cls, td.gvx[gj], td.eO_box[o], eO0)
     Wy = with_tolerance(cls, td.gvy[gj], td.eO_box[o], eO0)
     rri = inverse(_sub(F["rot_rel"], I))
-    wx, wy = rotate(rri, Wx - F["trx"][I], Wy - F["try"][I])
+    # W in the object's body frame: R(−θ_rel)(W − trx0) − R(−δ_θ) ε, as
+    # R(−θ_rel) R(θ_c − φ_obs) = R(−δ_θ) (δ_θ the orientation error): ε turned by the
+    # small error only, not by θ_rel and back
+    w0x, w0y = rotate(rri, Wx - F["trx0"][I], Wy - F["try0"][I])
+    ux, uy = rotate(inverse(_sub(F["rot_err"], I)), F["eps"][0][I], F["eps"][1][I])
+    wx, wy = w0x - ux, w0y - uy
     relx, rely = wx - Mx, wy - My
     G.gap[I] = -cross(ax, ay, relx, rely)
     along = dot(relx, rely, ax, ay)
