@@ -46,6 +46,7 @@ from ..motion.validated import (APriori, a_priori_enclosure, autonomous, box_add
 from ..contacts.features import body_pose_error_bound
 from .effective import rotate_box
 from .model import PathPoint, TubeFailure, TubePiece
+from .dominance import contact_relations
 from .shave import identify_box, shave
 from .velocity import (ZERO_BOX as _ZERO, box_hull, box_meet, contact_velocities,
                        joint_velocities, passive_box)
@@ -94,14 +95,21 @@ def velocity_enclosure(task, E, qa, qb, v, in_contact=False) -> _Velocity:
     if E2 is None:
         return _Velocity(_ZERO, (), True)
     (idf, td, ch), = identify_box(task, [E2], [(qa, qb)], v)
-    names = tuple(ct.describe() for ct, _ in idf.pairs)
     # an actual realization never overlaps an obstacle: its contacts are touching basic
-    # contacts applicable there, all in S, whatever the collision status of the box
-    if not idf.pairs or idf.ident.collision == COLLIDING:
+    # contacts applicable there, all in S, whatever the collision status of the box;
+    # a corner that touches only while another penetrates acts nowhere (dominance)
+    drop, needs = contact_relations(task, E2, qa, qb, idf.pairs) if len(idf.pairs) > 1 \
+        else (set(), {})
+    keep = [k for k in range(len(idf.pairs)) if k not in drop]
+    pairs = [idf.pairs[k] for k in keep]
+    where = {k: n for n, k in enumerate(keep)}
+    requires = {where[k]: {where[j] for j in js} for k, js in needs.items() if k in where}
+    names = tuple(ct.describe() for ct, _ in pairs)
+    if not pairs or idf.ident.collision == COLLIDING:
         return _Velocity(_ZERO, (), True)
-    if len(idf.pairs) > _MAX_JOINT:
+    if len(pairs) > _MAX_JOINT:
         return _Velocity(pas, names, False)
-    box, breaks, within = _subsets_velocity(td, ch, [item for _, item in idf.pairs])
+    box, breaks, within = _subsets_velocity(td, ch, [item for _, item in pairs], requires)
     if box is None and not breaks:
         return _Velocity(_ZERO, names, True)
     if box is None:
@@ -121,22 +129,33 @@ SHAVE_IN_F = False
 _MAX_JOINT = 3
 
 
-def _subsets_velocity(td, ch, items):
+def _subsets_velocity(td, ch, items, requires=None):
     """``(box, breaks, within)`` over every non-empty subset of the possible contacts
     ``items`` acting together (one realization closes some subset): ``box`` the hull of
     their velocities other than every contact breaking (None: unbounded, or no such
     motion), ``breaks``: some subset may break entirely (u = 0 then), ``within``: every
-    contact point is certainly inside its edge."""
+    contact point is certainly inside its edge. ``requires[k]``: positions of the contacts
+    that are closed whenever contact k is (:func:`pathval.tube.dominance.contact_relations`):
+    a subset with k and without one of them is closed by no realization and skipped."""
+    requires = requires or {}
+
+    def closed_by_some(sub):
+        return all(requires.get(k, set()) <= sub for k in sub)
+
     arrays = tuple(np.array([it[i] for it in items], dtype=np.int64) for i in range(4))
     box, breaks, within = None, False, True
-    for cm in contact_velocities(td, ch, [0] * len(items), arrays):
+    for k, cm in enumerate(contact_velocities(td, ch, [0] * len(items), arrays)):
         if not cm.bounded:
             return None, True, False
-        box = box_hull(box, cm.box)
+        if closed_by_some({k}):
+            box = box_hull(box, cm.box)
         breaks = breaks or 0 in cm.modes
         within = within and cm.within
     for r in range(2, len(items) + 1):
-        for sub in itertools.combinations(items, r):
+        for idx in itertools.combinations(range(len(items)), r):
+            if not closed_by_some(set(idx)):
+                continue
+            sub = [items[k] for k in idx]
             res = joint_velocities(td, ch, 0, list(sub))
             if res is None:
                 return None, True, False
@@ -343,6 +362,14 @@ FACE_LIFTING = True
 FACE_SLABS = (fmpq(1, 4),)
 
 
+def _grew(C_end, E_end, X0, i, upper) -> bool:
+    """Does coordinate i of either end box reach beyond the start box ``X0`` on that side?"""
+    for end in (C_end, E_end):
+        if end is not None and (end[i].hi > X0[i].hi if upper else end[i].lo < X0[i].lo):
+            return True
+    return False
+
+
 def _lift_faces(task, T, C, enter, end_C, end_E, piece, v, assume):
     """Face lifting: tighter ends of ``C`` and ``enter`` from the velocity over the slabs
     of the tube ``T`` next to each face of the start box (``proofs/tube_velocity.py``).
@@ -350,10 +377,14 @@ def _lift_faces(task, T, C, enter, end_C, end_E, piece, v, assume):
     For the upper face of coordinate i: with ``hi0`` the start's upper bound, ``c = hi0 −
     d`` and ``m`` the upper bound of the velocity's i-th component over ``S = T ∩ {x_i >=
     c}``, every trajectory that stays in ``T`` over the piece has ``x_i(h) <= max(c, hi0 +
-    m h)``: x_i can only rise inside S, by at most m per unit time, and when ``m <= 0`` a
-    trajectory that is below c never comes back above it. A realization of ``enter``
-    moves with velocity 0 until it touches, so ``max(m, 0)`` bounds it. The lower faces
-    are the mirror image."""
+    m h)`` when ``m <= 0`` (a trajectory below c never comes back above it; one above
+    it falls at least as fast as m while it stays there), and ``x_i(h) <= max(c, hi0) +
+    m h`` when ``m > 0`` (x_i can rise above c only inside S, by at most m per unit time).
+    The start's own bound is ``hi0`` (each of C and ``enter``); c is measured from their
+    hull. A realization of ``enter`` moves with velocity 0 until it touches, so ``max(m,
+    0)`` bounds it. The lower faces are the mirror image. Slabs: the fractions
+    :data:`FACE_SLABS` of the start's width, then ``d = 0`` (the slab beyond the start
+    box) where the end still reaches beyond the start."""
     X0 = box_hull(C, enter)
     h = piece.t1 - piece.t0
     qa, qb = piece.start, piece.end
@@ -361,11 +392,11 @@ def _lift_faces(task, T, C, enter, end_C, end_E, piece, v, assume):
     E_end = list(end_E) if end_E is not None else None
     for i in range(3):
         w = X0[i].hi - X0[i].lo
-        if w <= 0:
-            continue
-        for frac in FACE_SLABS:
-            d = w * frac
-            for upper in (True, False):
+        for upper in (True, False):
+            for frac in (FACE_SLABS if w > 0 else ()) + (0,):
+                if frac == 0 and not _grew(C_end, E_end, X0, i, upper):
+                    continue  # the thinnest slab only stops a growth
+                d = w * frac
                 if upper:
                     c = X0[i].hi - d
                     if c >= T[i].hi:
@@ -383,11 +414,11 @@ def _lift_faces(task, T, C, enter, end_C, end_E, piece, v, assume):
                         continue
                     if upper:
                         m = max(F.hi, Q(0)) if zero else F.hi
-                        b = max(c, start[i].hi + m * h)
+                        b = max(c, start[i].hi + m * h) if m <= 0 else max(c, start[i].hi) + m * h
                         end[i] = Interval(min(end[i].lo, b), min(end[i].hi, b))
                     else:
                         m = min(F.lo, Q(0)) if zero else F.lo
-                        b = min(c, start[i].lo + m * h)
+                        b = min(c, start[i].lo + m * h) if m >= 0 else min(c, start[i].lo) + m * h
                         end[i] = Interval(max(end[i].lo, b), max(end[i].hi, b))
     return (tuple(C_end) if C_end is not None else None,
             tuple(E_end) if E_end is not None else None)

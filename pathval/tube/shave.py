@@ -24,9 +24,10 @@ from exactgeo import CertifiedFloats, Interval, Q
 from ..contacts.collision import COLLIDING
 from ..contacts.identification import identify_block
 from ..contacts.scene import Samples, scene_data
+from .dominance import dominated
 from .effective import effective
 
-__all__ = ["shave", "identify_box"]
+__all__ = ["shave", "identify_box", "acting_pairs"]
 
 
 def identify_box(task, boxes, pieces, v):
@@ -45,6 +46,15 @@ def identify_box(task, boxes, pieces, v):
         for (k, _, _, _), idf in zip(members, identify_block(td, ch, certified=True, distinguish=False)):
             out[k] = (idf, td, ch)
     return out
+
+
+def acting_pairs(task, box, qa, qb, pairs) -> list:
+    """The pairs of an identification of ``box`` that some actual configuration may make:
+    ``pairs`` without the dominated ones (:func:`pathval.tube.dominance.dominated`)."""
+    if len(pairs) < 2:
+        return list(pairs)
+    drop = dominated(task, box, qa, qb, pairs)
+    return [p for k, p in enumerate(pairs) if k not in drop]
 
 
 def _slices(box, axis, n):
@@ -66,7 +76,7 @@ SHAVE_SEARCH = 3
 
 
 def shave(task, box, qa, qb=None, v=(0, 0, 0), *, slices=6, axes=(0, 1, 2), touching=False,
-          passes=SHAVE_PASSES, search=SHAVE_SEARCH):
+          passes=None, search=None):
     """The contracted box (module docstring), or None when every slice collides.
     ``touching``: every actual configuration of the box is known to be in contact, so a
     slice where no contact is possible is cut away too (the C-surface contraction).
@@ -75,10 +85,15 @@ def shave(task, box, qa, qb=None, v=(0, 0, 0), *, slices=6, axes=(0, 1, 2), touc
     then (``search`` > 0) searches from each end for the thickest slab that is: bisection
     over its thickness, ``search`` steps (a slab inside an empty one is empty, so the
     thickness proven is a lower bound of the empty end). A new pass runs while the last
-    one narrowed some coordinate by more than a tenth of its width, at most ``passes``."""
+    one narrowed some coordinate by more than a tenth of its width, at most ``passes``
+    (defaults: :data:`SHAVE_PASSES`, :data:`SHAVE_SEARCH`)."""
+    passes = SHAVE_PASSES if passes is None else passes
+    search = SHAVE_SEARCH if search is None else search
+
     def empty(b):
         (idf, _, _), = identify_box(task, [b], [(qa, qb)], v)
-        return idf.ident.collision == COLLIDING or (touching and not idf.pairs)
+        return idf.ident.collision == COLLIDING or (
+            touching and not acting_pairs(task, b, qa, qb, idf.pairs))
 
     if empty(box):
         return None
@@ -90,7 +105,7 @@ def shave(task, box, qa, qb=None, v=(0, 0, 0), *, slices=6, axes=(0, 1, 2), touc
             parts = _slices(box, axis, slices)
             ids = identify_box(task, parts, [(qa, qb)] * len(parts), v)
             keep = [p for p, (idf, _, _) in zip(parts, ids) if idf.ident.collision != COLLIDING
-                    and not (touching and not idf.pairs)]
+                    and not (touching and not acting_pairs(task, p, qa, qb, idf.pairs))]
             if not keep:
                 return None
             lo = min(p[axis].lo for p in keep)
