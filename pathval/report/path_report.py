@@ -339,9 +339,12 @@ def tube_text(tube, sampled_class) -> list[str]:
         why = tube.failure.reason if tube.failure else "; ".join(tube.notes) or "not certified"
         at = f" at {tube.failure.at.as_str()}" if tube.failure else ""
         lines.append(f"  goal not certified{at}: {why}")
-    jams = sum(p.possible_jam for p in tube.pieces)
+    jams = [p for p in tube.pieces if p.possible_jam]
     if jams:
-        lines.append(f"  a jam is not excluded on {jams} pieces")
+        lines.append(f"  a jam is not excluded on {len(jams)} pieces, from "
+                     f"{jams[0].start.as_str()}"
+                     + (": a guarded move (it may stop against contacts, within the goal)"
+                        if tube.reaches_goal else ""))
     return lines
 
 
@@ -393,16 +396,23 @@ def evaluate_path(task, *, tube: bool = False, tube_progress=None, tube_seconds=
     ``tube`` (default False): also propagate the reachable tube
     (:func:`pathval.tube.reachable_tube`; not with the paper's corrective test,
     ``task.corrective == "paper"``, nor for a report stopped early). When it proves that
-    every realization ends in the goal region, the path class is ``compliant`` (``free``
-    when no realization can touch anything) whatever the samples say;
-    ``sampled_class`` keeps the class of the samples and pieces."""
+    every realization ends in the goal region, a path the samples do not prove free or
+    compliant is ``compliant`` (``free`` when no realization can touch anything), or
+    ``guarded`` when a jam is not excluded on some piece (the part may stop against a
+    contact: a guarded move, ending within the goal); ``sampled_class`` keeps the class
+    of the samples and pieces. ``tube_seconds``: the tube's wall-clock budget."""
     ev = run.evaluate_path(task, **options)
     if not tube or ev.stopped_early or task.corrective == "paper":
         return PathReport.of(ev)
     tb = reachable_tube(task, progress=tube_progress, max_seconds=tube_seconds)
     cls = ev.path_class
-    if tb.reaches_goal:
-        cls = COMPLIANT if tb.touches else FREE
+    if tb.reaches_goal and cls not in (FREE, COMPLIANT):
+        if any(p.possible_jam for p in tb.pieces):
+            # every realization ends in the goal, but it may stop against contacts on
+            # the way (a guarded move: where it stops is known, within the goal)
+            cls = GUARDED
+        else:
+            cls = COMPLIANT if tb.touches else FREE
     return PathReport.of(dataclasses.replace(ev, tube=tb, path_class=cls,
                                              seconds=ev.seconds + tb.seconds))
 

@@ -82,6 +82,20 @@ def _realized_edges(obs):
     return world, (c, s)
 
 
+def _inside_other_edges(point, world, g) -> bool:
+    """Is the interval point strictly inside the half-plane of every edge but ``g`` of
+    the realized convex polygon ``world`` (for every realization)?"""
+    jx, jy = point
+    m = len(world)
+    for e in range(m):
+        if e == g:
+            continue
+        (wx0, wy0), (wx1, wy1) = world[e], world[(e + 1) % m]
+        if not _cross(wx1 - wx0, wy1 - wy0, jx - wx0, jy - wy0).lo > 0:
+            return False
+    return True
+
+
 def dominated(task, box, qa, qb, pairs) -> set:
     """The indices k of ``pairs`` (``[(BasicContact, item)]`` of an identification of
     ``box`` over the piece ``qa → qb``) whose vertex–edge contact no actual configuration
@@ -148,23 +162,18 @@ def contact_relations(task, box, qa, qb, pairs):
             depth = _cross(ex, ey, dx, dy)
             if depth.lo < 0:
                 continue
-            jx, jy = vertex(j)
-            inside = True
-            for e in range(m):
-                if e == g:
-                    continue
-                (wx0, wy0), (wx1, wy1) = world[e], world[(e + 1) % m]
-                if not _cross(wx1 - wx0, wy1 - wy0, jx - wx0, jy - wy0).lo > 0:
-                    inside = False
-                    break
-            if not inside:
+            if not _inside_other_edges(vertex(j), world, g):
                 continue
             partner = index.get((VERTEX_EDGE, j, ct.obstacle, g))
             if depth.lo > 0 or partner is None:
                 drop.add(k)
                 break
             requires.setdefault(k, set()).add(partner)
-    # a pair that needs a dropped partner is dropped too (to a fixed point)
+    return _closed(drop, requires)
+
+
+def _closed(drop, requires):
+    """A pair that needs a dropped partner is dropped too (to a fixed point)."""
     changed = True
     while changed:
         changed = False

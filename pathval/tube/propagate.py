@@ -305,10 +305,11 @@ def advance(task, st: TubeState, piece, v, *, max_depth=4, depth=0, scale=None):
 #: Most halvings of a piece whose one step widens the set too much (:func:`_grows`).
 GROWTH_DEPTH = 4
 
-#: Slices of the touched set along θ, each stepped with its own velocity enclosure: a
-#: part turned one way touches with one corner and turns back, which the hull of both
-#: corners' motions would lose.
-THETA_SLICES = 3
+#: Slices of the touched set along θ, each stepped with its own velocity enclosure (1:
+#: none). Face lifting and the dominance of corners keep what slicing kept (a part turned
+#: one way touches with one corner and turns back) at half the time: the wall slide and
+#: press examples end as narrow with 1 slice as with 3.
+THETA_SLICES = 1
 
 
 def _theta_slices(C, enter, k):
@@ -358,6 +359,10 @@ def _contact_step(task, C, enter, piece, v, assume):
 #: (:func:`_lift_faces`).
 FACE_LIFTING = True
 
+#: Coordinates whose faces are lifted even where the end does not reach beyond the start
+#: (θ: a part that lands on a corner turns flush); the others only where it does.
+LIFT_ALWAYS = (2,)
+
 #: Slab thicknesses tried at each face, as fractions of the start box's width.
 FACE_SLABS = (fmpq(1, 4),)
 
@@ -394,8 +399,8 @@ def _lift_faces(task, T, C, enter, end_C, end_E, piece, v, assume):
         w = X0[i].hi - X0[i].lo
         for upper in (True, False):
             for frac in (FACE_SLABS if w > 0 else ()) + (0,):
-                if frac == 0 and not _grew(C_end, E_end, X0, i, upper):
-                    continue  # the thinnest slab only stops a growth
+                if (frac == 0 or i not in LIFT_ALWAYS) and not _grew(C_end, E_end, X0, i, upper):
+                    continue  # only stop a growth (the thinnest slab, the other axes)
                 d = w * frac
                 if upper:
                     c = X0[i].hi - d
