@@ -20,6 +20,9 @@ Convexity is proven for every realization of O's vertex tolerance (consecutive e
 left, certainly), else O is skipped. Everything is exact rational interval arithmetic
 (:mod:`exactgeo`), the angles through certified ``sin``/``cos`` enclosures.
 
+The pairs' vertex and edge numbers are those of the canonical polygons
+(:func:`pathval.contacts.canonical.canonical_task`), as in the identification.
+
 Guarantee: every pair returned is made by no actual configuration ``(p(s) + R(θ(s))
 δ_xy, θ(s) + δ_θ)``, δ in the box, s on the piece, for any realization of the task's
 uncertainty (shapes, placements).
@@ -32,6 +35,7 @@ from __future__ import annotations
 from exactgeo import Interval, Q
 from exactgeo.intervals import cos_interval, sin_interval
 
+from ..contacts.canonical import canonical_task
 from ..contacts.features import VERTEX_EDGE
 from .effective import rotate_box
 
@@ -113,6 +117,9 @@ def contact_relations(task, box, qa, qb, pairs):
     cand = [(k, ct) for k, (ct, _) in enumerate(pairs) if ct.kind == VERTEX_EDGE]
     if not cand:
         return set(), {}
+    # the pairs number the vertices and edges of the canonical polygons (flat vertices
+    # removed, abutting obstacles of one part fused), as the identification does
+    task = canonical_task(task)
     index = {(ct.kind, ct.object_feature, ct.obstacle, ct.obstacle_feature): k
              for k, (ct, _) in enumerate(pairs)}
     obj = task.object
