@@ -70,7 +70,8 @@ def _propagate(task, progress=None, max_depth=8, scale=None, deadline=None):
             break
         a, b = cs[piece.segment], cs[piece.segment + 1]
         v = tuple(Q(b[i]) - Q(a[i]) for i in range(3))
-        st2, tps, failure = advance(task, st, piece, v, max_depth=max_depth, scale=scale)
+        st2, tps, failure = advance(task, st, piece, v, max_depth=max_depth, scale=scale,
+                                    deadline=deadline)
         out.extend(tps)
         if failure is not None:
             return out, None, failure
@@ -136,14 +137,16 @@ def reachable_tube(task, *, progress: Callable[[int, int], None] | None = None,
                    max_depth: int = 8, max_seconds: float | None = None) -> Tube:
     """The certified reachable tube of ``task`` (module docstring). ``max_seconds``: stop
     after the first piece that ends past this wall-clock budget (failure "time limit",
-    nothing certified); checked between pieces, so a run may exceed it by one piece."""
+    nothing certified); checked before each piece and each half of a halved piece, so a
+    run may exceed it by one step."""
     t0 = time.perf_counter()
     deadline = None if max_seconds is None else t0 + max_seconds
     pieces, end, failure = _propagate(task, progress, max_depth, deadline=deadline)
     goal, notes = None, []
     if failure is None:
         scale = error_scale(task)
-        zpieces, zend, zfail = _propagate(zero_error_task(task), None, max_depth, scale)
+        zpieces, zend, zfail = _propagate(zero_error_task(task), None, max_depth, scale,
+                                          deadline=deadline)
         # the zero-error realization is one of the task's: its end is in ``end`` too
         if zfail is not None or zend is None:
             notes.append("the zero-error realization's end could not be enclosed on its "

@@ -33,6 +33,7 @@ May use: :mod:`exactgeo`, :mod:`pathval.contacts`, :mod:`pathval.motion`,
 from __future__ import annotations
 
 import itertools
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -175,12 +176,14 @@ def _jam_possible(v, u, L2, theta=0) -> bool:
     return certainly_moving(V) != Truth.TRUE
 
 
-def _halved(task, st, piece, v, max_depth, depth, scale=None):
+def _halved(task, st, piece, v, max_depth, depth, scale=None, deadline=None):
     first, second = piece.halves()
-    s1, p1, f1 = advance(task, st, first, v, max_depth=max_depth, depth=depth + 1, scale=scale)
+    s1, p1, f1 = advance(task, st, first, v, max_depth=max_depth, depth=depth + 1, scale=scale,
+                         deadline=deadline)
     if f1 is not None:
         return None, p1, f1
-    s2, p2, f2 = advance(task, s1, second, v, max_depth=max_depth, depth=depth + 1, scale=scale)
+    s2, p2, f2 = advance(task, s1, second, v, max_depth=max_depth, depth=depth + 1, scale=scale,
+                         deadline=deadline)
     return s2, p1 + p2, f2
 
 
@@ -248,10 +251,15 @@ def _point(piece, t) -> PathPoint:
     return PathPoint(piece.segment, t)
 
 
-def advance(task, st: TubeState, piece, v, *, max_depth=4, depth=0, scale=None):
+def advance(task, st: TubeState, piece, v, *, max_depth=4, depth=0, scale=None,
+            deadline=None):
     """Advance ``st`` over ``piece`` (a :class:`pathval.evaluation.evaluate.Piece`; ``v``
     its segment's displacement, time = parameter). Returns ``(state, [TubePiece],
-    failure)``; with a failure the state is None."""
+    failure)``; with a failure the state is None. ``deadline`` (``time.perf_counter()``
+    value): past it, fail with "time limit" (checked before each piece and half)."""
+    if deadline is not None and time.perf_counter() > deadline:
+        return None, [], TubeFailure(_point(piece, piece.t0), "time limit",
+                                     "the time limit for the tube was reached here")
     qa, qb = piece.start, piece.end
     h = piece.t1 - piece.t0
     omega = Q(v[2])
@@ -278,7 +286,7 @@ def advance(task, st: TubeState, piece, v, *, max_depth=4, depth=0, scale=None):
         res = _contact_step(task, C_j, E_j, piece, v, assume)
         if res is None:
             if depth < max_depth:
-                return _halved(task, st, piece, v, max_depth, depth, scale)
+                return _halved(task, st, piece, v, max_depth, depth, scale, deadline)
             return None, [], TubeFailure(_point(piece, piece.t0), "not closed",
                                          "no a priori enclosure of the contact motion "
                                          "closes on this piece")
@@ -286,7 +294,7 @@ def advance(task, st: TubeState, piece, v, *, max_depth=4, depth=0, scale=None):
     tube = D1 = None
     contacts, in_contact, jam = [], True, False
     if depth < GROWTH_DEPTH and _grows(X0, [end for _, end, _, _ in parts], piece, task, scale):
-        return _halved(task, st, piece, v, max_depth, depth, scale)
+        return _halved(task, st, piece, v, max_depth, depth, scale, deadline)
     for A_tube, end, vel, FE in parts:
         tube, D1 = box_hull(tube, A_tube), box_hull(D1, end)
         contacts += [c for c in vel.contacts if c not in contacts]
