@@ -35,6 +35,7 @@ GOLDEN = {
     "peg_in_hole_jam.toml": "guarded",
     "peg_in_hole_slide.toml": "compliant",
     "wall_slide_certified.toml": "ambiguous",
+    "press_tilted_floor.toml": "ambiguous",
 }
 
 @pytest.fixture
