@@ -10,6 +10,7 @@ command line (pathval.cli); a star import; a module of pathval or exactgeo over 
 or a function over 80.
 """
 
+import pytest
 import ast
 from pathlib import Path
 
@@ -112,6 +113,7 @@ def _graph():
     return {k: set().union(*(expand(d) for d in v)) if v else set() for k, v in g.items()}
 
 
+@pytest.mark.slow  # 2-5 s in the quick selection
 def test_no_import_cycles():
     graph = _graph()
     state = {}
@@ -253,6 +255,7 @@ def _imports_own_module(node) -> bool:
     return any(a.name.split(".")[0] in ("pathval", "exactgeo") for a in node.names)
 
 
+@pytest.mark.slow  # 2-5 s in the quick selection
 def test_no_deferred_imports_in_the_method():
     """No module of pathval imports one of pathval's own modules inside a function (the way
     of dodging a cycle), the interface included; the modules of OPTIONAL may import their

@@ -211,6 +211,7 @@ def test_forces_through_a_point_have_dual_points_on_its_dual_line(p, f):
 # signed orientation
 
 
+@pytest.mark.slow  # 2-5 s in the quick selection
 @given(vec3, vec3, vec3)
 def test_signed_orientation_is_det(P, Q_, R):
     """sign det[P; Q; R] (oracle); for finite points it is orient2d x product of signs."""

@@ -215,6 +215,7 @@ def test_margin_on_a_separate_cluster_equals_the_serial_margin(separate_cluster)
     assert remote.verifications == serial.verifications >= 4
 
 
+@pytest.mark.slow  # 2-5 s in the quick selection
 def test_an_unreachable_scheduler_is_one_clear_error():
     with pytest.raises(ClusterError, match="cannot connect to the Dask scheduler"):
         with open_runner(scheduler="tcp://127.0.0.1:9", connect_timeout=1):

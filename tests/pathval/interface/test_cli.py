@@ -277,6 +277,7 @@ def test_explain_json_joint_motion(capsys):
     assert "contact state identified by the sensed force: yes" in out
 
 
+@pytest.mark.slow  # 2-5 s in the quick selection
 def test_explain_plot_with_the_joint_panel(tmp_path, capsys):
     """With two contacts acting together, --plot adds the dual-plane panel of both
     friction cones (plot_joint_dual) and writes a PNG."""

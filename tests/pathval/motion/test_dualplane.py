@@ -62,6 +62,7 @@ def det3(u, v, w):
 # the frame and the decomposition
 
 
+@pytest.mark.slow  # 2-5 s in the quick selection
 @given(pairs, normals, mus, bs, bts)
 def test_frame_is_orthogonal_and_right_handed(d, nu, mu, b, bt):
     """e_r = B t_r, e_p, N pairwise orthogonal in <u, w> = uᵀB⁻¹w; det[e_r, e_p, N] > 0
@@ -109,6 +110,7 @@ def damping_motion(d, nu, mu, b, bt, v):
     return out[0] if len(out) == 1 else None
 
 
+@pytest.mark.slow  # 2-5 s in the quick selection
 @given(pairs, normals, mus, bs, bts, cmds)
 def test_decomposition_identities_and_motion(d, nu, mu, b, bt, v):
     """g_A = g_f + g_tr, g_f ∈ Π_f, g_tr ∥ e_r; Proposition 2's factor is 1; g_N is
@@ -189,6 +191,7 @@ def test_input_errors():
 # the dual-plane partition
 
 
+@pytest.mark.slow  # 2-5 s in the quick selection
 @given(pairs, normals, mus, bs, bts)
 def test_partition_elements(d, nu, mu, b, bt):
     """Steps (1)-(6) against exactgeo's generic constructions: the pole of π'_f is p and

@@ -66,6 +66,7 @@ def test_generated_two_contact_cases_agree_with_the_complementarity_oracle():
     assert {"unique moving", "unique jammed"} <= statuses, counts
 
 
+@pytest.mark.slow  # 2-5 s in the quick selection
 def test_ill_posed_cases_give_null():
     # a shallow two-point contact (depth l < 2 mu r: Whitney's wedging) with a sliding
     # command: the wedged v = 0 and a sliding motion are both solutions

@@ -227,6 +227,7 @@ def test_configuration_as_dict_exact_strings():
     assert d["index"] == 7 and d["contacts"] == [] and d["class"] == "free"
 
 
+@pytest.mark.slow  # 2-5 s in the quick selection
 def test_stop_at_first_ambiguous_skips_the_rest_on_the_fast_path(monkeypatch):
     """Certified fast path with the option: the report ends at the same first ambiguous
     sample as the full evaluation, with the same classes up to it, and the samples after
@@ -251,6 +252,7 @@ def test_stop_at_first_ambiguous_skips_the_rest_on_the_fast_path(monkeypatch):
     assert sum(seen) == min(full.total_samples, (first // 64 + 1) * 64) < full.total_samples
 
 
+@pytest.mark.slow  # 6-8 s in the quick selection
 def test_json_witness_proofs_only_at_the_first_blocking_configurations(example_task, example_report):
     """The report's JSON attempts witness proofs at the first prove_witnesses blocking
     configurations and marks the rest as not attempted (null), so a long path with many

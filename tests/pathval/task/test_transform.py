@@ -123,6 +123,7 @@ def test_world_vertices_map_exactly_at_theta_zero(p, cfgs):
             assert g.point(world) == add(frp((q2.x, q2.y)), frp(b2))
 
 
+@pytest.mark.slow  # 2-5 s in the quick selection
 @given(params, configs, st.tuples(rationals, rationals))
 def test_world_vertices_map_exactly_as_polynomials(p, cfgs, cs):
     """The identity g(t + R(theta) b) = t' + R(s theta) b' is linear in (cos, sin), so it

@@ -114,6 +114,7 @@ def whitney():
     return d, meta
 
 
+@pytest.mark.slow  # 4-20 s: the tube of a contact phase
 def test_whitney_jam_is_not_certified(whitney):
     """The jamming chamferless insertion: the zero-error realization and the four first
     corner realizations of the judge (every pose bound at an end) stall in pymunk at
@@ -175,6 +176,7 @@ tolerance = { x = "0.1", y = "0.05", theta = "0.02" }
 """
 
 
+@pytest.mark.slow  # 4-20 s: the tube of a contact phase
 def test_hole_narrower_than_the_uncertainty_is_not_certified():
     """The zero-error peg enters the hole (ends at the commanded depth); with the gripper
     0.1 to either side (the bound, twice the clearance) it lands on a top face and stays
@@ -249,6 +251,7 @@ tolerance = { x = "0.095", y = "0.02", theta = "0.01" }
 """
 
 
+@pytest.mark.slow  # 4-20 s: the tube of a contact phase
 def test_press_with_a_goal_tighter_than_the_uncertainty_is_not_certified():
     """Every realization is held by the floor (y corrected), but one with the gripper at
     x = ±0.1 ends 0.1 from the zero-error end in x: outside the goal's 0.095. The tube
