@@ -225,7 +225,9 @@ class PathReport(PathEvaluation):
         block = [p for p in self.segments if p.cls in _BLOCKING]
         if block:
             shown = block[:max_blocking]
-            lines.append(f"blocking pieces: {len(block)}"
+            head = ("pieces the per-configuration test does not prove (the reachable tube "
+                    "certifies the motion)" if self.tube_certified else "blocking pieces")
+            lines.append(f"{head}: {len(block)}"
                          + (f", first {len(shown)} shown:" if len(shown) < len(block) else ":"))
             lines.extend(_piece_line(p) for p in shown)
         return lines
@@ -261,7 +263,9 @@ class PathReport(PathEvaluation):
         lines.append(head + ": " + ", ".join(parts))
         block = self.blocking
         if block:
-            what = ("recovery motion needed at" if self.path_class == GUARDED
+            what = ("not proven by the per-configuration test (the reachable tube "
+                    "certifies the motion) at" if self.tube_certified
+                    else "recovery motion needed at" if self.path_class == GUARDED
                     else "blocked at")
             shown = block[:max_blocking]
             plural = "configuration" if len(block) == 1 else "configurations"
