@@ -39,7 +39,7 @@ from ..contacts.canonical import canonical_task
 from ..contacts.features import VERTEX_EDGE
 from .effective import rotate_box
 
-__all__ = ["dominated", "contact_relations"]
+__all__ = ["dominated", "contact_relations", "certainly_overlapping"]
 
 
 def _sin(theta):
@@ -98,6 +98,48 @@ def _inside_other_edges(point, world, g) -> bool:
         if not _cross(wx1 - wx0, wy1 - wy0, jx - wx0, jy - wy0).lo > 0:
             return False
     return True
+
+
+def _object_vertices(task, box, qa, qb):
+    """Interval world positions of every object vertex of the canonical task, over every
+    actual configuration of the body-frame ``box`` on the piece and every realization of
+    the object's tolerance."""
+    qb = qa if qb is None else qb
+    obj = task.object
+    te = obj.tolerance
+    ta, tb = sorted((Q(qa[2]), Q(qb[2])))
+    theta = Interval(ta, tb) + box[2]
+    c, s = cos_interval(theta), _sin(theta)
+    dw = rotate_box(box, ta, tb)
+    px = Interval(min(Q(qa[0]), Q(qb[0])), max(Q(qa[0]), Q(qb[0]))) + dw[0]
+    py = Interval(min(Q(qa[1]), Q(qb[1])), max(Q(qa[1]), Q(qb[1]))) + dw[1]
+    out = []
+    for x, y in obj.vertices:
+        vx, vy = _rot(c, s, _tol(x, te), _tol(y, te))
+        out.append((px + vx, py + vy))
+    return out
+
+
+def certainly_overlapping(task, box, qa, qb=None) -> bool:
+    """Does every actual configuration of the body-frame ``box`` over the piece overlap
+    some obstacle, for every realization? True when some object vertex lies strictly
+    inside every edge of a convex obstacle (certainly convex, every realization): no
+    actual configuration is there (the contacts are rigid). A direct test, beside the
+    identification's collision status (which answers "possible" as soon as some feature
+    pair may touch in a way that is not a valid contact, anywhere in the box)."""
+    task = canonical_task(task)
+    verts = None
+    for o in task.obstacles:
+        got = _realized_edges(o)
+        if got is None:
+            continue
+        if verts is None:
+            verts = _object_vertices(task, box, qa, qb)
+        world, _ = got
+        for point in verts:
+            if _inside_other_edges(point, world, -1):
+                return True
+    return False
 
 
 def dominated(task, box, qa, qb, pairs) -> set:

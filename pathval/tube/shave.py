@@ -24,7 +24,7 @@ from exactgeo import CertifiedFloats, Interval, Q
 from ..contacts.collision import COLLIDING
 from ..contacts.identification import identify_block
 from ..contacts.scene import Samples, scene_data
-from .dominance import dominated
+from .dominance import certainly_overlapping, dominated
 from .effective import effective
 
 __all__ = ["shave", "identify_box", "acting_pairs"]
@@ -93,7 +93,8 @@ def shave(task, box, qa, qb=None, v=(0, 0, 0), *, slices=6, axes=(0, 1, 2), touc
     def empty(b):
         (idf, _, _), = identify_box(task, [b], [(qa, qb)], v)
         return idf.ident.collision == COLLIDING or (
-            touching and not acting_pairs(task, b, qa, qb, idf.pairs))
+            touching and not acting_pairs(task, b, qa, qb, idf.pairs)) or \
+            certainly_overlapping(task, b, qa, qb)
 
     if empty(box):
         return None
@@ -105,7 +106,8 @@ def shave(task, box, qa, qb=None, v=(0, 0, 0), *, slices=6, axes=(0, 1, 2), touc
             parts = _slices(box, axis, slices)
             ids = identify_box(task, parts, [(qa, qb)] * len(parts), v)
             keep = [p for p, (idf, _, _) in zip(parts, ids) if idf.ident.collision != COLLIDING
-                    and not (touching and not acting_pairs(task, p, qa, qb, idf.pairs))]
+                    and not (touching and not acting_pairs(task, p, qa, qb, idf.pairs))
+                    and not certainly_overlapping(task, p, qa, qb)]
             if not keep:
                 return None
             lo = min(p[axis].lo for p in keep)

@@ -48,7 +48,7 @@ from exactgeo import CertifiedFloats, Interval, Q
 from pathval.contacts.features import VERTEX_EDGE, BasicContact
 from pathval.contacts.scene import scene_data
 from pathval.task.loader import parse_task
-from pathval.tube.dominance import contact_relations
+from pathval.tube.dominance import certainly_overlapping, contact_relations
 from pathval.tube.shave import identify_box, shave
 
 M = MPContext()  # a context of its own: 50 digits, the global mpmath untouched
@@ -745,3 +745,35 @@ def test_tilted_floor_straddling_zero_requires_the_lower_corner(alpha):
     task, box, q, pairs = _tilted_block(alpha, ("0", "0.002"), exact_flush=True)
     dropped, requires = contact_relations(task, box, q, None, pairs)
     assert requires == {1: {0}}
+
+
+# ---------------------------------------------------------------- certainly_overlapping
+@pytest.mark.slow  # 6 s
+def test_certainly_overlapping_boxes_hold_no_actual_configuration():
+    """``certainly_overlapping(task, box, qa, qb)`` claims every actual configuration of
+    the box overlaps an obstacle. Against the exact oracle: the core cases' boxes pushed
+    down into the obstacles by several depths; wherever the code says True, every drawn
+    realization whose angle and reference point are in the box must overlap some
+    obstacle (exact clipping area > 0). Fails if a box claimed empty holds a realization
+    clear of every obstacle; also fails if the claim is never made (vacuous)."""
+    rng = random.Random(23)
+    claimed = checked = 0
+    for spec in CORE:
+        for depth in ("0.05", "0.3", "1", "3"):
+            lo, hi = spec[5]
+            d = _f(depth)
+            dy = (str(_f(lo) - d), str(_f(hi) - d))
+            case = Case(spec[0], spec[1], spec[2], spec[3], spec[4], dy, spec[6], spec[7])
+            case.relations()  # the canonical model (object, obstacles) of the oracle
+            if not certainly_overlapping(case.task, case.ibox(), case.qa, case.qb):
+                continue
+            claimed += 1
+            for _ in range(40):
+                r = Realization(case, rng)
+                if not r.angle_ok or not r.in_box(r.X):
+                    continue
+                P = r.vertices(r.X)
+                assert any(_interiors_overlap(P, C) for C in r.obstacles.values()), \
+                    f"{case.label}: clear of every obstacle: {r.describe(r.X)}"
+                checked += 1
+    assert claimed >= 10 and checked >= 200, (claimed, checked)
