@@ -66,7 +66,7 @@ def _rot(c, s, x, y):
 
 
 def _realized_edges(obs):
-    """``[(W_k, W_k+1)]`` of the obstacle in the world, each vertex an interval point
+    """The obstacle's vertices in the world (in order), each an interval point
     enclosing every realization (tolerance, placement rotation about the origin, shift);
     None when the obstacle is not certainly convex."""
     t, pl = obs.tolerance, obs.placement
@@ -83,7 +83,7 @@ def _realized_edges(obs):
     for x, y in vs:
         rx, ry = _rot(c, s, x - ox, y - oy)
         world.append((rx + ox + Interval(-pl.x, pl.x), ry + oy + Interval(-pl.y, pl.y)))
-    return world, (c, s)
+    return world
 
 
 def _inside_other_edges(point, world, g) -> bool:
@@ -100,24 +100,37 @@ def _inside_other_edges(point, world, g) -> bool:
     return True
 
 
+def _placement(box, qa, qb):
+    """``(cos, sin, px, py)``: the object's angle and reference point ``p(s) + R(θ(s))
+    δ_xy`` as intervals over every actual configuration of the body-frame ``box`` on the
+    piece ``qa → qb`` (None: a point)."""
+    qb = qa if qb is None else qb
+    ta, tb = sorted((Q(qa[2]), Q(qb[2])))
+    theta = Interval(ta, tb) + box[2]
+    dw = rotate_box(box, ta, tb)
+    px = Interval(min(Q(qa[0]), Q(qb[0])), max(Q(qa[0]), Q(qb[0]))) + dw[0]
+    py = Interval(min(Q(qa[1]), Q(qb[1])), max(Q(qa[1]), Q(qb[1]))) + dw[1]
+    return cos_interval(theta), _sin(theta), px, py
+
+
+def _realized_vertices(task):
+    """The object's vertices in its body frame, each widened by its tolerance."""
+    te = task.object.tolerance
+    return [(_tol(x, te), _tol(y, te)) for x, y in task.object.vertices]
+
+
+def _world_vertex(placement, p):
+    c, s, px, py = placement
+    vx, vy = _rot(c, s, *p)
+    return px + vx, py + vy
+
+
 def _object_vertices(task, box, qa, qb):
     """Interval world positions of every object vertex of the canonical task, over every
     actual configuration of the body-frame ``box`` on the piece and every realization of
     the object's tolerance."""
-    qb = qa if qb is None else qb
-    obj = task.object
-    te = obj.tolerance
-    ta, tb = sorted((Q(qa[2]), Q(qb[2])))
-    theta = Interval(ta, tb) + box[2]
-    c, s = cos_interval(theta), _sin(theta)
-    dw = rotate_box(box, ta, tb)
-    px = Interval(min(Q(qa[0]), Q(qb[0])), max(Q(qa[0]), Q(qb[0]))) + dw[0]
-    py = Interval(min(Q(qa[1]), Q(qb[1])), max(Q(qa[1]), Q(qb[1]))) + dw[1]
-    out = []
-    for x, y in obj.vertices:
-        vx, vy = _rot(c, s, _tol(x, te), _tol(y, te))
-        out.append((px + vx, py + vy))
-    return out
+    placement = _placement(box, qa, qb)
+    return [_world_vertex(placement, p) for p in _realized_vertices(task)]
 
 
 def certainly_overlapping(task, box, qa, qb=None) -> bool:
@@ -130,12 +143,11 @@ def certainly_overlapping(task, box, qa, qb=None) -> bool:
     task = canonical_task(task)
     verts = None
     for o in task.obstacles:
-        got = _realized_edges(o)
-        if got is None:
+        world = _realized_edges(o)
+        if world is None:
             continue
         if verts is None:
             verts = _object_vertices(task, box, qa, qb)
-        world, _ = got
         for point in verts:
             if _inside_other_edges(point, world, -1):
                 return True
@@ -155,31 +167,22 @@ def contact_relations(task, box, qa, qb, pairs):
     above vertex i across the edge, ``cross(a, P_j − P_i) >= 0``, and strictly inside the
     obstacle's other edges: when i touches, j is on the edge, since inside is impossible).
     A pair whose required partner is not among ``pairs`` is dropped too."""
-    qb = qa if qb is None else qb
     cand = [(k, ct) for k, (ct, _) in enumerate(pairs) if ct.kind == VERTEX_EDGE]
-    if not cand:
+    if len(pairs) < 2 or not cand:  # one contact alone: nothing to compare it with
         return set(), {}
     # the pairs number the vertices and edges of the canonical polygons (flat vertices
     # removed, abutting obstacles of one part fused), as the identification does
     task = canonical_task(task)
     index = {(ct.kind, ct.object_feature, ct.obstacle, ct.obstacle_feature): k
              for k, (ct, _) in enumerate(pairs)}
-    obj = task.object
-    te = obj.tolerance
-    P = [(_tol(x, te), _tol(y, te)) for x, y in obj.vertices]
-    ta, tb = sorted((Q(qa[2]), Q(qb[2])))
-    theta = Interval(ta, tb) + box[2]
-    c, s = cos_interval(theta), _sin(theta)
-    # reference point: p(s) + R(θ(s)) δ_xy over the piece
-    dw = rotate_box(box, ta, tb)
-    px = Interval(min(Q(qa[0]), Q(qb[0])), max(Q(qa[0]), Q(qb[0]))) + dw[0]
-    py = Interval(min(Q(qa[1]), Q(qb[1])), max(Q(qa[1]), Q(qb[1]))) + dw[1]
+    P = _realized_vertices(task)
+    placement = _placement(box, qa, qb)
+    c, s = placement[0], placement[1]
     world_vertex = {}
 
     def vertex(j):  # the world position of object vertex j, every realization
         if j not in world_vertex:
-            vx, vy = _rot(c, s, *P[j])
-            world_vertex[j] = (px + vx, py + vy)
+            world_vertex[j] = _world_vertex(placement, P[j])
         return world_vertex[j]
 
     obstacles = {o.name: o for o in task.obstacles}
@@ -192,10 +195,9 @@ def contact_relations(task, box, qa, qb, pairs):
             continue
         if ct.obstacle not in edges_of:
             edges_of[ct.obstacle] = _realized_edges(o)
-        got = edges_of[ct.obstacle]
-        if got is None:
+        world = edges_of[ct.obstacle]
+        if world is None:
             continue
-        world, _ = got
         m = len(world)
         g, i = ct.obstacle_feature, ct.object_feature
         # the edge direction: the difference of realized vertices (their shift cancels)

@@ -99,8 +99,7 @@ def velocity_enclosure(task, E, qa, qb, v, in_contact=False) -> _Velocity:
     # an actual realization never overlaps an obstacle: its contacts are touching basic
     # contacts applicable there, all in S, whatever the collision status of the box;
     # a corner that touches only while another penetrates acts nowhere (dominance)
-    drop, needs = contact_relations(task, E2, qa, qb, idf.pairs) if len(idf.pairs) > 1 \
-        else (set(), {})
+    drop, needs = contact_relations(task, E2, qa, qb, idf.pairs)
     keep = [k for k in range(len(idf.pairs)) if k not in drop]
     pairs = [idf.pairs[k] for k in keep]
     where = {k: n for n, k in enumerate(keep)}

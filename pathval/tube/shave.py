@@ -51,8 +51,6 @@ def identify_box(task, boxes, pieces, v):
 def acting_pairs(task, box, qa, qb, pairs) -> list:
     """The pairs of an identification of ``box`` that some actual configuration may make:
     ``pairs`` without the dominated ones (:func:`pathval.tube.dominance.dominated`)."""
-    if len(pairs) < 2:
-        return list(pairs)
     drop = dominated(task, box, qa, qb, pairs)
     return [p for k, p in enumerate(pairs) if k not in drop]
 
